@@ -1,0 +1,151 @@
+"""Water at rest in a 2D tank under gravity and pressure (paper sec. 3.1, Fig. 4).
+
+The paper lets the column settle for 3 s and reads the slope of pressure against depth
+(9836.9 Pa/m against rho g = 9800).  Here the column starts from the hydrostatic state
+(density from the inverse Tait law) and runs with the full free-surface scheme: continuity
+density with delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS, pressure force,
+Monaghan artificial viscosity, gravity and Adami dummy walls.
+
+The Tait law compresses the column: at the bottom rho/rho0 - 1 ~ g depth / c0^2, so the
+measured slope exceeds rho0 g by about g depth / (2 c0^2).  With c0 = c_factor sqrt(g depth)
+that is 1 / (2 c_factor^2): 0.5 % at c_factor 10, 0.125 % at 20 (the default), at the cost of
+a time step half as long.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from reference.analytic import hydrostatic_pressure
+from sph.boundary import box_walls, wall_layers
+from sph.case import CaseResult, config_params
+from sph.config import ConfigError, StepConfig, check_memory, param
+from sph.particles import FLUID, WALL, Particles, lattice
+from sph.simulation import Physics, Simulation
+from sph.terms.eos import density_from_pressure
+
+from ._common import run_simulation
+
+NAME = "hydrostatic-bowl"
+DESCRIPTION = "water settling in a 2D tank: slope of p against depth vs rho0 g (paper Fig. 4)"
+EQUATIONS = "(4), (5), (9)"
+
+
+@dataclass(frozen=True)
+class Config(StepConfig):
+    width: float = param(1.0, positive=True, help="tank width [m]")
+    depth: float = param(0.6, positive=True, help="water depth [m]")
+    tank_height: float = param(1.0, positive=True, help="height of the tank walls [m]")
+    g: float = param(9.81, positive=True, help="gravity [m/s^2]")
+    rho0: float = param(1000.0, positive=True, help="reference density [kg/m^3]")
+    c_factor: float = param(20.0, min=5.0, max=100.0, help="c0 = c_factor * sqrt(g depth)")
+    alpha: float = param(0.02, nonnegative=True, max=1.0, help="artificial viscosity")
+    delta: float = param(0.1, nonnegative=True, max=1.0, help="delta-SPH coefficient")
+    dx: float = param(0.02, positive=True, help="particle spacing [m]")
+    t_end: float = param(3.0, positive=True, help="end time [s]")
+    output_every: float = param(0.05, nonnegative=True, help="output interval [s]")
+
+    def check(self):
+        if self.depth > self.tank_height:
+            raise ConfigError(f"parameter 'depth' ({self.depth:g} m) must not exceed the container's "
+                              f"tank_height ({self.tank_height:g} m)")
+        if self.depth < 4 * self.dx or self.width < 4 * self.dx:
+            raise ConfigError(f"parameter 'dx' ({self.dx:g} m) must be at most a quarter of depth and width")
+        check_memory((self.width / self.dx + 8) * (self.tank_height / self.dx + 4), 2)
+
+    @classmethod
+    def quick(cls):
+        return cls(dx=0.04, t_end=1.0)
+
+    @property
+    def c0(self) -> float:
+        return self.c_factor * math.sqrt(self.g * self.depth)
+
+
+def build(cfg: Config) -> Particles:
+    fluid = lattice((0.0, 0.0), (cfg.width, cfg.depth), cfg.dx)
+    depth_i = cfg.depth - fluid[:, 1]
+    p = hydrostatic_pressure(depth_i, cfg.rho0, cfg.g)
+    rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
+    nl = wall_layers(cfg.h, cfg.dx)
+    walls = box_walls((0.0, 0.0), (cfg.width, cfg.tank_height), cfg.dx, nl, open_faces=("top",))
+    m = cfg.rho0 * cfg.dx**2
+    fl = Particles(x=fluid, v=np.zeros_like(fluid), m=m, rho=rho, kind=FLUID, p=p)
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=m, rho=cfg.rho0, kind=WALL)
+    return Particles.concat(fl, wa)
+
+
+def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+    pa = build(cfg)
+    h = cfg.h
+    ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
+                 gravity=(0.0, -cfg.g))
+    t_margin = (wall_layers(h, cfg.dx) + 1) * cfg.dx
+    lo = (-t_margin, -t_margin)
+    hi = (cfg.width + t_margin, cfg.tank_height + max(cfg.tank_height, 0.5))
+    sim = Simulation(pa, ph, lo, hi, cfl=cfg.cfl, dt=cfg.dt)
+    m0 = sim.fluid_mass()
+    fluid = pa.kind == FLUID
+    hist = {"t": [], "kinetic_energy": [], "max_speed": [], "penetration": []}
+
+    def record(s):
+        x = s.pa.x[fluid]
+        pen = max(0.0, -x[:, 0].min(), x[:, 0].max() - cfg.width, -x[:, 1].min())
+        hist["t"].append(s.t)
+        hist["kinetic_energy"].append(s.kinetic_energy())
+        hist["max_speed"].append(float(np.linalg.norm(s.pa.v[fluid], axis=1).max()))
+        hist["penetration"].append(pen)
+
+    out = run_simulation(sim, cfg.t_end, cfg.output_every, record, out_dir, vtk, progress, desc=NAME)
+    x = pa.x[fluid]
+    p = pa.p[fluid]
+    surface = x[:, 1].max() + 0.5 * cfg.dx
+    depth = surface - x[:, 1]
+    metrics = {"rho_g": cfg.rho0 * cfg.g, "max_penetration": float(max(hist["penetration"] or [0.0])),
+               "mass_drift": (sim.fluid_mass() - m0) / m0, "c0": cfg.c0}
+    if np.all(np.isfinite(p)) and np.all(np.isfinite(depth)):
+        slope, icpt = np.polyfit(depth, p, 1)
+        resid = p - (slope * depth + icpt)
+        metrics.update(dpdz_slope=float(slope), rel_error_slope=abs(slope - cfg.rho0 * cfg.g) / (cfg.rho0 * cfg.g),
+                       p_rms_deviation=float(np.sqrt(np.mean(resid**2))),
+                       max_speed_end=float(np.linalg.norm(pa.v[fluid], axis=1).max()),
+                       surface_height_end=float(surface), column_shortening_rel=float((cfg.depth - surface) / cfg.depth))
+    series = {"pressure_depth.csv": pd.DataFrame({"depth": depth, "p": p, "x": x[:, 0],
+                                                  "p_ref": hydrostatic_pressure(depth, cfg.rho0, cfg.g)}),
+              "history.csv": pd.DataFrame(hist)}
+    res = CaseResult(NAME, out.status, config_params(cfg, h=h, c0=cfg.c0), pa.n, out.n_steps, out.wall_time_s,
+                     metrics, series, out.reason)
+    if out_dir is not None:
+        res.write(out_dir)
+    return res
+
+
+def plot(result: CaseResult):
+    import matplotlib.pyplot as plt
+
+    df = result.series["pressure_depth.csv"]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    ax.plot(df.depth, df.p, ".", ms=2, label="SPH particles")
+    d = np.linspace(0, df.depth.max(), 50)
+    rho_g = result.metrics["rho_g"]
+    ax.plot(d, rho_g * d, "k-", label="rho0 g depth")
+    ax.set_xlabel("depth below free surface [m]")
+    ax.set_ylabel("p [Pa]")
+    ax.legend(fontsize=8)
+    ax.set_title(f"slope {result.metrics.get('dpdz_slope', float('nan')):.1f} Pa/m (rho0 g = {rho_g:.1f})")
+    hist = result.series["history.csv"]
+    ax2.semilogy(hist.t, np.maximum(hist.max_speed, 1e-12))
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylabel("max fluid speed [m/s]")
+    fig.tight_layout()
+    return fig
+
+
+if __name__ == "__main__":
+    r = run(Config())
+    print(r.status, r.reason, r.wall_time_s, r.n_steps)
+    for k, v in r.metrics.items():
+        print(f"{k:28s} {v:.6g}")

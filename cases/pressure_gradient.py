@@ -1,0 +1,128 @@
+"""Pressure force of a linear pressure field (paper sec. 3.1, Fig. 3, Table II).
+
+A square of particles at rest carries p(x) = p_left + (p_right - p_left) x / width;
+eq. (4) is evaluated once, no time loop.  The exact force per mass is
+-(1/rho) dp/dx (0.05 N/kg for the paper's 9 m box from 0 to -450 Pa).
+
+On a lattice the plain kernel-gradient sum misses its first moment by a few per cent
+at small h/dx, so the default applies the Bonet & Lok (1999) kernel-gradient
+correction; the plain result is reported beside it.  Near the edges the kernel support
+is truncated (no particles outside): ``rel_error_edge_max`` shows what that does.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from reference.analytic import pressure_gradient_force
+from sph.case import CaseResult, config_params
+from sph.config import ConfigError, check_memory, param
+from sph.particles import FLUID, Particles, lattice
+from sph.simulation import Physics, Simulation
+
+NAME = "pressure-gradient"
+DESCRIPTION = "eq. (4) on a linear pressure field, one evaluation (paper Table II: 0.05 N/kg)"
+EQUATIONS = "(4)"
+
+
+@dataclass(frozen=True)
+class Config:
+    width: float = param(9.0, positive=True, help="side of the square box [m]")
+    p_left: float = param(0.0, help="pressure at x = 0 [Pa]")
+    p_right: float = param(-450.0, help="pressure at x = width [Pa]")
+    rho: float = param(1000.0, positive=True, help="density [kg/m^3]")
+    dx: float = param(0.1, positive=True, help="particle spacing [m]")
+    h_factor: float = param(1.5, min=1.2, max=2.0, help="h/dx")
+    kernel: str = param("wendland", choices=("wendland", "cubic"), help="smoothing kernel")
+    gradient_correction: bool = param(True, help="Bonet & Lok kernel-gradient correction")
+
+    def check(self):
+        n_side = self.width / self.dx
+        if n_side < 4 * self.h_factor + 2:
+            raise ConfigError(f"parameter 'dx' must leave an interior: width/dx = {n_side:.3g} < "
+                              f"{4 * self.h_factor + 2:.3g} (two kernel supports plus a particle)")
+        check_memory(n_side**2, 2)
+
+    @classmethod
+    def quick(cls):
+        return cls(dx=0.2)
+
+
+def _forces(pa, cfg, correction: bool):
+    h = cfg.h_factor * cfg.dx
+    ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho, density="fixed", move=False,
+                 gradient_correction=correction)
+    margin = 2 * h
+    sim = Simulation(pa, ph, lo=(-margin, -margin), hi=(cfg.width + margin, cfg.width + margin))
+    sim.evaluate()
+    return sim.acc[:, 0].copy()
+
+
+def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+    t0 = time.perf_counter()
+    x = lattice((0.0, 0.0), (cfg.width, cfg.width), cfg.dx)
+    n = x.shape[0]
+    p = cfg.p_left + (cfg.p_right - cfg.p_left) * x[:, 0] / cfg.width
+    pa = Particles(x=x, v=np.zeros_like(x), m=cfg.rho * cfg.dx**2, rho=cfg.rho, kind=FLUID, p=p)
+    f_ref = pressure_gradient_force(cfg.p_left, cfg.p_right, cfg.width, cfg.rho)
+    f_plain = _forces(pa, cfg, correction=False)
+    f_corr = _forces(pa, cfg, correction=True)
+    f_used = f_corr if cfg.gradient_correction else f_plain
+
+    h = cfg.h_factor * cfg.dx
+    edge = np.min(np.column_stack([x, cfg.width - x]), axis=1)
+    interior = edge > 2.0 * h  # full kernel support inside the box
+    scale = abs(f_ref) if f_ref != 0 else 1.0
+
+    def stats(f):
+        mean = float(np.mean(f[interior]))
+        return mean, abs(mean - f_ref) / scale, float(np.max(np.abs(f - f_ref)) / scale)
+
+    mean_u, err_u, edge_u = stats(f_used)
+    mean_p, err_p, edge_p = stats(f_plain)
+    mean_c, err_c, edge_c = stats(f_corr)
+    rows = np.unique(x[:, 1])
+    y_mid = rows[np.argmin(np.abs(rows - 0.5 * cfg.width))]
+    mid = np.isclose(x[:, 1], y_mid)
+    order = np.argsort(x[mid, 0])
+    profile = pd.DataFrame({"x": x[mid, 0][order], "force_sph": f_used[mid][order],
+                            "force_ref": np.full(order.size, f_ref),
+                            "force_sph_plain": f_plain[mid][order], "force_sph_corrected": f_corr[mid][order]})
+    metrics = {
+        "force_interior_mean": mean_u, "force_reference": f_ref,
+        "rel_error_interior": err_u, "rel_error_edge_max": edge_u,
+        "rel_error_interior_plain": err_p, "rel_error_edge_max_plain": edge_p,
+        "rel_error_interior_corrected": err_c, "rel_error_edge_max_corrected": edge_c,
+        "force_interior_mean_plain": mean_p, "n_interior": int(interior.sum()),
+        "interior_force_std_rel": float(np.std(f_used[interior]) / scale),
+    }
+    res = CaseResult(NAME, "ok", config_params(cfg, h=h), n, 0, time.perf_counter() - t0, metrics,
+                     {"profile.csv": profile})
+    if out_dir is not None:
+        res.write(out_dir)
+    return res
+
+
+def plot(result: CaseResult):
+    import matplotlib.pyplot as plt
+
+    df = result.series["profile.csv"]
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    ax.plot(df.x, df.force_ref, "k-", lw=2, label="exact  -(1/rho) dp/dx")
+    ax.plot(df.x, df.force_sph_plain, "o", ms=3, mfc="none", label="SPH eq. (4), plain")
+    ax.plot(df.x, df.force_sph_corrected, ".", ms=4, label="SPH eq. (4), Bonet-Lok corrected")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("force per mass [N/kg]")
+    ax.set_title("Pressure force on the mid line")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+if __name__ == "__main__":
+    r = run(Config())
+    for k, v in r.metrics.items():
+        print(f"{k:32s} {v:.6g}")

@@ -1,0 +1,279 @@
+"""Closed-form reference solutions, each defined once.
+
+Tests, cases and reports import these functions; nothing else in the project
+writes an exact solution a second time.  All functions take SI quantities and
+return numpy arrays evaluated at the caller's points (and times), so that every
+comparison uses one grid.
+
+The three transient solutions are all the 1D heat equation with a jump between
+the initial value and a held boundary value, so they share one dimensionless
+kernel, :func:`_unit_step_decay`.  It is evaluated with two equivalent series
+(Carslaw & Jaeger 1959, sec. 3.3):
+
+* the Fourier sine series, which converges fast for late times, and
+* the method-of-images (``erfc``) series, which converges fast for early times,
+
+switching at a dimensionless time where both need only a handful of terms to
+reach ``SERIES_TOL``.  The number of terms is chosen from the tail bound of the
+series in use, so the result is converged to ``SERIES_TOL`` (relative to the
+jump) for every t > 0; t = 0 returns the initial condition exactly.
+
+References
+----------
+Carslaw, H. S. & Jaeger, J. C. (1959) *Conduction of Heat in Solids*, 2nd ed.,
+    Oxford, sec. 3.3 (slab with prescribed surface temperatures / insulated face).
+Morris, J. P., Fox, P. J. & Zhu, Y. (1997) Modeling low Reynolds number
+    incompressible flows using SPH, J. Comput. Phys. 136:214-226 (Couette start-up).
+Batchelor, G. K. (1967) *An Introduction to Fluid Dynamics*, Cambridge, sec. 4.3
+    (unsteady unidirectional flow) and sec. 1.4 (hydrostatics).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import erfc
+
+#: Absolute truncation error of the series, relative to the size of the jump
+#: (u0 or T_init - T_left).  Tail bounds below guarantee it for t > 0.
+SERIES_TOL = 1e-12
+
+#: Dimensionless time nu*t/gap**2 below which the images series is used.  At this
+#: value the Fourier series needs ~8 odd modes and the images series ~3 images.
+_TAU_SWITCH = 0.05
+
+# ln(1/SERIES_TOL), the exponent both tail bounds must exceed.
+_LOG_TOL = np.log(1.0 / SERIES_TOL)
+
+
+def _unit_step_decay(s, tau, n_terms=None):
+    """Dimensionless solution theta(s, tau) of the unit-jump problem.
+
+    PDE: theta_tau = theta_ss on 0 <= s <= 1, theta(0) = theta(1) = 0,
+    theta(s, 0) = 1 for 0 < s < 1 (a slab whose two faces are suddenly held at 0).
+
+    Fourier form (Carslaw & Jaeger 1959, sec. 3.3, eq. 3)::
+
+        theta = sum_{m odd} 4/(m pi) sin(m pi s) exp(-m^2 pi^2 tau)
+
+    Images form (same section, the erfc series)::
+
+        theta = 1 - sum_{k>=0} (-1)^k [erfc((k + s)/(2 sqrt(tau)))
+                                       + erfc((k + 1 - s)/(2 sqrt(tau)))]
+
+    Parameters
+    ----------
+    s, tau : array_like, broadcastable; s = y/gap in [0, 1], tau = nu t/gap^2 >= 0.
+    n_terms : int, optional
+        Force the Fourier series with this many odd modes (for truncation studies);
+        by default the representation and its length are chosen per time value.
+
+    Returns
+    -------
+    ndarray of shape ``np.broadcast(s, tau).shape``.
+    """
+    s, tau = np.broadcast_arrays(np.asarray(s, dtype=float), np.asarray(tau, dtype=float))
+    if np.any(tau < 0):
+        raise ValueError("time must be non-negative")
+    out = np.empty(s.shape)
+
+    # t = 0: the initial condition; the walls already carry the boundary value.
+    at_start = tau == 0
+    out[at_start] = np.where((s[at_start] > 0) & (s[at_start] < 1), 1.0, 0.0)
+
+    if n_terms is not None:
+        fourier = ~at_start
+        images = np.zeros_like(fourier)
+    else:
+        fourier = tau >= _TAU_SWITCH
+        images = (~at_start) & (~fourier)
+
+    if np.any(fourier):
+        ss, tt = s[fourier], tau[fourier]
+        if n_terms is None:
+            # Tail of sum_{m > M} e^{-a m^2}/m is below e^{-a M^2}/(2 a M^2) with
+            # a = pi^2 tau; a M^2 >= ln(1/tol) makes it < tol (the 4/pi prefactor
+            # is absorbed by the margin of two extra modes).
+            m_max = np.sqrt(_LOG_TOL / (np.pi**2 * tt.min()))
+            n_modes = int(np.ceil(m_max / 2.0)) + 2
+        else:
+            n_modes = int(n_terms)
+        m = 2.0 * np.arange(n_modes) + 1.0
+        total = np.zeros(ss.shape)
+        for mk in m:  # loop over modes keeps memory at one array of points
+            total += 4.0 / (mk * np.pi) * np.sin(mk * np.pi * ss) * np.exp(-(mk * np.pi) ** 2 * tt)
+        out[fourier] = total
+
+    if np.any(images):
+        ss, tt = s[images], tau[images]
+        width = 2.0 * np.sqrt(tt)
+        # erfc(z) < e^{-z^2}: images with k >= 2 sqrt(tau ln(1/tol)) are below tol
+        # and alternate in sign, so the neglected tail is bounded by the first one.
+        n_images = int(np.ceil(2.0 * np.sqrt(tt.max() * _LOG_TOL))) + 2
+        total = np.zeros(ss.shape)
+        for k in range(n_images):
+            sign = -1.0 if k % 2 else 1.0
+            total += sign * (erfc((k + ss) / width) + erfc((k + 1.0 - ss) / width))
+        out[images] = 1.0 - total
+    return out
+
+
+def couette_fixed(y, t, u0, gap, nu, n_terms=None):
+    """Velocity of fluid between two fixed plates that starts moving at ``u0``.
+
+    PDE (unsteady unidirectional flow, Batchelor 1967 sec. 4.3)::
+
+        u_t = nu u_yy,  0 <= y <= gap,
+        u(0, t) = u(gap, t) = 0,  u(y, 0) = u0 for 0 < y < gap.
+
+    Solution (Carslaw & Jaeger 1959 sec. 3.3; the start-up problem of
+    Morris, Fox & Zhu 1997 with the walls stopped instead of started)::
+
+        u = u0 sum_{m odd} 4/(m pi) sin(m pi y/gap) exp(-nu (m pi/gap)^2 t)
+
+    evaluated by :func:`_unit_step_decay` (Fourier or images series, converged to
+    ``SERIES_TOL * u0`` for t > 0).
+
+    Parameters
+    ----------
+    y : array_like, distance from the wall at y = 0 [m].
+    t : array_like, time [s], >= 0; broadcast against ``y``.
+    u0 : float, initial fluid velocity [m/s].
+    gap : float, plate separation [m].
+    nu : float, kinematic viscosity [m^2/s].
+    n_terms : int, optional, force a Fourier series of this many odd modes.
+
+    Returns
+    -------
+    ndarray, shape ``np.broadcast(y, t).shape``, velocity [m/s].
+    """
+    s = np.asarray(y, dtype=float) / gap
+    tau = nu * np.asarray(t, dtype=float) / gap**2
+    return u0 * _unit_step_decay(s, tau, n_terms)
+
+
+def couette_moving(y, t, u0, gap, nu, n_terms=None):
+    """Velocity between a fixed plate (y = 0) and a plate moving with the fluid.
+
+    PDE (Batchelor 1967 sec. 4.3)::
+
+        u_t = nu u_yy,  0 <= y <= gap,
+        u(0, t) = 0,  u(gap, t) = u0,  u(y, 0) = u0 for 0 < y <= gap.
+
+    The fluid relaxes to plane Couette flow u0 y/gap.  Writing u = u0 y/gap + w,
+    w has homogeneous walls and w(y, 0) = u0 (1 - y/gap), whose sine coefficients
+    are 2 u0/(n pi) (Carslaw & Jaeger 1959 sec. 3.3; Morris, Fox & Zhu 1997)::
+
+        u = u0 y/gap + u0 sum_{n>=1} 2/(n pi) sin(n pi y/gap) exp(-nu (n pi/gap)^2 t)
+
+    Evaluated as u = u0 (1 - psi) with psi from :func:`_wall_step` (Fourier or
+    images series, converged to ``SERIES_TOL * u0`` for t > 0).
+
+    Parameters
+    ----------
+    y, t, u0, gap, nu, n_terms : as in :func:`couette_fixed`; y is measured from
+        the fixed wall.
+
+    Returns
+    -------
+    ndarray, shape ``np.broadcast(y, t).shape``, velocity [m/s].
+    """
+    s, tau = np.broadcast_arrays(np.asarray(y, dtype=float) / gap,
+                                 nu * np.asarray(t, dtype=float) / gap**2)
+    if np.any(tau < 0):
+        raise ValueError("time must be non-negative")
+    u = np.empty(s.shape)
+    at_start = tau == 0
+    # t = 0: the initial condition, with the fixed wall already at rest.
+    u[at_start] = np.where(s[at_start] > 0, 1.0, 0.0)
+    rest = ~at_start
+    u[rest] = 1.0 - _wall_step(s[rest], tau[rest], n_terms)
+    return u0 * u
+
+
+def _wall_step(s, tau, n_terms=None):
+    """psi(s, tau): psi(0) = 1, psi(1) = 0, psi(s, 0) = 0, psi_tau = psi_ss; tau > 0.
+
+    Fourier form::   psi = 1 - s - sum_{n>=1} 2/(n pi) sin(n pi s) e^{-n^2 pi^2 tau}
+    Images form::    psi = sum_{k>=0} [erfc((2k + s)/(2 sqrt tau)) - erfc((2k + 2 - s)/(2 sqrt tau))]
+    (Carslaw & Jaeger 1959, sec. 3.3.)  Same switching and tail bounds as
+    :func:`_unit_step_decay`.
+    """
+    out = np.empty(s.shape)
+    fourier = np.ones(s.shape, bool) if n_terms is not None else tau >= _TAU_SWITCH
+    images = ~fourier
+    if np.any(fourier):
+        ss, tt = s[fourier], tau[fourier]
+        if n_terms is None:
+            n_modes = int(np.ceil(np.sqrt(_LOG_TOL / (np.pi**2 * tt.min())))) + 2
+        else:
+            n_modes = int(n_terms)
+        total = 1.0 - ss
+        for n in range(1, n_modes + 1):
+            total -= 2.0 / (n * np.pi) * np.sin(n * np.pi * ss) * np.exp(-(n * np.pi) ** 2 * tt)
+        out[fourier] = total
+    if np.any(images):
+        ss, tt = s[images], tau[images]
+        width = 2.0 * np.sqrt(tt)
+        # Terms fall like e^{-(2k)^2/(4 tau)}; k >= sqrt(tau ln(1/tol)) suffices.
+        n_images = int(np.ceil(np.sqrt(tt.max() * _LOG_TOL))) + 2
+        total = np.zeros(ss.shape)
+        for k in range(n_images):
+            total += erfc((2 * k + ss) / width) - erfc((2 * k + 2.0 - ss) / width)
+        out[images] = total
+    return out
+
+
+def slab_conduction(x, t, T_left, T_init, length, alpha, n_terms=None):
+    """Temperature of a slab heated at x = 0 and insulated at x = length.
+
+    PDE::
+
+        T_t = alpha T_xx,  0 <= x <= length,
+        T(0, t) = T_left,  dT/dx(length, t) = 0,  T(x, 0) = T_init for x > 0.
+
+    Solution (Carslaw & Jaeger 1959, sec. 3.3), odd half-wave modes::
+
+        T = T_left + (T_init - T_left) sum_{n>=0} 4/((2n+1) pi)
+                      sin((n + 1/2) pi x/length) exp(-alpha ((n + 1/2) pi/length)^2 t)
+
+    The insulated face is a symmetry plane, so this is exactly the fixed-plate
+    problem :func:`couette_fixed` on a gap of ``2*length``; it is evaluated with the
+    same converged series (error below ``SERIES_TOL * |T_init - T_left|``).
+
+    Parameters
+    ----------
+    x : array_like, distance from the held face [m].
+    t : array_like, time [s], >= 0; broadcast against ``x``.
+    T_left : float, held temperature at x = 0 [K].
+    T_init : float, initial temperature [K].
+    length : float, slab length [m].
+    alpha : float, thermal diffusivity k/(rho cp) [m^2/s].
+    n_terms : int, optional, force a Fourier series of this many modes.
+
+    Returns
+    -------
+    ndarray, shape ``np.broadcast(x, t).shape``, temperature [K].
+    """
+    s = np.asarray(x, dtype=float) / (2.0 * length)
+    tau = alpha * np.asarray(t, dtype=float) / (2.0 * length) ** 2
+    theta = _unit_step_decay(s, tau, n_terms)
+    return T_left + (T_init - T_left) * theta
+
+
+def hydrostatic_pressure(depth, rho0, g):
+    """Hydrostatic gauge pressure p = rho0 g depth [Pa] (Batchelor 1967, sec. 1.4).
+
+    ``depth`` [m] below the free surface (array_like), ``rho0`` [kg/m^3], ``g`` [m/s^2].
+    """
+    return rho0 * g * np.asarray(depth, dtype=float)
+
+
+def pressure_gradient_force(p_left, p_right, width, rho):
+    """Force per unit mass -(1/rho) dp/dx [m/s^2] for a linear pressure field.
+
+    The pressure rises linearly from ``p_left`` at x = 0 to ``p_right`` at
+    x = ``width``, so dp/dx = (p_right - p_left)/width and the force per unit
+    mass along +x is -(p_right - p_left)/(width rho) (Euler equation,
+    Batchelor 1967 sec. 3.1), the same at every point.
+    """
+    return -(p_right - p_left) / (width * rho)

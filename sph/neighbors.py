@@ -1,0 +1,203 @@
+"""Neighbour search: cell-linked list (counting sort by cell) and a CSR neighbour list.
+
+Cells are at least the kernel support wide, so the neighbours of a particle lie in
+its own cell and the 3^d around it: O(N) work for a bounded number density.
+Particles are bucketed by a stable counting sort (DualSPHysics-style "sorted by
+cell, scanned by cell range"); the CSR list is built in two passes, count then
+fill, so no capacity is guessed (JAX-MD would have to).  Each i writes only its
+own rows under prange, so the list is race-free and identical from run to run.
+
+Periodic axes use the minimum image; an axis is periodic when ``box_len[k] > 0``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+
+class ParticleOutsideGrid(ValueError):
+    """A particle lies outside the neighbour grid (it left the domain)."""
+
+
+@njit(cache=True, inline="always")
+def minimum_image(d, box_len_k):
+    """Wrap one component of x_i - x_j onto (-L/2, L/2] on a periodic axis (L > 0)."""
+    if box_len_k > 0.0:
+        d -= box_len_k * np.floor(d / box_len_k + 0.5)
+    return d
+
+
+@njit(cache=True)
+def first_outside(x, lo, hi):
+    """Index of the first particle outside [lo, hi) (or not finite), -1 if none."""
+    n, dim = x.shape
+    for i in range(n):
+        for k in range(dim):
+            xi = x[i, k]
+            if not (xi >= lo[k] and xi < hi[k]):
+                return i
+    return -1
+
+
+@njit(cache=True)
+def _cell_index(x, lo, cell_size, ncell, cell_of):
+    n, dim = x.shape
+    for i in range(n):
+        c = 0
+        stride = 1
+        for k in range(dim):
+            ck = int((x[i, k] - lo[k]) / cell_size[k])
+            if ck >= ncell[k]:  # x == hi up to rounding
+                ck = ncell[k] - 1
+            c += ck * stride
+            stride *= ncell[k]
+        cell_of[i] = c
+
+
+@njit(cache=True)
+def _counting_sort(cell_of, n_cells, order, cell_start):
+    counts = np.zeros(n_cells + 1, dtype=np.int64)
+    for i in range(cell_of.shape[0]):
+        counts[cell_of[i] + 1] += 1
+    for c in range(n_cells):
+        counts[c + 1] += counts[c]
+    cell_start[:] = counts
+    fill = counts[:-1].copy()
+    for i in range(cell_of.shape[0]):  # stable: particles keep their relative order
+        c = cell_of[i]
+        order[fill[c]] = i
+        fill[c] += 1
+
+
+@njit(cache=True, inline="always")
+def _neighbour_cell(ci, off, ncell, periodic):
+    """Linear index of the cell at offset ``off`` from cell coords ``ci``; -1 if off-grid."""
+    c = 0
+    stride = 1
+    for k in range(ci.shape[0]):
+        ck = ci[k] + off[k]
+        if ck < 0 or ck >= ncell[k]:
+            if periodic[k]:
+                ck = ck % ncell[k]
+            else:
+                return -1
+        c += ck * stride
+        stride *= ncell[k]
+    return c
+
+
+@njit(cache=True, parallel=True)
+def _csr(x, lo, cell_size, ncell, box_len, r_cut, order, cell_start, cell_of, count_only, start, nbr):
+    n, dim = x.shape
+    r2cut = r_cut * r_cut
+    periodic = box_len > 0.0
+    n_off = 3**dim
+    for i in prange(n):
+        ci = np.empty(dim, dtype=np.int64)
+        off = np.empty(dim, dtype=np.int64)
+        c = cell_of[i]
+        for k in range(dim):
+            ci[k] = c % ncell[k]
+            c //= ncell[k]
+        cnt = 0
+        pos = start[i]
+        for o in range(n_off):
+            t = o
+            for k in range(dim):
+                off[k] = t % 3 - 1
+                t //= 3
+            cn = _neighbour_cell(ci, off, ncell, periodic)
+            if cn < 0:
+                continue
+            for s in range(cell_start[cn], cell_start[cn + 1]):
+                j = order[s]
+                if j == i:
+                    continue
+                r2 = 0.0
+                for k in range(dim):
+                    d = minimum_image(x[i, k] - x[j, k], box_len[k])
+                    r2 += d * d
+                if r2 < r2cut:
+                    if not count_only:
+                        nbr[pos + cnt] = j
+                    cnt += 1
+        if count_only:
+            start[i + 1] = cnt
+
+
+@dataclass
+class NeighborGrid:
+    """A fixed uniform cell grid over the domain box [lo, hi).
+
+    ``periodic`` marks axes that wrap; along such an axis the box length must hold
+    at least three cells so that the 3^d stencil never counts a cell twice.
+    """
+
+    lo: np.ndarray
+    hi: np.ndarray
+    r_cut: float
+    periodic: tuple = ()
+
+    def __post_init__(self):
+        self.lo = np.asarray(self.lo, dtype=np.float64)
+        self.hi = np.asarray(self.hi, dtype=np.float64)
+        dim = self.lo.shape[0]
+        per = tuple(bool(p) for p in self.periodic) + (False,) * (dim - len(self.periodic))
+        self.periodic = per[:dim]
+        if not np.all(self.hi > self.lo):
+            raise ValueError("neighbour grid: hi must exceed lo on every axis")
+        if not self.r_cut > 0:
+            raise ValueError("neighbour grid: r_cut must be positive")
+        length = self.hi - self.lo
+        ncell = np.maximum(np.floor(length / self.r_cut), 1).astype(np.int64)
+        for k in range(dim):
+            if self.periodic[k] and ncell[k] < 3:
+                raise ValueError(
+                    f"periodic axis {k}: length {length[k]:g} must hold 3 kernel supports ({3 * self.r_cut:g})")
+        self.ncell = ncell
+        self.cell_size = length / ncell  # >= r_cut on every axis
+        self.box_len = np.where(np.array(self.periodic), length, 0.0)
+        self.n_cells = int(np.prod(ncell))
+        self.dim = dim
+
+    def check_inside(self, x: np.ndarray) -> None:
+        i = first_outside(x, self.lo, self.hi)
+        if i >= 0:
+            raise ParticleOutsideGrid(
+                f"particle {i} at {np.array2string(x[i], precision=4)} is outside the domain "
+                f"[{np.array2string(self.lo, precision=4)}, {np.array2string(self.hi, precision=4)})")
+
+    def build(self, x: np.ndarray):
+        """Return (start, nbr, order): CSR neighbours of every particle (self excluded) and
+        the cell-sorted particle order (for reordering arrays to improve locality)."""
+        self.check_inside(x)
+        n = x.shape[0]
+        cell_of = np.empty(n, dtype=np.int64)
+        _cell_index(x, self.lo, self.cell_size, self.ncell, cell_of)
+        order = np.empty(n, dtype=np.int64)
+        cell_start = np.empty(self.n_cells + 1, dtype=np.int64)
+        _counting_sort(cell_of, self.n_cells, order, cell_start)
+        start = np.zeros(n + 1, dtype=np.int64)
+        dummy = np.empty(0, dtype=np.int32)
+        _csr(x, self.lo, self.cell_size, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of,
+             True, start, dummy)
+        np.cumsum(start, out=start)
+        nbr = np.empty(start[-1], dtype=np.int32)
+        _csr(x, self.lo, self.cell_size, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of,
+             False, start, nbr)
+        return start, nbr, order
+
+
+def brute_force_pairs(x: np.ndarray, r_cut: float, box_len=None):
+    """All (i, j) with |x_i - x_j| < r_cut, i != j, by O(N^2) numpy; for tests."""
+    d = x[:, None, :] - x[None, :, :]
+    if box_len is not None:
+        bl = np.asarray(box_len, dtype=float)
+        per = bl > 0
+        d[..., per] -= bl[per] * np.floor(d[..., per] / bl[per] + 0.5)
+    r2 = (d * d).sum(-1)
+    np.fill_diagonal(r2, math.inf)
+    return set(zip(*np.nonzero(r2 < r_cut * r_cut)))

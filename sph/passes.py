@@ -1,0 +1,288 @@
+"""Neighbour passes: the loops that fuse the per-pair terms a scene selects.
+
+Each builder freezes its selection (dimension, kernel id, which terms) into a closure
+over plain ints and bools only, so Numba compiles just what the scene uses, dead
+branches fold away, and the compiled pass is cached on disk (a closure over
+dispatcher objects would not cache reproducibly; numba#6264).  Under ``prange`` each
+particle i writes only its own outputs: no races, and results identical run to run.
+
+Runtime numbers (h, normalisations, rho0, c0, ...) travel in one float64 array ``prm``
+indexed by the constants below, instead of a 15-argument signature.
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numba import njit, prange
+
+from .kernels import cubic_dw_q, cubic_lap_q, cubic_w, wendland_dw_q, wendland_lap_q, wendland_w
+from .neighbors import minimum_image
+from .terms.artificial_viscosity import monaghan_coef
+from .terms.conduction import cleary_monaghan
+from .terms.density import continuity, delta_diffusion, hydrostatic_density_difference, summation
+from .terms.eos import tait_density
+from .terms.gravity import gravity
+from .terms.pressure import pressure_coef
+from .terms.viscosity import laplacian_coef, morris_coef
+
+# slots of the runtime parameter array
+P_H, P_NW, P_NG, P_RHO0, P_C0, P_GAMMA, P_ALPHA, P_DELTA, P_MU, P_ETA2, P_G0, P_G1, P_G2 = range(13)
+N_PRM = 13
+
+KERNEL_ID = {"wendland": 0, "cubic": 1}
+VISC_NONE, VISC_MORRIS, VISC_LAPLACIAN = 0, 1, 2
+VISCOSITY_ID = {"none": VISC_NONE, "morris": VISC_MORRIS, "laplacian": VISC_LAPLACIAN}
+
+
+@njit(cache=True, inline="always")
+def kernel_w(kid, q):
+    return wendland_w(q) if kid == 0 else cubic_w(q)
+
+
+@njit(cache=True, inline="always")
+def kernel_dw_q(kid, q):
+    return wendland_dw_q(q) if kid == 0 else cubic_dw_q(q)
+
+
+@njit(cache=True, inline="always")
+def kernel_lap_q(kid, q, dim):
+    return wendland_lap_q(q, dim) if kid == 0 else cubic_lap_q(q, dim)
+
+
+@lru_cache(maxsize=None)
+def make_summation_pass(dim: int, kid: int):
+    """rho_i = m_i W(0) + sum_j m_j W_ij over all neighbours (walls included), fluid i only."""
+    DIM, KID = dim, kid
+
+    @njit(cache=True, parallel=True)
+    def density_summation(x, m, kind, start, nbr, box_len, prm, rho):
+        h, nw = prm[P_H], prm[P_NW]
+        w0 = nw * kernel_w(KID, 0.0)
+        for i in prange(x.shape[0]):
+            if kind[i] != 0:
+                continue
+            acc = summation(m[i], w0)
+            for s in range(start[i], start[i + 1]):
+                j = nbr[s]
+                r2 = 0.0
+                for k in range(DIM):
+                    d = minimum_image(x[i, k] - x[j, k], box_len[k])
+                    r2 += d * d
+                acc += summation(m[j], nw * kernel_w(KID, math.sqrt(r2) / h))
+            rho[i] = acc
+
+    return density_summation
+
+
+@lru_cache(maxsize=None)
+def make_wall_pass(dim: int, kid: int):
+    """Dummy-wall extrapolation (Adami, Hu & Adams 2012, eqs. 22-23):
+
+        p_w   = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf
+        rho_w = Tait^-1(p_w)
+        v~_w  = 2 v_wall - sum_f v_f W_wf / sum_f W_wf      (no-slip ghost velocity, viscous terms)
+
+    over fluid neighbours f; a wall particle that sees no fluid gets p = 0, rho = rho0.
+    """
+    DIM, KID = dim, kid
+
+    @njit(cache=True, parallel=True)
+    def wall_extrapolate(x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
+        h, nw = prm[P_H], prm[P_NW]
+        rho0, c0, gamma = prm[P_RHO0], prm[P_C0], prm[P_GAMMA]
+        for i in prange(x.shape[0]):
+            if kind[i] == 0:
+                continue
+            sw = 0.0
+            sp = 0.0
+            sg = 0.0
+            sv0 = 0.0
+            sv1 = 0.0
+            sv2 = 0.0
+            for s in range(start[i], start[i + 1]):
+                j = nbr[s]
+                if kind[j] != 0:
+                    continue
+                d0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+                d1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+                d2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
+                w = nw * kernel_w(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / h)
+                sw += w
+                sp += p[j] * w
+                gx = (prm[P_G0] - aw[i, 0]) * d0 + (prm[P_G1] - aw[i, 1]) * d1
+                if DIM == 3:
+                    gx += (prm[P_G2] - aw[i, 2]) * d2
+                sg += rho[j] * gx * w
+                sv0 += v[j, 0] * w
+                sv1 += v[j, 1] * w
+                if DIM == 3:
+                    sv2 += v[j, 2] * w
+            if sw > 0.0:
+                p[i] = (sp + sg) / sw
+                rho[i] = tait_density(p[i], rho0, c0, gamma)
+                vv[i, 0] = 2.0 * v[i, 0] - sv0 / sw
+                vv[i, 1] = 2.0 * v[i, 1] - sv1 / sw
+                if DIM == 3:
+                    vv[i, 2] = 2.0 * v[i, 2] - sv2 / sw
+            else:
+                p[i] = 0.0
+                rho[i] = rho0
+                for k in range(DIM):
+                    vv[i, k] = v[i, k]
+
+    return wall_extrapolate
+
+
+@lru_cache(maxsize=None)
+def make_correction_pass(dim: int, kid: int):
+    """Kernel-gradient correction matrix (Bonet & Lok 1999): L_i = M_i^-1 with
+
+        M_i = sum_j V_j grad_i W_ij (x) (x_j - x_i) = -sum_j V_j F_ij x_ij (x) x_ij,
+
+    so that sum_j V_j (f_j - f_i) L_i grad_i W_ij is exact for every linear f.
+    Particles whose M is singular (too few neighbours) keep L = I.
+    """
+    DIM, KID = dim, kid
+
+    @njit(cache=True, parallel=True)
+    def correction_matrix(x, m, rho, kind, start, nbr, box_len, prm, L):
+        h, ng = prm[P_H], prm[P_NG]
+        for i in prange(x.shape[0]):
+            mat = np.zeros((DIM, DIM))
+            d = np.zeros(DIM)
+            for s in range(start[i], start[i + 1]):
+                j = nbr[s]
+                r2 = 0.0
+                for k in range(DIM):
+                    d[k] = minimum_image(x[i, k] - x[j, k], box_len[k])
+                    r2 += d[k] * d[k]
+                f = ng * kernel_dw_q(KID, math.sqrt(r2) / h) * m[j] / rho[j]
+                for a in range(DIM):
+                    for b in range(DIM):
+                        mat[a, b] -= f * d[a] * d[b]
+            det = np.linalg.det(mat)
+            if abs(det) > 1e-12:
+                L[i] = np.linalg.inv(mat)
+            else:
+                L[i] = np.eye(DIM)
+
+    return correction_matrix
+
+
+@lru_cache(maxsize=None)
+def make_rates_pass(dim: int, kid: int, continuity_on: bool, delta_on: bool, pressure_on: bool,
+                    artvisc_on: bool, viscosity: int, conduction_on: bool, correction_on: bool,
+                    gravity_on: bool):
+    """The fused right-hand side for fluid particles: one loop over each i's neighbours
+    accumulates drho_i/dt, dv_i/dt and dH_i/dt from the selected terms (sph.terms).
+
+    Walls enter as neighbours j with their extrapolated p, rho (wall pass), their
+    prescribed velocity v_j (continuity, artificial viscosity) and their no-slip ghost
+    velocity vv_j (physical viscosity); delta-SPH diffusion acts between fluid pairs only
+    (Fourtakas et al. 2019).
+    """
+    DIM, KID, VISC = dim, kid, viscosity
+    CONT, DELTA, PRES, AV = continuity_on, delta_on, pressure_on, artvisc_on
+    COND, CORR, GRAV = conduction_on, correction_on, gravity_on
+
+    @njit(cache=True, parallel=True)
+    def rates(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, drho, acc, dH):
+        h, ng = prm[P_H], prm[P_NG]
+        rho0, c0, gamma = prm[P_RHO0], prm[P_C0], prm[P_GAMMA]
+        alpha, delta, mu, eta2 = prm[P_ALPHA], prm[P_DELTA], prm[P_MU], prm[P_ETA2]
+        g0, g1, g2 = prm[P_G0], prm[P_G1], prm[P_G2]
+        for i in prange(x.shape[0]):
+            if kind[i] != 0:
+                continue
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            dr = 0.0
+            dh = 0.0
+            for s in range(start[i], start[i + 1]):
+                j = nbr[s]
+                x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+                x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+                x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
+                r2 = x0 * x0 + x1 * x1 + x2 * x2
+                q = math.sqrt(r2) / h
+                f = ng * kernel_dw_q(KID, q)  # F_ij: grad_i W_ij = f * x_ij
+                gw0 = f * x0
+                gw1 = f * x1
+                gw2 = f * x2
+                v0 = v[i, 0] - v[j, 0]
+                v1 = v[i, 1] - v[j, 1]
+                v2 = v[i, 2] - v[j, 2] if DIM == 3 else 0.0
+                if CONT:
+                    dr += continuity(m[j], v0 * gw0 + v1 * gw1 + v2 * gw2)
+                if DELTA:
+                    if kind[j] == 0:
+                        gx = -(g0 * x0 + g1 * x1 + g2 * x2)  # g . x_ji
+                        dh_ji = hydrostatic_density_difference(gx, rho0, c0, gamma)
+                        dr += delta_diffusion(rho[i], rho[j], dh_ji, m[j] / rho[j], f, delta, h, c0)
+                if PRES:
+                    cp = pressure_coef(m[j], p[i], rho[i], p[j], rho[j])
+                    if CORR:
+                        c0x = L[i, 0, 0] * gw0 + L[i, 0, 1] * gw1
+                        c1x = L[i, 1, 0] * gw0 + L[i, 1, 1] * gw1
+                        c2x = 0.0
+                        if DIM == 3:
+                            c0x += L[i, 0, 2] * gw2
+                            c1x += L[i, 1, 2] * gw2
+                            c2x = L[i, 2, 0] * gw0 + L[i, 2, 1] * gw1 + L[i, 2, 2] * gw2
+                        a0 += cp * c0x
+                        a1 += cp * c1x
+                        a2 += cp * c2x
+                    else:
+                        a0 += cp * gw0
+                        a1 += cp * gw1
+                        a2 += cp * gw2
+                if AV:
+                    ca = monaghan_coef(m[j], v0 * x0 + v1 * x1 + v2 * x2, r2, h, c0,
+                                       0.5 * (rho[i] + rho[j]), alpha, eta2)
+                    a0 += ca * gw0
+                    a1 += ca * gw1
+                    a2 += ca * gw2
+                if VISC != 0:
+                    if kind[j] == 0:
+                        u0 = v0
+                        u1 = v1
+                        u2 = v2
+                    else:
+                        u0 = v[i, 0] - vv[j, 0]
+                        u1 = v[i, 1] - vv[j, 1]
+                        u2 = v[i, 2] - vv[j, 2] if DIM == 3 else 0.0
+                    if VISC == 1:
+                        cv = morris_coef(m[j], rho[i], rho[j], mu, f, r2, eta2)
+                    else:
+                        cv = -laplacian_coef(mu, rho[i], m[j] / rho[j], ng * kernel_lap_q(KID, q, DIM))
+                    a0 += cv * u0
+                    a1 += cv * u1
+                    a2 += cv * u2
+                if COND:
+                    dh += cleary_monaghan(m[j], rho[i], rho[j], kcond[i], kcond[j], temp[i], temp[j], f)
+            if GRAV:
+                a0 += gravity(g0)
+                a1 += gravity(g1)
+                a2 += gravity(g2)
+            drho[i] = dr
+            acc[i, 0] = a0
+            acc[i, 1] = a1
+            if DIM == 3:
+                acc[i, 2] = a2
+            dH[i] = dh
+
+    return rates
+
+
+def make_params(h, norm_w, norm_grad, rho0=1000.0, c0=1.0, gamma=7.0, alpha=0.0, delta=0.0, mu=0.0,
+                g=(0.0, 0.0, 0.0)) -> np.ndarray:
+    prm = np.zeros(N_PRM)
+    prm[P_H], prm[P_NW], prm[P_NG] = h, norm_w, norm_grad
+    prm[P_RHO0], prm[P_C0], prm[P_GAMMA] = rho0, c0, gamma
+    prm[P_ALPHA], prm[P_DELTA], prm[P_MU], prm[P_ETA2] = alpha, delta, mu, 0.01 * h * h
+    g = tuple(g) + (0.0,) * (3 - len(g))
+    prm[P_G0], prm[P_G1], prm[P_G2] = g[:3]
+    return prm

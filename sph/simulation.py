@@ -1,0 +1,294 @@
+"""Compose the terms a case selects into one right-hand side and step it in time.
+
+"Model no more than a scene needs": a :class:`Physics` names the terms; a term not
+named is never compiled nor computed.  Per evaluation:
+
+    neighbours -> [density summation] -> EOS -> [wall extrapolation] -> [kernel correction]
+    -> fused rates pass (continuity, delta-SPH, pressure, viscosities, conduction, gravity)
+    -> force hooks (per-particle forces such as surface tension)
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from .integrate import CHECK_REASONS, check_state, drift, fluid_extrema, kick, time_step
+from .kernels import get_kernel
+from .neighbors import NeighborGrid, ParticleOutsideGrid
+from .particles import FLUID, Particles
+from .passes import (
+    KERNEL_ID,
+    VISCOSITY_ID,
+    make_correction_pass,
+    make_params,
+    make_rates_pass,
+    make_summation_pass,
+    make_wall_pass,
+)
+from .terms.eos import pressure_from_density
+
+PHASES = ("neighbours", "density", "forces", "integrate", "checks", "output")
+
+
+class SimulationDiverged(RuntimeError):
+    """The run failed a divergence check; carries the step, time and reason."""
+
+    def __init__(self, step: int, t: float, reason: str):
+        self.step, self.t, self.reason = step, t, reason
+        super().__init__(f"diverged at step {step}, t = {t:.6g} s: {reason}")
+
+
+@dataclass(frozen=True)
+class Physics:
+    """The terms a scene uses and their coefficients (SI units)."""
+
+    h: float                              # smoothing length [m]
+    kernel: str = "wendland"
+    rho0: float = 1000.0                  # reference density [kg/m^3]
+    c0: float = 0.0                       # artificial sound speed [m/s] (Tait EOS)
+    gamma: float = 7.0
+    density: str = "continuity"           # "continuity" | "summation" | "fixed"
+    delta: float = 0.0                    # delta-SPH coefficient (0 = off; 0.1 is usual)
+    pressure: bool = True
+    alpha: float = 0.0                    # Monaghan artificial viscosity (0 = off)
+    viscosity: str = "none"               # "none" | "morris" | "laplacian"
+    nu: float = 0.0                       # kinematic viscosity [m^2/s]
+    conduction: bool = False
+    gravity: tuple = ()                   # body acceleration vector [m/s^2]; empty = off
+    gradient_correction: bool = False     # Bonet & Lok kernel-gradient correction in the pressure term
+    move: bool = True                     # False: particles stay put (conduction scenes)
+    rho_tol: float = 0.2                  # divergence check: |rho/rho0 - 1| <= rho_tol
+
+    def __post_init__(self):
+        if self.density not in ("continuity", "summation", "fixed"):
+            raise ValueError(f"density must be continuity|summation|fixed, got {self.density!r}")
+        if self.viscosity not in VISCOSITY_ID:
+            raise ValueError(f"viscosity must be one of {sorted(VISCOSITY_ID)}, got {self.viscosity!r}")
+        get_kernel(self.kernel)
+
+
+@dataclass
+class MovingWall:
+    """Wall particles (a boolean mask) with prescribed velocity(t) and acceleration(t) vectors."""
+
+    mask: np.ndarray
+    velocity: Callable[[float], np.ndarray]
+    acceleration: Callable[[float], np.ndarray] = None
+
+
+@dataclass
+class RunStats:
+    n_steps: int = 0
+    t: float = 0.0
+    wall_time_s: float = 0.0
+    dt_min: float = math.inf
+    dt_max: float = 0.0
+    dt_limit_counts: dict = field(default_factory=dict)
+    split: dict = field(default_factory=lambda: {k: 0.0 for k in PHASES})
+    n_evaluations: int = 0
+    n_pairs_last: int = 0
+
+
+class Simulation:
+    """A particle set, its physics and its domain; :meth:`run` steps it to t_end."""
+
+    def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
+                 moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
+                 alpha_thermal: float = 0.0):
+        self.pa = particles
+        self.ph = physics
+        dim = particles.dim
+        kern = get_kernel(physics.kernel)
+        self.kernel = kern
+        self.grid = NeighborGrid(lo, hi, kern.support * physics.h, periodic)
+        if self.grid.dim != dim:
+            raise ValueError("domain and particles differ in dimension")
+        self.moving_walls = list(moving_walls)
+        self.force_hooks = list(force_hooks)
+        self.cfl, self.dt_fixed, self.alpha_thermal = cfl, dt, alpha_thermal
+        g = tuple(physics.gravity) if physics.gravity else (0.0,) * dim
+        self.g = np.array(g, dtype=float)
+        self.prm = make_params(physics.h, kern.norm_w(physics.h, dim), kern.norm_grad(physics.h, dim),
+                               rho0=physics.rho0, c0=physics.c0, gamma=physics.gamma, alpha=physics.alpha,
+                               delta=physics.delta, mu=physics.nu * physics.rho0, g=g)
+        kid = KERNEL_ID[physics.kernel]
+        has_walls = bool(np.any(particles.kind != FLUID))
+        moves = physics.move
+        self._summation = make_summation_pass(dim, kid) if physics.density == "summation" else None
+        needs_walls = has_walls and (physics.pressure or physics.viscosity != "none" or physics.alpha > 0)
+        self._walls = make_wall_pass(dim, kid) if needs_walls else None
+        self._correction = make_correction_pass(dim, kid) if physics.gradient_correction else None
+        self._rates = make_rates_pass(
+            dim, kid,
+            moves and physics.density == "continuity",
+            moves and physics.density == "continuity" and physics.delta > 0,
+            physics.pressure,
+            physics.alpha > 0,
+            VISCOSITY_ID[physics.viscosity],
+            physics.conduction,
+            physics.gradient_correction,
+            bool(physics.gravity) and bool(np.any(self.g != 0)),
+        )
+        n = particles.n
+        self.acc = np.zeros((n, dim))
+        self.drho = np.zeros(n)
+        self.dH = np.zeros(n)
+        self.L = np.zeros((n, dim, dim)) if physics.gradient_correction else np.zeros((1, dim, dim))
+        self.t = 0.0
+        self.step_no = 0
+        self.stats = RunStats()
+        self._nbrs = None
+        self.any_moving_walls = bool(self.moving_walls)
+        for w in self.moving_walls:
+            self._apply_wall_motion(w, 0.0)
+
+    # ---------------------------------------------------------------- evaluation
+    @property
+    def neighbours(self):
+        """(start, nbr) CSR neighbour list of the last evaluation."""
+        return self._nbrs
+
+    def _timed(self, phase, t0):
+        t1 = time.perf_counter()
+        self.stats.split[phase] += t1 - t0
+        return t1
+
+    def evaluate(self) -> None:
+        """Compute acc, drho, dH at the current state (the right-hand side)."""
+        pa, ph, prm = self.pa, self.ph, self.prm
+        t0 = time.perf_counter()
+        if self._nbrs is None or ph.move:
+            start, nbr, _ = self.grid.build(pa.x)
+            self._nbrs = (start, nbr)
+        start, nbr = self._nbrs
+        self.stats.n_pairs_last = int(nbr.shape[0])
+        t0 = self._timed("neighbours", t0)
+        if self._summation is not None:
+            self._summation(pa.x, pa.m, pa.kind, start, nbr, self.grid.box_len, prm, pa.rho)
+        if ph.pressure and ph.density != "fixed":
+            pressure_from_density(pa.rho, pa.kind, ph.rho0, ph.c0, ph.gamma, pa.p)
+        if self._walls is not None:
+            self._walls(pa.x, pa.v, pa.rho, pa.p, pa.kind, pa.aw, start, nbr, self.grid.box_len, prm, pa.vv)
+        if self._correction is not None:
+            self._correction(pa.x, pa.m, pa.rho, pa.kind, start, nbr, self.grid.box_len, prm, self.L)
+        t0 = self._timed("density", t0)
+        self._rates(pa.x, pa.v, pa.vv, pa.rho, pa.p, pa.m, pa.kind, pa.T, pa.k, start, nbr,
+                    self.grid.box_len, self.L, prm, self.drho, self.acc, self.dH)
+        for hook in self.force_hooks:
+            hook(self)
+        self._timed("forces", t0)
+        self.stats.n_evaluations += 1
+
+    # ---------------------------------------------------------------- stepping
+    def _apply_wall_motion(self, w: MovingWall, t: float):
+        self.pa.v[w.mask] = np.asarray(w.velocity(t), dtype=float)
+        if w.acceleration is not None:
+            self.pa.aw[w.mask] = np.asarray(w.acceleration(t), dtype=float)
+
+    def stable_dt(self) -> tuple[float, str]:
+        if self.dt_fixed > 0:
+            return self.dt_fixed, "fixed"
+        vmax, amax = fluid_extrema(self.pa.v, self.acc, self.pa.kind) if self.ph.move else (0.0, 0.0)
+        return time_step(self.ph.h, self.ph.c0 if self.ph.move else 0.0, vmax, amax, self.cfl,
+                         nu=self.ph.nu if self.ph.viscosity != "none" else 0.0,
+                         alpha_thermal=self.alpha_thermal if self.ph.conduction else 0.0)
+
+    def step(self, dt: float) -> None:
+        pa, ph = self.pa, self.ph
+        t0 = time.perf_counter()
+        thermal = ph.conduction
+        kick(pa.v, pa.rho, pa.H, pa.T, pa.cp, pa.kind, self.acc, self.drho, self.dH, 0.5 * dt, ph.move, thermal)
+        if ph.move:
+            for w in self.moving_walls:
+                self._apply_wall_motion(w, self.t + 0.5 * dt)
+            drift(pa.x, pa.v, pa.kind, dt, self.grid.lo, self.grid.box_len, self.any_moving_walls)
+        self.t += dt
+        for w in self.moving_walls:
+            self._apply_wall_motion(w, self.t)
+        t0 = self._timed("integrate", t0)
+        self.evaluate()
+        t0 = time.perf_counter()
+        kick(pa.v, pa.rho, pa.H, pa.T, pa.cp, pa.kind, self.acc, self.drho, self.dH, 0.5 * dt, ph.move, thermal)
+        self.step_no += 1
+        t0 = self._timed("integrate", t0)
+        self.check()
+        self._timed("checks", t0)
+
+    def check(self) -> None:
+        pa, ph = self.pa, self.ph
+        code, i = check_state(pa.x, pa.v, pa.rho, pa.H, pa.kind, self.grid.lo, self.grid.hi,
+                              ph.rho0 if ph.move else 0.0, ph.rho_tol)
+        if code:
+            detail = {1: "", 2: f" (rho = {pa.rho[i]:.6g}, rho0 = {ph.rho0:g}, bound {ph.rho_tol:g})",
+                      3: f" (x = {np.array2string(pa.x[i], precision=4)})"}[code]
+            raise SimulationDiverged(self.step_no, self.t, f"{CHECK_REASONS[code]} at particle {i}{detail}")
+
+    def run(self, t_end: float, output_every: float = 0.0, on_output=None, progress: bool = True,
+            max_steps: int = 10**9, desc: str = "sph") -> RunStats:
+        """Step to t_end, calling ``on_output(sim)`` at t = 0, every ``output_every`` seconds
+        (hit exactly) and at t_end.  Raises :class:`SimulationDiverged` on failure, after
+        the outputs written so far."""
+        from tqdm import tqdm
+
+        t_wall = time.perf_counter()
+        try:
+            self.evaluate()
+            self.check()
+        except ParticleOutsideGrid as e:
+            raise SimulationDiverged(self.step_no, self.t, str(e)) from None
+        outs = [] if output_every <= 0 else list(np.arange(1, int(t_end / output_every + 1e-9) + 1) * output_every)
+        outs = [t for t in outs if t < t_end * (1 - 1e-12)] + [t_end]
+        if on_output is not None:
+            t0 = time.perf_counter()
+            on_output(self)
+            self._timed("output", t0)
+        k_out = 0
+        bar = tqdm(total=t_end, unit="s", desc=desc, delay=2.0, disable=not progress, leave=False,
+                   bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.4g}/{total:.4g} s [{elapsed}<{remaining}]{postfix}")
+        try:
+            while k_out < len(outs) and self.step_no < max_steps:
+                dt, limit = self.stable_dt()
+                target = outs[k_out]
+                if self.t + dt >= target * (1 - 1e-12) or target - (self.t + dt) < 1e-9 * dt:
+                    dt = target - self.t
+                    hit = True
+                else:
+                    hit = False
+                if not (dt > 0 and math.isfinite(dt)):
+                    raise SimulationDiverged(self.step_no, self.t, f"time step not positive (dt = {dt:g})")
+                st = self.stats
+                st.dt_min = min(st.dt_min, dt) if not hit else st.dt_min
+                st.dt_max = max(st.dt_max, dt)
+                st.dt_limit_counts[limit] = st.dt_limit_counts.get(limit, 0) + 1
+                try:
+                    self.step(dt)
+                except ParticleOutsideGrid as e:
+                    raise SimulationDiverged(self.step_no, self.t, str(e)) from None
+                if hit:
+                    self.t = target
+                    k_out += 1
+                    if on_output is not None:
+                        t0 = time.perf_counter()
+                        on_output(self)
+                        self._timed("output", t0)
+                bar.update(dt)
+                if self.step_no % 200 == 0:
+                    bar.set_postfix_str(f"step {self.step_no}, dt {dt:.2e}", refresh=False)
+        finally:
+            bar.close()
+            self.stats.n_steps = self.step_no
+            self.stats.t = self.t
+            self.stats.wall_time_s += time.perf_counter() - t_wall
+        return self.stats
+
+    # ---------------------------------------------------------------- diagnostics
+    def kinetic_energy(self) -> float:
+        f = self.pa.fluid
+        return float(0.5 * np.sum(self.pa.m[f] * np.sum(self.pa.v[f] ** 2, axis=1)))
+
+    def fluid_mass(self) -> float:
+        return float(np.sum(self.pa.m[self.pa.fluid]))
