@@ -72,9 +72,10 @@ def build(cfg: Config) -> Particles:
     rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
     nl = wall_layers(cfg.h, cfg.dx)
     walls = box_walls((0.0, 0.0), (cfg.width, cfg.tank_height), cfg.dx, nl, open_faces=("top",))
-    m = cfg.rho0 * cfg.dx**2
-    fl = Particles(x=fluid, v=np.zeros_like(fluid), m=m, rho=rho, kind=FLUID, p=p)
-    wa = Particles(x=walls, v=np.zeros_like(walls), m=m, rho=cfg.rho0, kind=WALL)
+    # m = rho dx^2: each lattice cell holds the mass of compressed water, so the volumes
+    # m/rho tile the lattice and the column keeps its depth.
+    fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * cfg.dx**2, rho=rho, kind=FLUID, p=p)
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * cfg.dx**2, rho=cfg.rho0, kind=WALL)
     return Particles.concat(fl, wa)
 
 
@@ -82,7 +83,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     pa = build(cfg)
     h = cfg.h
     ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
-                 gravity=(0.0, -cfg.g))
+                 gravity=(0.0, -cfg.g), v_limit=10.0 * math.sqrt(cfg.g * cfg.depth))
     t_margin = (wall_layers(h, cfg.dx) + 1) * cfg.dx
     lo = (-t_margin, -t_margin)
     hi = (cfg.width + t_margin, cfg.tank_height + max(cfg.tank_height, 0.5))
@@ -105,7 +106,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     surface = x[:, 1].max() + 0.5 * cfg.dx
     depth = surface - x[:, 1]
     metrics = {"rho_g": cfg.rho0 * cfg.g, "max_penetration": float(max(hist["penetration"] or [0.0])),
-               "mass_drift": (sim.fluid_mass() - m0) / m0, "c0": cfg.c0}
+               "mass_drift": abs(sim.fluid_mass() - m0) / m0, "c0": cfg.c0}
     if np.all(np.isfinite(p)) and np.all(np.isfinite(depth)):
         slope, icpt = np.polyfit(depth, p, 1)
         resid = p - (slope * depth + icpt)

@@ -35,7 +35,7 @@ class Config:
     p_right: float = param(-450.0, help="pressure at x = width [Pa]")
     rho: float = param(1000.0, positive=True, help="density [kg/m^3]")
     dx: float = param(0.1, positive=True, help="particle spacing [m]")
-    h_factor: float = param(1.5, min=1.2, max=2.0, help="h/dx")
+    h_factor: float = param(2.0, min=1.2, max=2.0, help="h/dx")
     kernel: str = param("wendland", choices=("wendland", "cubic"), help="smoothing kernel")
     gradient_correction: bool = param(True, help="Bonet & Lok kernel-gradient correction")
 

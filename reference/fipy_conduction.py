@@ -29,7 +29,9 @@ Discrete scheme
   ``T.constrain(T_left, mesh.facesLeft)`` holds the left face; the right face
   keeps FiPy's default zero flux.
 * Time: Crank-Nicolson, written as an implicit and an explicit half of the
-  diffusion term (``DiffusionTerm(k_f/2) + ExplicitDiffusionTerm(k_f/2)``), with
+  diffusion term (``DiffusionTerm(k_f/2) + ExplicitDiffusionTerm(k_f/2)``), on
+  graded steps h = clip(STEP_GROWTH t, dt, dt_max) (FiPy rebuilds the matrix
+  every step, so steps are spent where the solution changes fastest), with
   the Rannacher start (Rannacher 1984, Numer. Math. 43:309): the first two CN
   steps are replaced by four backward-Euler half steps, which damp the
   high-wavenumber part of the initial jump at x = 0 that CN alone would leave
@@ -39,10 +41,14 @@ Discrete scheme
 Accuracy limit
 --------------
 As for the FE Couette solver, the jump at t = 0 leaves a start-up error that
-falls like (dt/t)^2.  With the defaults (200 cells, dt = ``DT_FRACTION`` L^2/alpha
-for the slower material) the single-material copper plate matches the series
-to better than 0.01 K for t >= ``T_MIN_FRACTION`` L^2/alpha (measured values in
-tests/test_reference.py).
+falls like (h/t)^2, about 0.1 |T_left - T_init| (h/t)^2.  With the defaults
+(200 cells) the copper plate of ``COPPER_PLATE`` matches the series to better
+than 0.01 K for t >= ``T_MIN_FRACTION`` L^2/alpha; measured maximum deviations
+are 9.6e-3 K at 0.01, 1.5e-3 to 3.2e-3 K at 0.02 (depending on the output
+times, which shorten steps) and below 1e-3 K from 0.05 to 1.0
+L^2/alpha.  Solving to 0.5 L^2/alpha takes about 1.6 s (~7 ms per FiPy step).
+For two materials the scheme is second order in space (the interface is a
+face); see tests/test_reference.py.
 """
 
 from __future__ import annotations
@@ -76,11 +82,12 @@ T_MIN_FRACTION = 2e-2
 #: Number of backward-Euler half steps of the Rannacher start.
 N_RANNACHER_HALF_STEPS = 4
 
-#: Default plate: copper, 0.1 m long, heated from 283 K to 368 K (paper's values
-#: of T_left and T_init; k, rho, cp of pure copper at room temperature).
-COPPER = {"k": 401.0, "rho": 8960.0, "cp": 385.0}
-#: Second material of the bimaterial case: carbon steel (k, rho, cp).
-STEEL = {"k": 50.0, "rho": 7850.0, "cp": 490.0}
+#: Default plate for checks: copper (k, rho, cp at room temperature), 0.1 m
+#: long (our choice), held at the paper's T_left = 368 K from T_init = 283 K.
+COPPER_PLATE = {"T_left": 368.0, "T_init": 283.0, "length": 0.1,
+                "k": 401.0, "rho": 8960.0, "cp": 385.0}
+#: Second material of the bimaterial check: carbon steel, as keyword arguments.
+STEEL_SECOND = {"k2": 50.0, "rho2": 7850.0, "cp2": 490.0}
 
 
 def _mesh(length, n_cells, interface):
@@ -124,15 +131,20 @@ def solve_conduction(x, times, T_left, T_init, length, k, rho, cp,
     n_cells : int
         Number of finite-volume cells.
     dt : float, optional
-        Target time step [s]; default ``DT_FRACTION * length**2 / alpha_min``.
-        Each output interval is split into equal steps no larger than dt.
+        First (smallest) time step [s]; default ``DT_FRACTION * length**2 /
+        alpha_min`` with alpha_min the smaller diffusivity.  Later steps grow as
+        ``STEP_GROWTH * t`` up to ``max(dt, DT_MAX_FRACTION * length**2 /
+        alpha_min)``, and are shortened to land on every output time; a dt at or
+        above that cap gives uniform steps of size dt.
 
     Returns
     -------
     ndarray, shape (n_t, n_x)
-        Temperature [K]; linear interpolation between cell centres, the held
-        value at x = 0 and the adjacent cell value at the insulated face
-        (zero gradient there).
+        Temperature [K]; piecewise-linear through the cell centres and the
+        faces, with each interior face at its flux-continuous value, the held
+        value at x = 0 and the adjacent cell value at the insulated face (zero
+        gradient there).  For a single material this is linear interpolation
+        between cell centres.
     """
     x = np.atleast_1d(np.asarray(x, dtype=float))
     times = np.atleast_1d(np.asarray(times, dtype=float))
@@ -184,28 +196,47 @@ def solve_conduction(x, times, T_left, T_init, length, k, rho, cp,
         T.updateOld()
         equation.solve(var=T, dt=h, solver=solver)
 
-    x_nodes = np.concatenate([[0.0], centres, [length]])
+    # Sampling nodes: cell centres and faces.  Each interior face gets the value
+    # that makes the two half-cell fluxes equal (the same series resistance the
+    # harmonic mean expresses), so the piecewise-linear sample keeps the kink of
+    # T at the interface; interpolating straight between the two centres across
+    # it would be only first-order accurate there.
+    faces = np.asarray(mesh.faceCenters[0])
+    k_cells = np.asarray(conductivity)
+    g_left = k_cells[:-1] / (faces[1:-1] - centres[:-1])   # conductance, left half cell
+    g_right = k_cells[1:] / (centres[1:] - faces[1:-1])    # conductance, right half cell
+    x_nodes = np.empty(2 * n_cells + 1)
+    x_nodes[0::2] = faces
+    x_nodes[1::2] = centres
 
     def sample():
-        values = np.asarray(T.value)
-        return np.interp(x, x_nodes, np.concatenate([[T_left], values, [values[-1]]]))
+        cells = np.asarray(T.value)
+        nodes = np.empty(2 * n_cells + 1)
+        nodes[1::2] = cells
+        nodes[0] = T_left
+        nodes[-1] = cells[-1]  # insulated face: zero gradient
+        nodes[2:-1:2] = (g_left * cells[:-1] + g_right * cells[1:]) / (g_left + g_right)
+        return np.interp(x, x_nodes, nodes)
 
     out = np.empty((times.size, x.size))
     t_now = 0.0
     half_steps_left = N_RANNACHER_HALF_STEPS
     for i, t_out in enumerate(times):
-        while t_now < t_out * (1.0 - 1e-12):
+        while t_now < t_out:
             # Graded step: the start-up error scales like (h/t)^2, so h may grow
             # in proportion to t; dt_max bounds the error of the slow modes.
-            h = min(max(dt, STEP_GROWTH * t_now), dt_max, t_out - t_now)
+            # The rest of the interval is split evenly, so no sliver step is left.
+            h_rule = min(max(dt, STEP_GROWTH * t_now), dt_max)
+            remaining = t_out - t_now
+            n_left = int(np.ceil(remaining / h_rule - 1e-9))
+            h = remaining / max(n_left, 1)
             if half_steps_left > 0:
                 advance(implicit_euler, 0.5 * h)
                 advance(implicit_euler, 0.5 * h)
                 half_steps_left -= 2
             else:
                 advance(crank_nicolson, h)
-            t_now += h
-        t_now = max(t_now, t_out)
+            t_now = t_out if n_left <= 1 else t_now + h
         if t_out == 0.0:
             # At t = 0 the field is uniform except at x = 0 itself, as in the series.
             out[i] = np.where(x > 0, T_init, T_left)

@@ -31,7 +31,7 @@ class StepConfig:
 
     dx: float = param(0.02, positive=True, help="particle spacing [m]")
     t_end: float = param(1.0, positive=True, help="end time [s]")
-    h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    h_factor: float = param(2.0, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
     kernel: str = param("wendland", choices=("wendland", "cubic"), help="smoothing kernel")
     cfl: float = param(0.25, positive=True, max=1.5, help="time-step factor (acoustic CFL and force limit)")
     dt: float = param(0.0, nonnegative=True, help="fixed time step [s] overriding the adaptive one (0 = adaptive)")

@@ -1,13 +1,21 @@
-"""Time stepping: kick-drift-kick (velocity Verlet), time-step limits and divergence checks.
+"""Time stepping: kick-drift-kick with the density advanced at the half step, time-step
+limits and divergence checks.
 
-One right-hand-side evaluation per step:
+Per step (Zhang, Hu & Adams 2017, the scheme of SPHinXsys), two neighbour passes on one
+Verlet list:
 
-    v^{n+1/2} = v^n + dt/2 a^n,        rho^{n+1/2} = rho^n + dt/2 drho^n,   H likewise
-    x^{n+1}   = x^n + dt v^{n+1/2}
-    (a, drho, dH)^{n+1} = rhs(x^{n+1}, v^{n+1/2}, rho^{n+1/2})
-    v^{n+1}   = v^{n+1/2} + dt/2 a^{n+1}, ...
+    v^{n+1/2}  = v^n + dt/2 a^n
+    x^{n+1/2}  = x^n + dt/2 v^{n+1/2}
+    rho^{n+1}  = rho^n + dt drho(x^{n+1/2}, v^{n+1/2})        density pass
+    x^{n+1}    = x^{n+1/2} + dt/2 v^{n+1/2}
+    a^{n+1}    = a(x^{n+1}, rho^{n+1}, v^{n+1/2})               force pass
+    v^{n+1}    = v^{n+1/2} + dt/2 a^{n+1}
 
-Symplectic for conservative forces; the dissipative terms see the half-step velocity.
+Density and velocity are staggered, so the acoustic waves of weak compressibility are
+integrated like a leapfrog (stable up to the CFL limit).  Kicking rho and v together
+with one evaluation per step would be forward Euler for those waves: unconditionally
+unstable, which is what a first version of this module did (the still tank blew up
+within 0.1 s).  Heat (particles at rest) uses forward Euler under the diffusive limit.
 """
 from __future__ import annotations
 
@@ -18,18 +26,28 @@ from numba import njit, prange
 
 
 @njit(cache=True, parallel=True)
-def kick(v, rho, H, T, cp, kind, acc, drho, dH, half_dt, move, thermal):
-    """Half kick of fluid particles; walls (kind != 0) keep their prescribed v and fixed T."""
+def kick(v, kind, acc, half_dt):
+    """v += dt/2 a for fluid particles; walls keep their prescribed velocity."""
     n, dim = v.shape
     for i in prange(n):
-        if kind[i] != 0:
-            continue
-        if move:
+        if kind[i] == 0:
             for k in range(dim):
                 v[i, k] += half_dt * acc[i, k]
-            rho[i] += half_dt * drho[i]
-        if thermal:
-            H[i] += half_dt * dH[i]
+
+
+@njit(cache=True, parallel=True)
+def advance_density(rho, kind, drho, dt):
+    for i in prange(rho.shape[0]):
+        if kind[i] == 0:
+            rho[i] += dt * drho[i]
+
+
+@njit(cache=True, parallel=True)
+def advance_enthalpy(H, T, cp, kind, dH, dt):
+    """H += dt dH/dt and T = H / cp for fluid (conducting) particles; walls hold their T."""
+    for i in prange(H.shape[0]):
+        if kind[i] == 0:
+            H[i] += dt * dH[i]
             T[i] = H[i] / cp[i]
 
 
@@ -45,6 +63,22 @@ def drift(x, v, kind, dt, lo, box_len, move_walls):
             if box_len[k] > 0.0:
                 xk = lo[k] + (xk - lo[k]) % box_len[k]
             x[i, k] = xk
+
+
+@njit(cache=True)
+def max_displacement(x, x_ref, box_len):
+    """Largest |x - x_ref| (minimum image on periodic axes)."""
+    n, dim = x.shape
+    dmax = 0.0
+    for i in range(n):
+        s = 0.0
+        for k in range(dim):
+            d = x[i, k] - x_ref[i, k]
+            if box_len[k] > 0.0:
+                d -= box_len[k] * np.floor(d / box_len[k] + 0.5)
+            s += d * d
+        dmax = max(dmax, s)
+    return math.sqrt(dmax)
 
 
 @njit(cache=True)
@@ -67,9 +101,10 @@ def fluid_extrema(v, acc, kind):
 
 
 @njit(cache=True)
-def check_state(x, v, rho, H, kind, lo, hi, rho0, rho_tol):
+def check_state(x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit):
     """First failure among fluid particles: (code, index); code 0 = healthy,
-    1 = not finite, 2 = density beyond rho0 (1 +- rho_tol), 3 = outside the domain."""
+    1 = not finite, 2 = density beyond rho0 (1 +- rho_tol), 3 = outside the domain,
+    4 = speed above v_limit (when v_limit > 0)."""
     n, dim = x.shape
     for i in range(n):
         if kind[i] != 0:
@@ -84,10 +119,17 @@ def check_state(x, v, rho, H, kind, lo, hi, rho0, rho_tol):
         for k in range(dim):
             if not (x[i, k] >= lo[k] and x[i, k] < hi[k]):
                 return 3, i
+        if v_limit > 0.0:
+            s = 0.0
+            for k in range(dim):
+                s += v[i, k] * v[i, k]
+            if s > v_limit * v_limit:
+                return 4, i
     return 0, -1
 
 
-CHECK_REASONS = {1: "non-finite value", 2: "density beyond bound", 3: "particle left the domain"}
+CHECK_REASONS = {1: "non-finite value", 2: "density beyond bound", 3: "particle left the domain",
+                 4: "speed beyond bound"}
 
 
 def time_step(h, c0, vmax, amax, cfl, nu=0.0, alpha_thermal=0.0):

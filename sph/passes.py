@@ -172,26 +172,61 @@ def make_correction_pass(dim: int, kid: int):
 
 
 @lru_cache(maxsize=None)
-def make_rates_pass(dim: int, kid: int, continuity_on: bool, delta_on: bool, pressure_on: bool,
-                    artvisc_on: bool, viscosity: int, conduction_on: bool, correction_on: bool,
-                    gravity_on: bool):
-    """The fused right-hand side for fluid particles: one loop over each i's neighbours
-    accumulates drho_i/dt, dv_i/dt and dH_i/dt from the selected terms (sph.terms).
+def make_density_rate_pass(dim: int, kid: int, delta_on: bool):
+    """drho_i/dt for fluid particles: continuity plus, optionally, delta-SPH diffusion.
+
+    Walls enter the continuity sum with their prescribed velocity; the diffusion acts
+    between fluid pairs only (Fourtakas et al. 2019).
+    """
+    DIM, KID, DELTA = dim, kid, delta_on
+
+    @njit(cache=True, parallel=True)
+    def density_rate(x, v, rho, m, kind, start, nbr, box_len, prm, drho):
+        h, ng = prm[P_H], prm[P_NG]
+        rho0, c0, gamma, delta = prm[P_RHO0], prm[P_C0], prm[P_GAMMA], prm[P_DELTA]
+        g0, g1, g2 = prm[P_G0], prm[P_G1], prm[P_G2]
+        for i in prange(x.shape[0]):
+            if kind[i] != 0:
+                continue
+            dr = 0.0
+            for s in range(start[i], start[i + 1]):
+                j = nbr[s]
+                x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+                x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+                x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
+                f = ng * kernel_dw_q(KID, math.sqrt(x0 * x0 + x1 * x1 + x2 * x2) / h)
+                vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
+                if DIM == 3:
+                    vx += (v[i, 2] - v[j, 2]) * x2
+                dr += continuity(m[j], f * vx)
+                if DELTA:
+                    if kind[j] == 0:
+                        dh_ji = hydrostatic_density_difference(-(g0 * x0 + g1 * x1 + g2 * x2), rho0, c0, gamma)
+                        dr += delta_diffusion(rho[i], rho[j], dh_ji, m[j] / rho[j], f, delta, h, c0)
+            drho[i] = dr
+
+    return density_rate
+
+
+@lru_cache(maxsize=None)
+def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, viscosity: int,
+                    conduction_on: bool, correction_on: bool, gravity_on: bool):
+    """The fused right-hand side of momentum and energy for fluid particles: one loop over
+    each i's neighbours accumulates dv_i/dt and dH_i/dt from the selected terms (sph.terms).
 
     Walls enter as neighbours j with their extrapolated p, rho (wall pass), their
-    prescribed velocity v_j (continuity, artificial viscosity) and their no-slip ghost
-    velocity vv_j (physical viscosity); delta-SPH diffusion acts between fluid pairs only
-    (Fourtakas et al. 2019).
+    prescribed velocity v_j (artificial viscosity) and their no-slip ghost velocity vv_j
+    (physical viscosity).
     """
     DIM, KID, VISC = dim, kid, viscosity
-    CONT, DELTA, PRES, AV = continuity_on, delta_on, pressure_on, artvisc_on
+    PRES, AV = pressure_on, artvisc_on
     COND, CORR, GRAV = conduction_on, correction_on, gravity_on
 
     @njit(cache=True, parallel=True)
-    def rates(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, drho, acc, dH):
+    def forces(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
         h, ng = prm[P_H], prm[P_NG]
-        rho0, c0, gamma = prm[P_RHO0], prm[P_C0], prm[P_GAMMA]
-        alpha, delta, mu, eta2 = prm[P_ALPHA], prm[P_DELTA], prm[P_MU], prm[P_ETA2]
+        c0 = prm[P_C0]
+        alpha, mu, eta2 = prm[P_ALPHA], prm[P_MU], prm[P_ETA2]
         g0, g1, g2 = prm[P_G0], prm[P_G1], prm[P_G2]
         for i in prange(x.shape[0]):
             if kind[i] != 0:
@@ -199,7 +234,6 @@ def make_rates_pass(dim: int, kid: int, continuity_on: bool, delta_on: bool, pre
             a0 = 0.0
             a1 = 0.0
             a2 = 0.0
-            dr = 0.0
             dh = 0.0
             for s in range(start[i], start[i + 1]):
                 j = nbr[s]
@@ -208,20 +242,12 @@ def make_rates_pass(dim: int, kid: int, continuity_on: bool, delta_on: bool, pre
                 x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
                 r2 = x0 * x0 + x1 * x1 + x2 * x2
                 q = math.sqrt(r2) / h
+                if q >= 2.0:  # listed with the Verlet skin but outside the support
+                    continue
                 f = ng * kernel_dw_q(KID, q)  # F_ij: grad_i W_ij = f * x_ij
                 gw0 = f * x0
                 gw1 = f * x1
                 gw2 = f * x2
-                v0 = v[i, 0] - v[j, 0]
-                v1 = v[i, 1] - v[j, 1]
-                v2 = v[i, 2] - v[j, 2] if DIM == 3 else 0.0
-                if CONT:
-                    dr += continuity(m[j], v0 * gw0 + v1 * gw1 + v2 * gw2)
-                if DELTA:
-                    if kind[j] == 0:
-                        gx = -(g0 * x0 + g1 * x1 + g2 * x2)  # g . x_ji
-                        dh_ji = hydrostatic_density_difference(gx, rho0, c0, gamma)
-                        dr += delta_diffusion(rho[i], rho[j], dh_ji, m[j] / rho[j], f, delta, h, c0)
                 if PRES:
                     cp = pressure_coef(m[j], p[i], rho[i], p[j], rho[j])
                     if CORR:
@@ -240,16 +266,18 @@ def make_rates_pass(dim: int, kid: int, continuity_on: bool, delta_on: bool, pre
                         a1 += cp * gw1
                         a2 += cp * gw2
                 if AV:
-                    ca = monaghan_coef(m[j], v0 * x0 + v1 * x1 + v2 * x2, r2, h, c0,
-                                       0.5 * (rho[i] + rho[j]), alpha, eta2)
+                    vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
+                    if DIM == 3:
+                        vx += (v[i, 2] - v[j, 2]) * x2
+                    ca = monaghan_coef(m[j], vx, r2, h, c0, 0.5 * (rho[i] + rho[j]), alpha, eta2)
                     a0 += ca * gw0
                     a1 += ca * gw1
                     a2 += ca * gw2
                 if VISC != 0:
                     if kind[j] == 0:
-                        u0 = v0
-                        u1 = v1
-                        u2 = v2
+                        u0 = v[i, 0] - v[j, 0]
+                        u1 = v[i, 1] - v[j, 1]
+                        u2 = v[i, 2] - v[j, 2] if DIM == 3 else 0.0
                     else:
                         u0 = v[i, 0] - vv[j, 0]
                         u1 = v[i, 1] - vv[j, 1]
@@ -267,14 +295,13 @@ def make_rates_pass(dim: int, kid: int, continuity_on: bool, delta_on: bool, pre
                 a0 += gravity(g0)
                 a1 += gravity(g1)
                 a2 += gravity(g2)
-            drho[i] = dr
             acc[i, 0] = a0
             acc[i, 1] = a1
             if DIM == 3:
                 acc[i, 2] = a2
             dH[i] = dh
 
-    return rates
+    return forces
 
 
 def make_params(h, norm_w, norm_grad, rho0=1000.0, c0=1.0, gamma=7.0, alpha=0.0, delta=0.0, mu=0.0,

@@ -1,11 +1,14 @@
-"""Compose the terms a case selects into one right-hand side and step it in time.
+"""Compose the terms a case selects into fused neighbour passes and step them in time.
 
 "Model no more than a scene needs": a :class:`Physics` names the terms; a term not
-named is never compiled nor computed.  Per evaluation:
+named is never compiled nor computed.  A step (see :mod:`sph.integrate`) runs
 
-    neighbours -> [density summation] -> EOS -> [wall extrapolation] -> [kernel correction]
-    -> fused rates pass (continuity, delta-SPH, pressure, viscosities, conduction, gravity)
-    -> force hooks (per-particle forces such as surface tension)
+    density pass  (continuity + delta-SPH) at the half-step positions
+    force pass    [density summation] -> EOS -> [wall extrapolation] -> [kernel correction]
+                  -> fused forces (pressure, viscosities, conduction, gravity)
+                  -> force hooks (per-particle forces such as surface tension)
+
+on one Verlet neighbour list, rebuilt when a particle has moved half the skin.
 """
 from __future__ import annotations
 
@@ -16,7 +19,17 @@ from typing import Callable
 
 import numpy as np
 
-from .integrate import CHECK_REASONS, check_state, drift, fluid_extrema, kick, time_step
+from .integrate import (
+    CHECK_REASONS,
+    advance_density,
+    advance_enthalpy,
+    check_state,
+    drift,
+    fluid_extrema,
+    kick,
+    max_displacement,
+    time_step,
+)
 from .kernels import get_kernel
 from .neighbors import NeighborGrid, ParticleOutsideGrid
 from .particles import FLUID, Particles
@@ -24,8 +37,9 @@ from .passes import (
     KERNEL_ID,
     VISCOSITY_ID,
     make_correction_pass,
+    make_density_rate_pass,
+    make_force_pass,
     make_params,
-    make_rates_pass,
     make_summation_pass,
     make_wall_pass,
 )
@@ -62,6 +76,7 @@ class Physics:
     gradient_correction: bool = False     # Bonet & Lok kernel-gradient correction in the pressure term
     move: bool = True                     # False: particles stay put (conduction scenes)
     rho_tol: float = 0.2                  # divergence check: |rho/rho0 - 1| <= rho_tol
+    v_limit: float = 0.0                  # divergence check: fluid speed <= v_limit (0 = off)
 
     def __post_init__(self):
         if self.density not in ("continuity", "summation", "fixed"):
@@ -98,13 +113,17 @@ class Simulation:
 
     def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
                  moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
-                 alpha_thermal: float = 0.0):
+                 alpha_thermal: float = 0.0, skin: float = 0.15):
         self.pa = particles
         self.ph = physics
         dim = particles.dim
         kern = get_kernel(physics.kernel)
         self.kernel = kern
-        self.grid = NeighborGrid(lo, hi, kern.support * physics.h, periodic)
+        # Verlet skin: the list holds pairs within support + skin and is reused until some
+        # particle has moved skin/2; pairs beyond the support contribute exactly zero.
+        self.skin = skin * physics.h if physics.move else 0.0
+        self.r_cut = kern.support * physics.h
+        self.grid = NeighborGrid(lo, hi, self.r_cut + self.skin, periodic)
         if self.grid.dim != dim:
             raise ValueError("domain and particles differ in dimension")
         self.moving_walls = list(moving_walls)
@@ -122,10 +141,10 @@ class Simulation:
         needs_walls = has_walls and (physics.pressure or physics.viscosity != "none" or physics.alpha > 0)
         self._walls = make_wall_pass(dim, kid) if needs_walls else None
         self._correction = make_correction_pass(dim, kid) if physics.gradient_correction else None
-        self._rates = make_rates_pass(
+        self._density_rate = (make_density_rate_pass(dim, kid, physics.delta > 0)
+                              if moves and physics.density == "continuity" else None)
+        self._forces = make_force_pass(
             dim, kid,
-            moves and physics.density == "continuity",
-            moves and physics.density == "continuity" and physics.delta > 0,
             physics.pressure,
             physics.alpha > 0,
             VISCOSITY_ID[physics.viscosity],
@@ -142,6 +161,8 @@ class Simulation:
         self.step_no = 0
         self.stats = RunStats()
         self._nbrs = None
+        self._x_built = None
+        self.n_builds = 0
         self.any_moving_walls = bool(self.moving_walls)
         for w in self.moving_walls:
             self._apply_wall_motion(w, 0.0)
@@ -157,16 +178,36 @@ class Simulation:
         self.stats.split[phase] += t1 - t0
         return t1
 
-    def evaluate(self) -> None:
-        """Compute acc, drho, dH at the current state (the right-hand side)."""
-        pa, ph, prm = self.pa, self.ph, self.prm
+    def update_neighbours(self):
+        """Rebuild the Verlet list if any particle moved more than half the skin since the last build."""
+        pa = self.pa
+        if self._nbrs is not None:
+            if not self.ph.move and not self.any_moving_walls:
+                return self._nbrs
+            if max_displacement(pa.x, self._x_built, self.grid.box_len) < 0.5 * self.skin:
+                return self._nbrs
         t0 = time.perf_counter()
-        if self._nbrs is None or ph.move:
-            start, nbr, _ = self.grid.build(pa.x)
-            self._nbrs = (start, nbr)
-        start, nbr = self._nbrs
+        start, nbr, _ = self.grid.build(pa.x)
+        self._nbrs = (start, nbr)
+        self._x_built = pa.x.copy()
+        self.n_builds += 1
         self.stats.n_pairs_last = int(nbr.shape[0])
-        t0 = self._timed("neighbours", t0)
+        self._timed("neighbours", t0)
+        return self._nbrs
+
+    def density_rate(self) -> None:
+        """drho/dt at the current (half-step) state, into self.drho."""
+        pa = self.pa
+        start, nbr = self.update_neighbours()
+        t0 = time.perf_counter()
+        self._density_rate(pa.x, pa.v, pa.rho, pa.m, pa.kind, start, nbr, self.grid.box_len, self.prm, self.drho)
+        self._timed("density", t0)
+
+    def evaluate(self) -> None:
+        """Forces (acc) and heating (dH) at the current state."""
+        pa, ph, prm = self.pa, self.ph, self.prm
+        start, nbr = self.update_neighbours()
+        t0 = time.perf_counter()
         if self._summation is not None:
             self._summation(pa.x, pa.m, pa.kind, start, nbr, self.grid.box_len, prm, pa.rho)
         if ph.pressure and ph.density != "fixed":
@@ -176,8 +217,8 @@ class Simulation:
         if self._correction is not None:
             self._correction(pa.x, pa.m, pa.rho, pa.kind, start, nbr, self.grid.box_len, prm, self.L)
         t0 = self._timed("density", t0)
-        self._rates(pa.x, pa.v, pa.vv, pa.rho, pa.p, pa.m, pa.kind, pa.T, pa.k, start, nbr,
-                    self.grid.box_len, self.L, prm, self.drho, self.acc, self.dH)
+        self._forces(pa.x, pa.v, pa.vv, pa.rho, pa.p, pa.m, pa.kind, pa.T, pa.k, start, nbr,
+                     self.grid.box_len, self.L, prm, self.acc, self.dH)
         for hook in self.force_hooks:
             hook(self)
         self._timed("forces", t0)
@@ -200,19 +241,27 @@ class Simulation:
     def step(self, dt: float) -> None:
         pa, ph = self.pa, self.ph
         t0 = time.perf_counter()
-        thermal = ph.conduction
-        kick(pa.v, pa.rho, pa.H, pa.T, pa.cp, pa.kind, self.acc, self.drho, self.dH, 0.5 * dt, ph.move, thermal)
         if ph.move:
+            kick(pa.v, pa.kind, self.acc, 0.5 * dt)
             for w in self.moving_walls:
                 self._apply_wall_motion(w, self.t + 0.5 * dt)
-            drift(pa.x, pa.v, pa.kind, dt, self.grid.lo, self.grid.box_len, self.any_moving_walls)
+            drift(pa.x, pa.v, pa.kind, 0.5 * dt, self.grid.lo, self.grid.box_len, self.any_moving_walls)
+            t0 = self._timed("integrate", t0)
+            if self._density_rate is not None:
+                self.density_rate()
+                t0 = time.perf_counter()
+                advance_density(pa.rho, pa.kind, self.drho, dt)
+            drift(pa.x, pa.v, pa.kind, 0.5 * dt, self.grid.lo, self.grid.box_len, self.any_moving_walls)
+        if ph.conduction:
+            advance_enthalpy(pa.H, pa.T, pa.cp, pa.kind, self.dH, dt)
         self.t += dt
         for w in self.moving_walls:
             self._apply_wall_motion(w, self.t)
         t0 = self._timed("integrate", t0)
         self.evaluate()
         t0 = time.perf_counter()
-        kick(pa.v, pa.rho, pa.H, pa.T, pa.cp, pa.kind, self.acc, self.drho, self.dH, 0.5 * dt, ph.move, thermal)
+        if ph.move:
+            kick(pa.v, pa.kind, self.acc, 0.5 * dt)
         self.step_no += 1
         t0 = self._timed("integrate", t0)
         self.check()
@@ -221,10 +270,11 @@ class Simulation:
     def check(self) -> None:
         pa, ph = self.pa, self.ph
         code, i = check_state(pa.x, pa.v, pa.rho, pa.H, pa.kind, self.grid.lo, self.grid.hi,
-                              ph.rho0 if ph.move else 0.0, ph.rho_tol)
+                              ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol, ph.v_limit)
         if code:
             detail = {1: "", 2: f" (rho = {pa.rho[i]:.6g}, rho0 = {ph.rho0:g}, bound {ph.rho_tol:g})",
-                      3: f" (x = {np.array2string(pa.x[i], precision=4)})"}[code]
+                      3: f" (x = {np.array2string(pa.x[i], precision=4)})",
+                      4: f" (|v| = {np.linalg.norm(pa.v[i]):.4g} m/s, limit {ph.v_limit:g})"}[code]
             raise SimulationDiverged(self.step_no, self.t, f"{CHECK_REASONS[code]} at particle {i}{detail}")
 
     def run(self, t_end: float, output_every: float = 0.0, on_output=None, progress: bool = True,
@@ -236,7 +286,8 @@ class Simulation:
 
         t_wall = time.perf_counter()
         try:
-            self.evaluate()
+            if self.step_no == 0:
+                self.evaluate()
             self.check()
         except ParticleOutsideGrid as e:
             raise SimulationDiverged(self.step_no, self.t, str(e)) from None

@@ -1,0 +1,186 @@
+"""Checks of the reference solutions: series, FE Couette, FV conduction, data.
+
+The grid solvers are verified against the closed forms in reference.analytic
+before anything else uses them to judge SPH.
+"""
+
+import numpy as np
+import pytest
+
+from reference import analytic, experiments
+from reference.analytic import couette_fixed, couette_moving, slab_conduction
+from reference.fipy_conduction import COPPER_PLATE, STEEL_SECOND, solve_conduction
+from reference.skfem_couette import T_MIN_FRACTION as SKFEM_T_MIN_FRACTION
+from reference.skfem_couette import solve_couette
+
+# Series: the tail bounds in analytic.py give SERIES_TOL (1e-12) per evaluation;
+# 1e-10 leaves room for the rounding of ~10 terms and finite-difference checks.
+TOL_SERIES = 1e-10
+# FE Couette vs series, fraction of u0 (required accuracy of the brief; measured
+# 3.8e-5 at t = 5e-3 gap^2/nu, < 1e-5 from 1e-2 on, see skfem_couette docstring).
+TOL_SKFEM = 1e-4
+# FiPy vs series for the copper plate, kelvin (required accuracy of the brief;
+# measured 1.5e-3 K at 0.02 L^2/alpha, < 6e-4 K later, see fipy_conduction).
+TOL_FIPY_K = 0.01
+# Observed spatial order of the bimaterial FV solution (cell-centred FV with
+# harmonic face conductivity is second order when the interface is a face);
+# measured 1.999 from n = 40, 80, 160 cells.
+EXPECTED_ORDER = 2.0
+TOL_ORDER = 0.2
+# Steady state after 10 slowest diffusion times: the exact transient is below
+# 85 K * exp(-(pi/2)^2 * 10) ~ 2e-9 K; measured CN residue 4e-6 K.
+TOL_STEADY_K = 1e-4
+
+# Morris et al. (1997) scale: gap 1 mm, water-like nu, u0 = 1.25e-5 m/s (any
+# values would do; the checks are relative to u0 and gap^2/nu).
+GAP, NU, U0 = 1e-3, 1e-6, 1.25e-5
+T_DIFF = GAP**2 / NU
+Y = np.linspace(0.0, GAP, 201)
+
+ALPHA_CU = COPPER_PLATE["k"] / (COPPER_PLATE["rho"] * COPPER_PLATE["cp"])
+L_PLATE = COPPER_PLATE["length"]
+X = np.linspace(0.0, L_PLATE, 201)
+
+
+# ---------------------------------------------------------------- series ----
+
+@pytest.mark.parametrize("solution", [couette_fixed, couette_moving])
+def test_couette_series_boundary_and_initial(solution):
+    t = T_DIFF * np.array([1e-6, 1e-3, 0.05, 0.3, 2.0])
+    u = solution(Y[np.newaxis, :], t[:, np.newaxis], U0, GAP, NU)
+    wall_top = U0 if solution is couette_moving else 0.0
+    assert np.abs(u[:, 0]).max() <= TOL_SERIES * U0
+    assert np.abs(u[:, -1] - wall_top).max() <= TOL_SERIES * U0
+    u_start = solution(Y, 0.0, U0, GAP, NU)
+    assert np.all(u_start[1:-1] == U0) and u_start[0] == 0.0 and u_start[-1] == wall_top
+    # Just after the start the interior away from the walls is still at u0.
+    core = (Y > 0.2 * GAP) & (Y < 0.8 * GAP)
+    early = solution(Y[core], 1e-4 * T_DIFF, U0, GAP, NU)
+    assert np.abs(early - U0).max() <= TOL_SERIES * U0
+
+
+@pytest.mark.parametrize("solution", [couette_fixed, couette_moving])
+def test_couette_series_satisfies_pde(solution):
+    # Central differences: u_t - nu u_yy = O(dt^2, dy^2); with the steps below the
+    # truncation is ~1e-5 of |u_t| at t = 0.01 gap^2/nu (measured), 1e-4 bounds it.
+    dy, dt = 1e-3 * GAP, 1e-5 * T_DIFF
+    y = GAP * np.array([0.1, 0.37, 0.5, 0.9])
+    for t in T_DIFF * np.array([0.01, 0.1, 0.5]):
+        u_t = (solution(y, t + dt, U0, GAP, NU) - solution(y, t - dt, U0, GAP, NU)) / (2 * dt)
+        u_yy = (solution(y + dy, t, U0, GAP, NU) - 2 * solution(y, t, U0, GAP, NU)
+                + solution(y - dy, t, U0, GAP, NU)) / dy**2
+        assert np.abs(u_t - NU * u_yy).max() <= 1e-4 * np.abs(u_t).max()
+
+
+@pytest.mark.parametrize("solution", [couette_fixed, couette_moving])
+def test_series_forms_agree(solution):
+    # The images form (early) and the Fourier form (late) must meet at the switch,
+    # and the adaptive choice must equal a long forced Fourier sum.
+    tau = analytic._TAU_SWITCH
+    t = T_DIFF * np.array([tau * (1 - 1e-9), tau, 1e-3, 1e-2])
+    adaptive = solution(Y[np.newaxis, :], t[:, np.newaxis], U0, GAP, NU)
+    fourier = solution(Y[np.newaxis, :], t[:, np.newaxis], U0, GAP, NU, n_terms=4000)
+    assert np.abs(adaptive - fourier).max() <= TOL_SERIES * U0
+    assert np.abs(adaptive[0] - adaptive[1]).max() <= 1e-7 * U0
+
+
+def test_couette_moving_reaches_plane_couette():
+    u = couette_moving(Y, 20 * T_DIFF, U0, GAP, NU)
+    assert np.abs(u - U0 * Y / GAP).max() <= TOL_SERIES * U0
+
+
+def test_slab_series_boundary_initial_and_insulation():
+    T_left, T_init = COPPER_PLATE["T_left"], COPPER_PLATE["T_init"]
+    t = L_PLATE**2 / ALPHA_CU * np.array([1e-4, 0.01, 0.1, 1.0])
+    T = slab_conduction(X[np.newaxis, :], t[:, np.newaxis], T_left, T_init, L_PLATE, ALPHA_CU)
+    assert np.abs(T[:, 0] - T_left).max() <= TOL_SERIES * abs(T_left - T_init)
+    # Insulated face: one-sided difference of the even extension vanishes.
+    dx = 1e-4 * L_PLATE
+    gradient = (slab_conduction(L_PLATE, t, T_left, T_init, L_PLATE, ALPHA_CU)
+                - slab_conduction(L_PLATE - dx, t, T_left, T_init, L_PLATE, ALPHA_CU)) / dx
+    assert np.abs(gradient).max() * L_PLATE <= 1e-3 * abs(T_left - T_init)
+    start = slab_conduction(X, 0.0, T_left, T_init, L_PLATE, ALPHA_CU)
+    assert start[0] == T_left and np.all(start[1:] == T_init)
+    late = slab_conduction(X, 50 * L_PLATE**2 / ALPHA_CU, T_left, T_init, L_PLATE, ALPHA_CU)
+    assert np.abs(late - T_left).max() <= TOL_SERIES
+
+
+def test_series_broadcast_shape():
+    u = couette_fixed(np.zeros((3, 1)), np.ones((1, 4)), U0, GAP, NU)
+    assert u.shape == (3, 4)
+    with pytest.raises(ValueError):
+        couette_fixed(0.5 * GAP, -1.0, U0, GAP, NU)
+
+
+def test_closed_forms_of_statics():
+    assert analytic.hydrostatic_pressure(2.0, 1000.0, 9.81) == pytest.approx(19620.0)
+    # Paper's case: p falls from 0 to -450 Pa over 9 m, so the force points to +x.
+    assert analytic.pressure_gradient_force(0.0, -450.0, 9.0, 1000.0) == pytest.approx(0.05)
+
+
+# ------------------------------------------------------------ scikit-fem ----
+
+@pytest.mark.parametrize("moving, exact", [(False, couette_fixed), (True, couette_moving)])
+def test_skfem_couette_matches_series(moving, exact):
+    fractions = np.array([SKFEM_T_MIN_FRACTION, 0.01, 0.05, 0.2, 1.0])
+    times = fractions * T_DIFF
+    u = solve_couette(Y, times, U0, GAP, NU, moving=moving)
+    assert u.shape == (times.size, Y.size)
+    error = np.abs(u - exact(Y[np.newaxis, :], times[:, np.newaxis], U0, GAP, NU)).max()
+    assert error <= TOL_SKFEM * U0
+
+
+# ------------------------------------------------------------------ FiPy ----
+
+def test_fipy_single_material_matches_series():
+    p = COPPER_PLATE
+    times = L_PLATE**2 / ALPHA_CU * np.array([0.02, 0.05, 0.1, 0.2, 0.5])
+    T = solve_conduction(X, times, **p)
+    assert T.shape == (times.size, X.size)
+    exact = slab_conduction(X[np.newaxis, :], times[:, np.newaxis],
+                            p["T_left"], p["T_init"], L_PLATE, ALPHA_CU)
+    assert np.abs(T - exact).max() <= TOL_FIPY_K
+
+
+def _bimaterial(n_cells, times, **kwargs):
+    return solve_conduction(X, times, **COPPER_PLATE, **STEEL_SECOND,
+                            interface=0.5 * L_PLATE, n_cells=n_cells, **kwargs)
+
+
+def _slowest_diffusion_time():
+    # Rayleigh quotient: the slowest decay rate is at least (pi/2)^2 k_min/(rho cp)_max/L^2.
+    k_min = min(COPPER_PLATE["k"], STEEL_SECOND["k2"])
+    c_max = max(COPPER_PLATE["rho"] * COPPER_PLATE["cp"], STEEL_SECOND["rho2"] * STEEL_SECOND["cp2"])
+    return L_PLATE**2 * c_max / k_min
+
+
+def test_fipy_bimaterial_converges_at_second_order():
+    times = [0.05 * _slowest_diffusion_time()]
+    fields = {n: _bimaterial(n, times)[0] for n in (40, 80, 160)}
+    d_coarse = np.abs(fields[40] - fields[80]).max()
+    d_fine = np.abs(fields[80] - fields[160]).max()
+    order = np.log2(d_coarse / d_fine)
+    assert abs(order - EXPECTED_ORDER) <= TOL_ORDER
+
+
+def test_fipy_bimaterial_reaches_steady_state():
+    t_slow = _slowest_diffusion_time()
+    # Large uniform steps: the transient is long gone, only the limit is checked.
+    T = _bimaterial(40, [10 * t_slow], dt=0.25 * t_slow)
+    assert np.abs(T - COPPER_PLATE["T_left"]).max() <= TOL_STEADY_K
+
+
+# ------------------------------------------------------------ experiments ---
+
+@pytest.mark.parametrize("loader, columns, decreasing", [
+    (experiments.koshizuka_oka_front, ["T", "Z"], False),
+    (experiments.martin_moyce_front, ["T", "Z"], False),
+    (experiments.martin_moyce_height, ["tau", "H"], True),
+])
+def test_experiment_loaders(loader, columns, decreasing):
+    data = loader()
+    assert list(data.columns) == columns and len(data) > 5
+    time, value = data[columns[0]].to_numpy(), data[columns[1]].to_numpy()
+    assert np.all(np.diff(time) > 0)
+    assert np.all(np.diff(value) < 0) if decreasing else np.all(np.diff(value) > 0)
+    assert value[0] == pytest.approx(1.0)  # every series starts from the column at rest
