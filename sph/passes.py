@@ -77,7 +77,7 @@ def make_summation_pass(dim: int, kid: int):
 
 
 @lru_cache(maxsize=None)
-def make_wall_pass(dim: int, kid: int):
+def make_wall_pass(dim: int, kid: int, pressure_on: bool = True):
     """Dummy-wall extrapolation (Adami, Hu & Adams 2012, eqs. 22-23):
 
         p_w   = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf
@@ -85,8 +85,10 @@ def make_wall_pass(dim: int, kid: int):
         v~_w  = 2 v_wall - sum_f v_f W_wf / sum_f W_wf      (no-slip ghost velocity, viscous terms)
 
     over fluid neighbours f; a wall particle that sees no fluid gets p = 0, rho = rho0.
+    ``pressure_on=False`` (scenes without pressure, e.g. Couette flow with c0 = 0, where the
+    Tait inverse is undefined) extrapolates only the ghost velocity; walls keep their p, rho.
     """
-    DIM, KID = dim, kid
+    DIM, KID, PRES = dim, kid, pressure_on
 
     @njit(cache=True, parallel=True)
     def wall_extrapolate(x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
@@ -120,15 +122,17 @@ def make_wall_pass(dim: int, kid: int):
                 if DIM == 3:
                     sv2 += v[j, 2] * w
             if sw > 0.0:
-                p[i] = (sp + sg) / sw
-                rho[i] = tait_density(p[i], rho0, c0, gamma)
+                if PRES:
+                    p[i] = (sp + sg) / sw
+                    rho[i] = tait_density(p[i], rho0, c0, gamma)
                 vv[i, 0] = 2.0 * v[i, 0] - sv0 / sw
                 vv[i, 1] = 2.0 * v[i, 1] - sv1 / sw
                 if DIM == 3:
                     vv[i, 2] = 2.0 * v[i, 2] - sv2 / sw
             else:
-                p[i] = 0.0
-                rho[i] = rho0
+                if PRES:
+                    p[i] = 0.0
+                    rho[i] = rho0
                 for k in range(DIM):
                     vv[i, k] = v[i, k]
 
@@ -305,11 +309,11 @@ def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, vis
 
 
 def make_params(h, norm_w, norm_grad, rho0=1000.0, c0=1.0, gamma=7.0, alpha=0.0, delta=0.0, mu=0.0,
-                g=(0.0, 0.0, 0.0)) -> np.ndarray:
+                g=(0.0, 0.0, 0.0), eta2=0.01) -> np.ndarray:
     prm = np.zeros(N_PRM)
     prm[P_H], prm[P_NW], prm[P_NG] = h, norm_w, norm_grad
     prm[P_RHO0], prm[P_C0], prm[P_GAMMA] = rho0, c0, gamma
-    prm[P_ALPHA], prm[P_DELTA], prm[P_MU], prm[P_ETA2] = alpha, delta, mu, 0.01 * h * h
+    prm[P_ALPHA], prm[P_DELTA], prm[P_MU], prm[P_ETA2] = alpha, delta, mu, eta2 * h * h
     g = tuple(g) + (0.0,) * (3 - len(g))
     prm[P_G0], prm[P_G1], prm[P_G2] = g[:3]
     return prm

@@ -77,6 +77,7 @@ class Physics:
     move: bool = True                     # False: particles stay put (conduction scenes)
     rho_tol: float = 0.2                  # divergence check: |rho/rho0 - 1| <= rho_tol
     v_limit: float = 0.0                  # divergence check: fluid speed <= v_limit (0 = off)
+    eta2: float = 0.01                    # eta^2/h^2 regulariser of the Morris and Monaghan terms (Morris 1997)
 
     def __post_init__(self):
         if self.density not in ("continuity", "summation", "fixed"):
@@ -133,13 +134,15 @@ class Simulation:
         self.g = np.array(g, dtype=float)
         self.prm = make_params(physics.h, kern.norm_w(physics.h, dim), kern.norm_grad(physics.h, dim),
                                rho0=physics.rho0, c0=physics.c0, gamma=physics.gamma, alpha=physics.alpha,
-                               delta=physics.delta, mu=physics.nu * physics.rho0, g=g)
+                               delta=physics.delta, mu=physics.nu * physics.rho0, g=g, eta2=physics.eta2)
         kid = KERNEL_ID[physics.kernel]
         has_walls = bool(np.any(particles.kind != FLUID))
         moves = physics.move
         self._summation = make_summation_pass(dim, kid) if physics.density == "summation" else None
         needs_walls = has_walls and (physics.pressure or physics.viscosity != "none" or physics.alpha > 0)
-        self._walls = make_wall_pass(dim, kid) if needs_walls else None
+        # without pressure or artificial viscosity the walls need only their ghost velocity
+        self._walls = (make_wall_pass(dim, kid, physics.pressure or physics.alpha > 0)
+                       if needs_walls else None)
         self._correction = make_correction_pass(dim, kid) if physics.gradient_correction else None
         self._density_rate = (make_density_rate_pass(dim, kid, physics.delta > 0)
                               if moves and physics.density == "continuity" else None)

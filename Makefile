@@ -1,0 +1,34 @@
+# Two commands for a newcomer:  make verify  (the report)  and  make test  (the tests).
+# The environment (.venv, pip install -e .[test]) is built on first use.
+PYTHON ?= python3
+VENV   ?= .venv
+PY      = $(VENV)/bin/python
+STAMP   = $(VENV)/.installed-stamp
+
+.PHONY: verify verify-quick test test-all bench env clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+env: $(STAMP)
+
+verify: $(STAMP)            ## full report -> reports/build/index.html
+	$(PY) -m sph verify
+
+verify-quick: $(STAMP)      ## the quick subset CI checks, in a few minutes
+	$(PY) -m sph verify --quick
+
+test: $(STAMP)              ## unit + quick verification tests (what CI runs)
+	$(PY) -m pytest -q -m "not slow"
+
+test-all: $(STAMP)          ## also the slow tests (full spacings, sweeps)
+	$(PY) -m pytest -q
+
+bench: $(STAMP)
+	$(PY) -m sph bench --scaling
+
+clean:
+	rm -rf reports/build out .pytest_cache

@@ -1,0 +1,72 @@
+"""Collapse of a water column in a dry 2D tank (paper sec. 4, Fig. 10), validated against the
+experiments of Koshizuka & Oka (1996) and Martin & Moyce (1952).
+
+A column a wide and 2a high stands at rest (hydrostatic density) against the left wall of a
+tank 5a long; at t = 0 it is released.  Weakly-compressible SPH: continuity density with
+delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS with c0 = c_factor sqrt(g 2a), pressure
+force (eq. 4), Monaghan artificial viscosity (alpha = 0.02), gravity (eq. 9), Adami dummy walls.
+No physical viscosity and no surface tension: at these scales the flow is inertial (Re ~ 1e5).
+Measured every 0.05 in T = t sqrt(2g/a): the surge front Z = x_front / a (the furthest point of
+the connected bulk, see ``cases/_dam_break.py``) and the residual height at the left wall
+H = h_left / (2a) against tau = t sqrt(g/a).
+
+Why the computed front leads the measured one.  Both SPH and a grid-converged VOF
+Navier-Stokes solution run ahead of the experiments by about 10 % (VOF: 10 % from Koshizuka &
+Oka, 13 % from Martin & Moyce over T <= 2.5), while the residual height agrees to a few per
+cent.  The difference is in the experiments, not in the equations the models solve:
+
+* the gate: the column was held by a plate (Koshizuka & Oka) or a paper diaphragm (Martin &
+  Moyce) that takes a finite time to clear; the water leaves later and the lower part first,
+  while the model removes the gate instantly.  The delay is a shift in time that the front,
+  being measured near the floor where it starts, shows most;
+* wall and floor: the models' floor is smooth (here free-slip apart from the small
+  artificial-viscosity drag), the experiments' floor had friction and roughness and a wet or
+  dry film state that slows the thin tip of the surge, where the depth is a few millimetres;
+* surface tension and contact angle hold the thin tip back at laboratory scale (a = 5.7 cm in
+  Martin & Moyce), and the models have none;
+* the 2D idealisation: the tanks had side walls whose boundary layers slow the flow, and the
+  tip breaks up across the width, which a 2D model cannot do.
+
+So the front is never tuned toward the experiment: its target (12 % from Koshizuka & Oka)
+sits just above the VOF solution's 10 %; the height, little affected by the gate and the
+floor, must agree to 5 %.  Reading the front: Martin & Moyce's own front is slower than
+Koshizuka & Oka's up to T ~ 2, and the two experiments differ by up to 10 % from each other.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from sph.case import CaseResult
+
+from ._dam_break import DamBreakConfig, plot_front, run_dam_break
+
+NAME = "dam-break-2d"
+DESCRIPTION = "2D water-column collapse: surge front and residual height vs Koshizuka & Oka, Martin & Moyce"
+EQUATIONS = "(4), (5), (9)"
+
+
+@dataclass(frozen=True)
+class Config(DamBreakConfig):
+    @classmethod
+    def quick(cls):
+        return cls(n_across=20)
+
+
+def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+    return run_dam_break(cfg.resolved(), NAME, 2, out_dir, vtk, progress)
+
+
+def plot(result: CaseResult):
+    return plot_front(result, "SPH 2D")
+
+
+SWEEP = dict(metric="front_rel_error_ko", dx=(0.146 / 25, 0.146 / 35, 0.146 / 50),
+             quick_dx=(0.146 / 16, 0.146 / 20, 0.146 / 25),
+             variants={"alpha=0.02": {}, "alpha=0.05": {"alpha": 0.05}}, order=None)
+
+
+if __name__ == "__main__":
+    r = run(Config())
+    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
+    for k, v in r.metrics.items():
+        print(f"{k:28s} {v:.6g}")

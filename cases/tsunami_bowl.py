@@ -1,0 +1,340 @@
+"""A tsunami made by a piston in a 2D basin, over two seabeds, against a sea wall (paper sec. 4.2, Fig. 11).
+
+The paper's finding: with the same wave maker and the same barrier, the shape of the
+seabed decides whether the water overtops.  Here a piston (wall particles with a
+prescribed motion, :class:`sph.simulation.MovingWall`) pushes the water of a basin of
+still depth ``depth`` toward a sea wall whose crest stands ``barrier_height`` above the
+still water; dry land lies behind it.  ``topography=flat`` keeps the seabed level up to
+the wall; ``topography=slope`` raises it linearly from ``slope_start`` to
+``slope_rise * depth`` at the wall's foot, so the wave shoals (Green's law, eta ~ h^-1/4),
+steepens and breaks into a bore that runs up the wall higher.
+
+Piston: velocity u(t) = piston_speed * r(t), with r rising as sin^2 over ``piston_ramp``,
+staying at 1, and falling as cos^2 over ``piston_ramp``, so that the stroke
+integral u dt = piston_speed * (t_plateau + piston_ramp) equals ``piston_stroke``.  The
+wall velocity enters the Adami wall condition and the continuity sum; the acceleration
+enters Adami's extrapolation p_w = sum p_f W + (g - a_w) . sum rho_f x_wf W (Adami, Hu &
+Adams 2012, eq. 27).  A piston moving at u into water of depth d makes a long wave of
+height eta ~ u sqrt(d / g) travelling at about sqrt(g (d + eta)).
+
+Scheme: continuity density with delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS with
+c0 = c_factor (sqrt(g depth) + piston_speed) (the bore's speed plus the water's, so c0 stays
+above 10x the flow speed, Monaghan 1994), pressure force, Monaghan artificial viscosity,
+gravity, Adami dummy walls; hydrostatic start (density from the inverse Tait law).
+
+Measurements, at every output (``output_every``):
+  * gauge elevation eta_N(t): the highest fluid particle with |x - x_N| <= dx, plus dx/2
+    (the top particle's half spacing), minus depth; NaN where the window holds no fluid;
+  * overtopped_volume: (number of fluid particles landward of the barrier) * dx^2 [m^2, 2D];
+  * run-up: the highest fluid particle within 2h seaward of the barrier face or on its
+    crest, plus dx/2, minus depth (it exceeds barrier_height exactly when water is on the crest);
+  * penetration: how far any fluid particle got inside a wall (below the ground polyline,
+    or behind the piston face).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from reference.analytic import hydrostatic_pressure
+from sph.boundary import above_ground, ground_profile, polyline_distance, polyline_walls, wall_layers
+from sph.case import CaseResult, config_params
+from sph.config import ConfigError, StepConfig, check_memory, param
+from sph.particles import FLUID, WALL, Particles, lattice
+from sph.simulation import MovingWall, Physics, Simulation
+from sph.terms.eos import density_from_pressure
+
+from ._common import run_simulation
+
+NAME = "tsunami-bowl"
+DESCRIPTION = "piston-made tsunami against a sea wall: flat seabed holds, sloping seabed overtops (paper Fig. 11)"
+EQUATIONS = "(1)-(5), (9)"
+
+GAUGE_FRACTIONS = (0.25, 0.5, 0.75, 0.95)   # gauge x / basin_length (the piston's rest face is x = 0)
+
+
+@dataclass(frozen=True)
+class Config(StepConfig):
+    depth: float = param(0.4, positive=True, help="still-water depth over the flat seabed [m]")
+    basin_length: float = param(3.0, positive=True, help="from the piston's rest face to the barrier face [m]")
+    piston_speed: float = param(0.5, positive=True, help="piston speed on its plateau [m/s]")
+    piston_stroke: float = param(0.5, positive=True, help="total piston travel [m]")
+    piston_ramp: float = param(0.1, positive=True, help="duration of the piston's smooth start and stop [s]")
+    barrier_height: float = param(0.2, positive=True, help="barrier crest above the still water [m]")
+    barrier_width: float = param(0.16, positive=True, help="barrier (sea wall) thickness [m]")
+    land_length: float = param(0.6, positive=True, help="dry land behind the barrier, at still-water level [m]")
+    topography: str = param("flat", choices=("flat", "slope"), help="seabed: flat, or rising toward the barrier")
+    slope_start: float = param(1.5, positive=True, help="x where the sloping seabed leaves the floor [m]")
+    slope_rise: float = param(0.75, positive=True, max=0.95, help="slope: seabed height at the barrier / depth")
+    g: float = param(9.81, positive=True, help="gravity [m/s^2]")
+    rho0: float = param(1000.0, positive=True, help="reference density [kg/m^3]")
+    c_factor: float = param(10.0, min=5.0, max=100.0, help="c0 = c_factor (sqrt(g depth) + piston_speed)")
+    alpha: float = param(0.02, nonnegative=True, max=1.0, help="artificial viscosity")
+    delta: float = param(0.1, nonnegative=True, max=1.0, help="delta-SPH coefficient")
+    dx: float = param(0.02, positive=True, help="particle spacing [m]")
+    t_end: float = param(3.5, positive=True, help="end time [s]")
+    output_every: float = param(0.02, nonnegative=True, help="output (gauge sampling) interval [s] (0 = 0.02)")
+
+    def check(self):
+        nl_dx = wall_layers(self.h, self.dx) * self.dx
+        if self.depth < 8 * self.dx:
+            raise ConfigError(f"parameter 'dx' ({self.dx:g} m) must be at most depth/8 ({self.depth / 8:g} m)")
+        if round(self.barrier_width / self.dx) * self.dx < nl_dx * (1 - 1e-9):
+            raise ConfigError(f"parameter 'barrier_width' ({self.barrier_width:g} m) must hold the wall layers "
+                              f"(>= {nl_dx:g} m = ceil(2h/dx) dx at this dx)")
+        if self.land_length < 4 * self.dx:
+            raise ConfigError(f"parameter 'land_length' ({self.land_length:g} m) must be at least 4 dx")
+        if self.piston_stroke < self.piston_speed * self.piston_ramp:
+            raise ConfigError(f"parameter 'piston_stroke' ({self.piston_stroke:g} m) must be at least "
+                              f"piston_speed * piston_ramp ({self.piston_speed * self.piston_ramp:g} m)")
+        if self.piston_stroke > GAUGE_FRACTIONS[0] * self.basin_length - 2 * self.dx:
+            raise ConfigError(f"parameter 'piston_stroke' ({self.piston_stroke:g} m) must stop short of the first "
+                              f"gauge at {GAUGE_FRACTIONS[0] * self.basin_length:g} m")
+        if self.topography == "slope" and not (self.piston_stroke < self.slope_start < self.basin_length - 4 * self.dx):
+            raise ConfigError(f"parameter 'slope_start' ({self.slope_start:g} m) must lie between the piston's "
+                              f"stroke and the barrier ({self.basin_length:g} m)")
+        if self.topography == "slope" and (1.0 - self.slope_rise) * self.depth < 2 * self.dx:
+            raise ConfigError(f"parameter 'slope_rise' ({self.slope_rise:g}) leaves less than 2 dx of water "
+                              f"at the barrier")
+        lx = self.basin_length + self.barrier_width + self.land_length + 2 * nl_dx
+        check_memory(lx * (self.depth + self.barrier_height) / self.dx**2 * 1.5, 2)
+
+    @classmethod
+    def quick(cls):
+        return cls(dx=0.0333, t_end=3.0)
+
+    @property
+    def c0(self) -> float:
+        return self.c_factor * (math.sqrt(self.g * self.depth) + self.piston_speed)
+
+    @property
+    def gauges(self) -> tuple:
+        return tuple(f * self.basin_length for f in GAUGE_FRACTIONS)
+
+
+# ---------------------------------------------------------------------------- piston motion
+def piston_velocity(t: float, speed: float, stroke: float, ramp: float) -> float:
+    """u(t): sin^2 rise over ``ramp``, plateau, cos^2 fall over ``ramp``; integral = stroke."""
+    t_plateau = stroke / speed - ramp
+    t2 = ramp + t_plateau
+    if t <= 0.0 or t >= t2 + ramp:
+        return 0.0
+    if t < ramp:
+        return speed * math.sin(0.5 * math.pi * t / ramp) ** 2
+    if t < t2:
+        return speed
+    return speed * math.cos(0.5 * math.pi * (t - t2) / ramp) ** 2
+
+
+def piston_acceleration(t: float, speed: float, stroke: float, ramp: float) -> float:
+    """du/dt of :func:`piston_velocity` (continuous, zero at the ends of each ramp)."""
+    t2 = stroke / speed
+    if t <= 0.0 or t >= t2 + ramp:
+        return 0.0
+    if t < ramp:
+        return speed * 0.5 * math.pi / ramp * math.sin(math.pi * t / ramp)
+    if t < t2:
+        return 0.0
+    return -speed * 0.5 * math.pi / ramp * math.sin(math.pi * (t - t2) / ramp)
+
+
+# ---------------------------------------------------------------------------- geometry
+@dataclass(frozen=True)
+class Geometry:
+    """The scene's dimensions snapped to lattice lines (multiples of dx), so that every
+    horizontal and vertical wall surface lies exactly half a spacing outside its wall
+    particles and the fluid lattice fills the basin without gaps [m]."""
+
+    level: float      # still-water level (the depth over the flat seabed)
+    x_face: float     # barrier's seaward face
+    x_back: float     # barrier's landward face
+    x_end: float      # end wall of the land
+    crest: float      # barrier crest elevation
+    shelf: float      # seabed height at the barrier's foot (0 when flat)
+    x_slope: float    # where the slope leaves the floor
+    wall_top: float   # top of the end wall
+    nl: int           # wall layers
+
+    @classmethod
+    def of(cls, cfg: Config) -> "Geometry":
+        dx = cfg.dx
+
+        def snap(v):
+            return round(v / dx) * dx
+
+        level = snap(cfg.depth)
+        x_face = snap(cfg.basin_length)
+        x_back = x_face + snap(cfg.barrier_width)
+        slope = cfg.topography == "slope"
+        return cls(level=level, x_face=x_face, x_back=x_back, x_end=x_back + snap(cfg.land_length),
+                   crest=snap(cfg.depth + cfg.barrier_height), shelf=snap(cfg.slope_rise * cfg.depth) if slope else 0.0,
+                   x_slope=snap(cfg.slope_start) if slope else x_face,
+                   wall_top=snap(cfg.depth + cfg.barrier_height + cfg.depth), nl=wall_layers(cfg.h, dx))
+
+
+def ground_polyline(cfg: Config) -> np.ndarray:
+    """The solid outline (M, 2), x non-decreasing, left to right: floor (from behind the piston's
+    rest position), seabed, barrier, land, end wall; a vertical face is a pair of vertices at one x."""
+    ge = Geometry.of(cfg)
+    pts = [(-2 * ge.nl * cfg.dx, 0.0)]
+    if ge.shelf > 0.0:
+        pts += [(ge.x_slope, 0.0)]
+    pts += [(ge.x_face, ge.shelf), (ge.x_face, ge.crest), (ge.x_back, ge.crest), (ge.x_back, ge.level),
+            (ge.x_end, ge.level), (ge.x_end, ge.wall_top)]
+    return np.array(pts, dtype=float)
+
+
+def domain(cfg: Config):
+    """NeighborGrid box: the piston's whole stroke, the walls, and head room for splashes."""
+    ge = Geometry.of(cfg)
+    nl_dx = ge.nl * cfg.dx
+    lo = (-2 * nl_dx - cfg.dx, -nl_dx - 2 * cfg.dx)
+    hi = (ge.x_end + nl_dx + 2 * cfg.dx, ge.crest + 3.0 * ge.level)
+    return lo, hi
+
+
+def build(cfg: Config) -> tuple[Particles, np.ndarray]:
+    """Fluid (hydrostatic), ground walls, and the piston; returns the particles and the piston mask."""
+    dx = cfg.dx
+    ge = Geometry.of(cfg)
+    nl = ge.nl
+    poly = ground_polyline(cfg)
+    fluid = lattice((0.0, 0.0), (ge.x_face, ge.level), dx)
+    fluid = fluid[above_ground(fluid, poly, 0.5 * dx * (1.0 - 1e-9))]
+    p = hydrostatic_pressure(ge.level - fluid[:, 1], cfg.rho0, cfg.g)
+    rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
+    # band below the outline; the box starts on a lattice line so walls continue the fluid lattice
+    lo = (poly[0, 0], -nl * dx)
+    hi = (poly[-1, 0] + nl * dx, poly[-1, 1])
+    ground = polyline_walls(poly, lo, hi, dx, nl)
+    # piston: nl layers behind its face at x = 0, from the floor to twice the depth
+    piston = lattice((-nl * dx, 0.0), (0.0, 2.0 * ge.level), dx)
+    fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * dx**2, rho=rho, kind=FLUID, p=p)
+    walls = np.concatenate([ground, piston])
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * dx**2, rho=cfg.rho0, kind=WALL)
+    pa = Particles.concat(fl, wa)
+    mask = np.zeros(pa.n, dtype=bool)
+    mask[pa.n - piston.shape[0]:] = True
+    return pa, mask
+
+
+def penetration(x: np.ndarray, poly: np.ndarray, piston_face: float) -> float:
+    """Deepest a fluid particle (positions (N, 2)) got inside a wall: below the outline, or behind the piston."""
+    below = x[:, 1] < ground_profile(poly, x[:, 0])
+    pen = float(polyline_distance(x[below], poly).max()) if below.any() else 0.0
+    return max(pen, float(piston_face - x[:, 0].min()), 0.0)
+
+
+# ---------------------------------------------------------------------------- run
+def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+    pa, piston = build(cfg)
+    dx, h = cfg.dx, cfg.h
+    poly = ground_polyline(cfg)
+    args = (cfg.piston_speed, cfg.piston_stroke, cfg.piston_ramp)
+    wall = MovingWall(piston,
+                      velocity=lambda t: np.array([piston_velocity(t, *args), 0.0]),
+                      acceleration=lambda t: np.array([piston_acceleration(t, *args), 0.0]))
+    ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
+                 gravity=(0.0, -cfg.g), v_limit=0.5 * cfg.c0)
+    lo, hi = domain(cfg)
+    sim = Simulation(pa, ph, lo, hi, moving_walls=[wall], cfl=cfg.cfl, dt=cfg.dt)
+    fluid = pa.kind == FLUID
+    n_fluid = int(fluid.sum())
+    m0 = sim.fluid_mass()
+    gauges = np.array(cfg.gauges)
+    ge = Geometry.of(cfg)
+    x_face, x_back = ge.x_face, ge.x_back
+    cols = [f"eta_gauge_{k + 1}" for k in range(len(gauges))]
+    hist = {"t": [], **{c: [] for c in cols}, "overtopped_volume": [], "runup": [], "piston_x": [],
+            "max_speed": [], "penetration": [], "kinetic_energy": []}
+    best = {"runup": -math.inf, "t": 0.0, "state": None}
+
+    def top_elevation(x, sel):
+        return float(x[sel, 1].max()) + 0.5 * dx - ge.level if sel.any() else math.nan
+
+    def record(s):
+        x = s.pa.x[fluid]
+        face = float(s.pa.x[piston, 0].max()) + 0.5 * dx
+        hist["t"].append(s.t)
+        for c, xg in zip(cols, gauges):
+            hist[c].append(top_elevation(x, np.abs(x[:, 0] - xg) <= dx))
+        hist["overtopped_volume"].append(float(np.count_nonzero(x[:, 0] > x_back)) * dx**2)
+        runup = top_elevation(x, (x[:, 0] >= x_face - 2.0 * h) & (x[:, 0] <= x_back))
+        hist["runup"].append(runup)
+        hist["piston_x"].append(face)
+        hist["max_speed"].append(float(np.linalg.norm(s.pa.v[fluid], axis=1).max()))
+        hist["penetration"].append(penetration(x, poly, face))
+        hist["kinetic_energy"].append(s.kinetic_energy())
+        if runup > best["runup"]:  # keep the state at the highest run-up for the picture
+            best.update(runup=runup, t=s.t, state=Particles(**{k: a.copy() for k, a in s.pa.arrays().items()}))
+
+    out = run_simulation(sim, cfg.t_end, cfg.output_every or 0.02, record, out_dir, vtk, progress, desc=NAME)
+    g = pd.DataFrame(hist)
+    metrics = {"overtopped_volume": float(g.overtopped_volume.iloc[-1]),
+               "max_runup": float(np.nanmax(g.runup)) if g.runup.notna().any() else math.nan,
+               "t_max_runup": float(best["t"]),
+               "max_penetration": float(g.penetration.max()),
+               "mass_drift": abs(sim.fluid_mass() - m0) / m0,
+               "n_fluid_lost": n_fluid - int(np.count_nonzero(sim.pa.kind == FLUID)),
+               "max_speed": float(g.max_speed.max()),
+               "c0": cfg.c0, "c0_over_max_speed": cfg.c0 / max(float(g.max_speed.max()), 1e-12),
+               "piston_travel": float(g.piston_x.iloc[-1] - g.piston_x.iloc[0])}
+    incident = g[g.t <= best["t"]]  # up to the highest run-up: the incident wave, before the reflection returns
+    for k, c in enumerate(cols):
+        metrics[f"wave_height_gauge_{k + 1}"] = float(np.nanmax(incident[c])) if incident[c].notna().any() else math.nan
+    gauges_df = g[["t", *cols, "overtopped_volume"]]
+    res = CaseResult(NAME, out.status, config_params(cfg, h=h, c0=cfg.c0, gauges_x=list(gauges)), pa.n,
+                     out.n_steps, out.wall_time_s, metrics,
+                     {"gauges.csv": gauges_df, "history.csv": g}, out.reason,
+                     extra={"max_runup_state": (best["t"], best["state"]), "polyline": poly, "n_fluid": n_fluid})
+    if out_dir is not None:
+        res.write(out_dir)
+    return res
+
+
+# ---------------------------------------------------------------------------- report
+def render_max_runup(result: CaseResult, path_png, color_by: str = "speed", backend: str = "auto"):
+    """Picture of the scene at the moment of maximum run-up (drawn by sph.render)."""
+    from sph.render import render_frame
+
+    t, state = result.extra["max_runup_state"]
+    p = result.params
+    return render_frame((t, state), path_png, color_by,
+                        title=f"{NAME} {p['topography']}: max run-up {result.metrics['max_runup']:.3f} m",
+                        backend=backend)
+
+
+def plot(result: CaseResult):
+    import matplotlib.pyplot as plt
+
+    g = result.series["history.csv"]
+    p = result.params
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 3.6))
+    for k, xg in enumerate(p["gauges_x"]):
+        ax.plot(g.t, g[f"eta_gauge_{k + 1}"], label=f"gauge {k + 1} (x = {xg:.2f} m)")
+    ax.plot(g.t, g.runup, "k--", lw=1, label="run-up at barrier")
+    ax.axhline(p["barrier_height"], color="r", lw=0.8, ls=":", label="barrier crest")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("elevation above still water [m]")
+    ax.legend(fontsize=7)
+    ax.set_title(f"topography = {p['topography']}, piston {p['piston_speed']:g} m/s")
+    ax2.plot(g.t, g.overtopped_volume)
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylabel("overtopped volume [m^2]")
+    ax2.set_title(f"overtopped {result.metrics.get('overtopped_volume', math.nan):.4g} m^2")
+    fig.tight_layout()
+    return fig
+
+
+SWEEP = dict(metric="max_runup", dx=(0.0267, 0.02, 0.0133), quick_dx=(0.05, 0.0333),
+             variants={"flat": {"topography": "flat"}, "slope": {"topography": "slope"}}, order=None)
+
+
+if __name__ == "__main__":
+    r = run(Config())
+    print(r.status, r.reason, r.wall_time_s, r.n_steps, r.n_particles)
+    for k, v in r.metrics.items():
+        print(f"{k:28s} {v:.6g}")

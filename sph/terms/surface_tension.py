@@ -1,0 +1,295 @@
+"""Colour-field surface tension (paper eqs. 7-8; Brackbill, Kothe & Zemach 1992; Morris 2000).
+
+Colour field by summation (paper eq. 7), its gradient and its Laplacian, all of the one
+smoothed field c(x) = sum_j V_j W(x - x_j), V_j = m_j / rho_j:
+
+    c_i      = sum_j V_j W_ij                         (self term j = i included)
+    n_i      = grad c_i   = sum_j V_j F_ij x_ij       (points into the liquid)
+    lap c_i  = sum_j V_j lap W_ij
+
+Two curvature options (``curvature=``):
+
+* ``laplacian``, the paper's eq. (8) (Mueller, Charypar & Gross 2003):
+
+      a_i = -(sigma / rho_i) lap c_i  n_i / |n_i|
+
+* ``divergence``, the continuum surface force of Brackbill et al. (1992) in the SPH form of
+  Morris (2000):
+
+      kappa_i = -div(n / |n|)_i,      a_i = sigma kappa_i n_i / (rho_i (1 - c_s))
+
+  The divergence is taken over the neighbours that have a reliable normal, with the
+  Bonet & Lok (1999) first-order correction built from those same neighbours,
+
+      div(u)_i = sum_j V_j (u_j - u_i) . L_i grad_i W_ij,    L_i^-1 = -sum_j V_j F_ij x_ij (x) x_ij,
+
+  so that the truncated support at the surface (half the kernel is empty) does not halve
+  kappa (Morris 2000 renormalises with sum_j V_j W_ij instead, a zeroth-order correction).
+
+A particle gets a normal, and a force, only where |n_i| > n_threshold / h (Morris 2000 uses
+0.01 / h); below it n_i is numerical noise of the particle disorder and interior particles
+get no spurious force.
+
+Free surface (a liquid against a void): the smoothed colour falls from 1 inside to
+c_s = 1/2 on the interface (the kernel half-space integral), so the particles carry only the
+part of the CSF delta function on their side, whose integral across the interface is
+1 - c_s = 1/2.  In a two-phase run the other half acts on the outer phase and reaches the
+liquid through the pressure; without an outer phase it would be lost and the drop would
+hold only half Laplace's pressure.  The divergence option therefore divides n_i by
+(1 - c_s): the integral of the surface force across the interface is then sigma kappa, as
+in Brackbill's continuum.  The laplacian option is left as the paper prints it: on a free
+surface lap c does not integrate to the curvature term (its d2c/ds2 part integrates to
+-|grad c| on the surface instead of 0), which is what the case measures.
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numba import njit, prange
+
+from ..neighbors import minimum_image
+from ..passes import P_H, P_NG, P_NW, KERNEL_ID, kernel_dw_q, kernel_lap_q, kernel_w
+
+CURVATURE_ID = {"laplacian": 0, "divergence": 1}
+C_INTERFACE = 0.5  # smoothed colour on a free surface: the half-space integral of W
+
+
+# ---------------------------------------------------------------- per-pair and per-particle terms
+@njit(cache=True, inline="always")
+def colour(v_j, w_ij):
+    """c_i = sum_j V_j W_ij (paper eq. 7 with A = c, colour 1 on every liquid particle)."""
+    return v_j * w_ij
+
+
+@njit(cache=True, inline="always")
+def colour_gradient_coef(v_j, f_ij):
+    """n_i = sum_j V_j grad_i W_ij = sum_j (V_j F_ij) x_ij: the scalar that multiplies x_ij."""
+    return v_j * f_ij
+
+
+@njit(cache=True, inline="always")
+def colour_laplacian(v_j, lap_w_ij):
+    """lap c_i = sum_j V_j lap W_ij."""
+    return v_j * lap_w_ij
+
+
+@njit(cache=True, inline="always")
+def laplacian_acceleration(sigma, rho_i, lap_c_i, n_k, n_norm):
+    """Component k of the paper's eq. (8): -(sigma / rho_i) lap c_i n_k / |n|."""
+    return -sigma / rho_i * lap_c_i * n_k / n_norm
+
+
+@njit(cache=True, inline="always")
+def csf_acceleration(sigma, rho_i, kappa_i, n_k, colour_jump):
+    """Component k of the CSF force per mass sigma kappa_i n_k / (rho_i colour_jump)
+    (Brackbill et al. 1992, eq. 13; Morris 2000, eq. 12); colour_jump = 1 - c_s on a free surface."""
+    return sigma * kappa_i * n_k / (rho_i * colour_jump)
+
+
+# ---------------------------------------------------------------- passes
+@lru_cache(maxsize=None)
+def make_colour_pass(dim: int, kid: int):
+    """c_i, n_i = grad c_i and lap c_i for fluid i, summed over fluid neighbours (one loop)."""
+    DIM, KID = dim, kid
+
+    @njit(cache=True, parallel=True)
+    def colour_pass(x, m, rho, kind, start, nbr, box_len, prm, c, n, lap_c):
+        h, nw, ng = prm[P_H], prm[P_NW], prm[P_NG]
+        w0 = nw * kernel_w(KID, 0.0)
+        for i in prange(x.shape[0]):
+            if kind[i] != 0:
+                continue
+            ci = colour(m[i] / rho[i], w0)
+            n0 = 0.0
+            n1 = 0.0
+            n2 = 0.0
+            lc = colour_laplacian(m[i] / rho[i], ng * kernel_lap_q(KID, 0.0, DIM))
+            for s in range(start[i], start[i + 1]):
+                j = nbr[s]
+                if kind[j] != 0:
+                    continue
+                x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+                x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+                x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
+                q = math.sqrt(x0 * x0 + x1 * x1 + x2 * x2) / h
+                if q >= 2.0:  # listed with the Verlet skin but outside the support
+                    continue
+                v_j = m[j] / rho[j]
+                ci += colour(v_j, nw * kernel_w(KID, q))
+                g = colour_gradient_coef(v_j, ng * kernel_dw_q(KID, q))
+                n0 += g * x0
+                n1 += g * x1
+                n2 += g * x2
+                lc += colour_laplacian(v_j, ng * kernel_lap_q(KID, q, DIM))
+            c[i] = ci
+            n[i, 0] = n0
+            n[i, 1] = n1
+            if DIM == 3:
+                n[i, 2] = n2
+            lap_c[i] = lc
+
+    return colour_pass
+
+
+@lru_cache(maxsize=None)
+def make_divergence_curvature_pass(dim: int, kid: int):
+    """kappa_i = -div(n / |n|)_i over neighbours with a normal (|n_j| > n_min), with the
+    Bonet & Lok correction matrix of that neighbour set; kappa = 0 where |n_i| <= n_min or
+    the set is degenerate (det of the moment matrix below 1e-6: collinear neighbours)."""
+    DIM, KID = dim, kid
+
+    @njit(cache=True, parallel=True)
+    def divergence_curvature(x, m, rho, kind, start, nbr, box_len, prm, n, n_min, kappa):
+        h, ng = prm[P_H], prm[P_NG]
+        for i in prange(x.shape[0]):
+            kappa[i] = 0.0
+            if kind[i] != 0:
+                continue
+            ni = 0.0
+            for k in range(DIM):
+                ni += n[i, k] * n[i, k]
+            ni = math.sqrt(ni)
+            if ni <= n_min:
+                continue
+            mat = np.zeros((DIM, DIM))   # L_i^-1 = -sum_j V_j F_ij x_ij (x) x_ij
+            grad = np.zeros((DIM, DIM))  # sum_j V_j grad_i W_ij (x) (nhat_j - nhat_i)
+            d = np.zeros(DIM)
+            for s in range(start[i], start[i + 1]):
+                j = nbr[s]
+                if kind[j] != 0:
+                    continue
+                nj = 0.0
+                for k in range(DIM):
+                    nj += n[j, k] * n[j, k]
+                nj = math.sqrt(nj)
+                if nj <= n_min:
+                    continue
+                r2 = 0.0
+                for k in range(DIM):
+                    d[k] = minimum_image(x[i, k] - x[j, k], box_len[k])
+                    r2 += d[k] * d[k]
+                q = math.sqrt(r2) / h
+                if q >= 2.0:
+                    continue
+                f = ng * kernel_dw_q(KID, q) * m[j] / rho[j]
+                for a in range(DIM):
+                    for b in range(DIM):
+                        mat[a, b] -= f * d[a] * d[b]
+                        grad[a, b] += f * d[a] * (n[j, b] / nj - n[i, b] / ni)
+            if abs(np.linalg.det(mat)) <= 1e-6:
+                continue
+            lm = np.linalg.inv(mat)
+            div = 0.0
+            for a in range(DIM):
+                for b in range(DIM):
+                    div += lm[a, b] * grad[b, a]
+            kappa[i] = -div
+
+    return divergence_curvature
+
+
+@njit(cache=True, parallel=True)
+def add_laplacian_force(acc, kind, rho, n, lap_c, sigma, n_min):
+    """acc_i += paper eq. (8) for fluid i with |n_i| > n_min."""
+    dim = acc.shape[1]
+    for i in prange(acc.shape[0]):
+        if kind[i] != 0:
+            continue
+        nn = 0.0
+        for k in range(dim):
+            nn += n[i, k] * n[i, k]
+        nn = math.sqrt(nn)
+        if nn > n_min:
+            for k in range(dim):
+                acc[i, k] += laplacian_acceleration(sigma, rho[i], lap_c[i], n[i, k], nn)
+
+
+@njit(cache=True, parallel=True)
+def add_csf_force(acc, kind, rho, n, kappa, sigma, n_min, colour_jump):
+    """acc_i += sigma kappa_i n_i / (rho_i colour_jump) for fluid i with |n_i| > n_min."""
+    dim = acc.shape[1]
+    for i in prange(acc.shape[0]):
+        if kind[i] != 0:
+            continue
+        nn = 0.0
+        for k in range(dim):
+            nn += n[i, k] * n[i, k]
+        if math.sqrt(nn) > n_min:
+            for k in range(dim):
+                acc[i, k] += csf_acceleration(sigma, rho[i], kappa[i], n[i, k], colour_jump)
+
+
+# ---------------------------------------------------------------- the force hook
+def capillary_dt(h: float, rho: float, sigma: float) -> float:
+    """Capillary time-step limit dt <= 0.25 sqrt(rho h^3 / (2 pi sigma))
+    (Brackbill et al. 1992, eq. 61; Morris 2000, eq. 29): the shortest capillary wave the
+    particles resolve must be integrated stably."""
+    return 0.25 * math.sqrt(rho * h**3 / (2.0 * math.pi * sigma))
+
+
+class SurfaceTensionHook:
+    """``hook(sim)`` adds the surface-tension acceleration to ``sim.acc`` (run by
+    Simulation.evaluate after the fused force pass, on the same neighbour list).
+
+    After each call it holds the fields of the last evaluation: ``colour`` (N,),
+    ``normal`` (N, d) = grad c, ``lap_colour`` (N,), ``curvature`` (N,) (divergence
+    option; for the laplacian option the implied -lap c / |n|), and ``surface`` (N,) bool,
+    the particles with |n| above the threshold.
+    """
+
+    def __init__(self, n_particles: int, dim: int, kernel: str, curvature: str, sigma: float,
+                 h: float, n_threshold: float = 0.01):
+        if curvature not in CURVATURE_ID:
+            raise ValueError(f"curvature must be one of {'|'.join(CURVATURE_ID)}, got {curvature!r}")
+        self.curvature_option = curvature
+        self.sigma = float(sigma)
+        self.n_min = float(n_threshold) / h
+        self.colour = np.zeros(n_particles)
+        self.normal = np.zeros((n_particles, dim))
+        self.lap_colour = np.zeros(n_particles)
+        self.curvature = np.zeros(n_particles)
+        self._colour_pass = make_colour_pass(dim, KERNEL_ID[kernel])
+        self._kappa_pass = (make_divergence_curvature_pass(dim, KERNEL_ID[kernel])
+                            if curvature == "divergence" else None)
+
+    @property
+    def surface(self) -> np.ndarray:
+        return np.linalg.norm(self.normal, axis=1) > self.n_min
+
+    def __call__(self, sim) -> None:
+        pa = sim.pa
+        start, nbr = sim.neighbours
+        box_len = sim.grid.box_len
+        self._colour_pass(pa.x, pa.m, pa.rho, pa.kind, start, nbr, box_len, sim.prm,
+                          self.colour, self.normal, self.lap_colour)
+        if self._kappa_pass is None:
+            add_laplacian_force(sim.acc, pa.kind, pa.rho, self.normal, self.lap_colour, self.sigma, self.n_min)
+        else:
+            self._kappa_pass(pa.x, pa.m, pa.rho, pa.kind, start, nbr, box_len, sim.prm, self.normal,
+                             self.n_min, self.curvature)
+            add_csf_force(sim.acc, pa.kind, pa.rho, self.normal, self.curvature, self.sigma, self.n_min,
+                          1.0 - C_INTERFACE)
+
+    def implied_curvature(self) -> np.ndarray:
+        """kappa of the last evaluation: -div(n/|n|) (divergence) or -lap c / |n| (laplacian,
+        the curvature eq. 8 stands for); 0 off the surface band."""
+        if self._kappa_pass is not None:
+            return self.curvature.copy()
+        nn = np.linalg.norm(self.normal, axis=1)
+        out = np.zeros_like(nn)
+        s = nn > self.n_min
+        out[s] = -self.lap_colour[s] / nn[s]
+        return out
+
+
+def make_surface_tension_hook(n_particles: int, dim: int, kernel: str, curvature: str, sigma: float,
+                              h: float, n_threshold: float = 0.01) -> SurfaceTensionHook:
+    """A force hook for :class:`sph.simulation.Simulation` (``force_hooks=[hook]``).
+
+    curvature: ``laplacian`` (paper eq. 8) or ``divergence`` (CSF, kappa = -div n/|n|);
+    sigma: surface tension [N/m] (in 2D per unit depth, so sigma / R is a pressure);
+    n_threshold: |n| threshold in units of 1/h below which a particle gets no normal and no force.
+    """
+    return SurfaceTensionHook(n_particles, dim, kernel, curvature, sigma, h, n_threshold)
