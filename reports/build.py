@@ -1,0 +1,422 @@
+"""The verification report: run every case, plot agreement, enforce thresholds, chart
+accuracy against cost, and map where each method fails.
+
+Holds no physics: it calls the same ``cases.<name>.run`` the tests and ``sph run`` call,
+and reads every tolerance from ``reports/thresholds.toml``.
+
+A case module may declare, besides ``run`` and ``plot``:
+
+- ``SWEEP = dict(metric=..., dx=(...), quick_dx=(...), variants={label: {param: value}}, order=p)``
+  for the accuracy-against-cost chart (error against wall time, one line per variant);
+- ``stability_map(quick) -> dict(title, x_param, x_values, y_label, y_values: {label: overrides},
+  noise_metric, noise_bound, base: overrides, x_to_overrides: callable | None)`` for a grid of
+  runs classified stable / noisy / diverged.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import dataclasses
+import html
+import math
+import os
+import platform
+import shutil
+import time
+import traceback
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from reports import thresholds as th
+
+CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1100px;margin:2em auto;
+padding:0 1em;color:#1b1f24;line-height:1.45}
+h1{font-size:1.7em;margin-bottom:.2em} h2{border-bottom:2px solid #d0d7de;padding-bottom:.2em;margin-top:2em}
+h3{margin-top:1.4em} table{border-collapse:collapse;margin:.6em 0;font-size:.92em}
+td,th{border:1px solid #d0d7de;padding:.25em .6em;text-align:left} th{background:#f6f8fa}
+.pass{color:#1a7f37;font-weight:600} .fail{color:#cf222e;font-weight:600} .warn{color:#9a6700;font-weight:600}
+img{max-width:100%;border:1px solid #eee;margin:.4em 0} .small{color:#57606a;font-size:.88em}
+pre{background:#f6f8fa;padding:.6em;overflow-x:auto;font-size:.85em;white-space:pre-wrap}
+.grid{display:flex;flex-wrap:wrap;gap:1em} .grid img{max-width:48%}
+"""
+
+
+# ------------------------------------------------------------------------------ tasks
+def _run_task(task: dict) -> dict:
+    """Run one case configuration in a worker process; never raises."""
+    from cases import get_case
+    from sph.config import apply_overrides, validate
+
+    t0 = time.perf_counter()
+    try:
+        mod = get_case(task["case"])
+        cfg = mod.Config.quick() if task["quick"] else mod.Config()
+        sets = [f"{k}={v}" for k, v in task.get("overrides", {}).items()]
+        cfg = apply_overrides(cfg, sets, task["case"])
+        validate(cfg)
+        out_dir = task.get("out_dir")
+        res = mod.run(cfg, out_dir=out_dir, vtk=task.get("vtk", False), progress=False)
+        if out_dir is not None:
+            res.write(out_dir)
+        out = {"ok": True, "status": res.status, "reason": res.reason, "metrics": res.metrics,
+               "params": res.params, "wall_time_s": res.wall_time_s, "n_particles": res.n_particles,
+               "n_steps": res.n_steps}
+        if task["kind"] == "main":
+            out["result"] = res
+        if task.get("vtk") and out_dir is not None and res.status == "ok":
+            try:
+                from sph.render import render_case_media
+
+                out["media"] = [str(p) for p in (render_case_media(out_dir) or [])]
+            except Exception as e:  # noqa: BLE001 - a picture is never a failure of the physics
+                out["media_error"] = f"{type(e).__name__}: {e}"
+    except Exception as e:  # noqa: BLE001 - one broken case must not hide the others
+        out = {"ok": False, "status": "error", "reason": f"{type(e).__name__}: {e}",
+               "traceback": traceback.format_exc(), "metrics": {}, "params": {}, "wall_time_s": 0.0,
+               "n_particles": 0, "n_steps": 0}
+    out["task"] = task
+    out["elapsed_s"] = time.perf_counter() - t0
+    return out
+
+
+def _worker_init():
+    # one Numba thread per process: the pool itself uses the cores
+    os.environ["NUMBA_NUM_THREADS"] = "1"
+    os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+def _plan(names, quick, sweeps, maps, out_dir) -> list[dict]:
+    from cases import get_case
+
+    tasks = []
+    for name in names:
+        mod = get_case(name)
+        media = getattr(mod, "MEDIA", False)
+        tasks.append(dict(case=name, kind="main", quick=quick, overrides={},
+                          out_dir=str(out_dir / "cases" / name), vtk=bool(media)))
+        sw = getattr(mod, "SWEEP", None) if sweeps else None
+        if sw:
+            dxs = sw.get("quick_dx", sw["dx"]) if quick else sw["dx"]
+            variants = sw.get("variants") or {"default": {}}
+            for label, ov in variants.items():
+                for dx in dxs:
+                    tasks.append(dict(case=name, kind="sweep", quick=quick, variant=label,
+                                      overrides={**ov, "dx": dx}, metric=sw["metric"]))
+        smap = getattr(mod, "stability_map", None) if maps else None
+        if smap:
+            spec = smap(quick)
+            for ylab, yov in spec["y_values"].items():
+                for xv in spec["x_values"]:
+                    xov = spec["x_to_overrides"](xv) if spec.get("x_to_overrides") else {spec["x_param"]: xv}
+                    tasks.append(dict(case=name, kind="map", quick=quick, x=xv, y=ylab,
+                                      overrides={**spec.get("base", {}), **yov, **xov}))
+    return tasks
+
+
+def _execute(tasks, jobs, progress=True):
+    from tqdm import tqdm
+
+    results = []
+    if jobs <= 1:
+        _worker_init()
+        bar = tqdm(total=len(tasks), desc="verify", disable=not progress)
+        for t in tasks:
+            bar.set_postfix_str(f"{t['case']} {t['kind']} {t.get('overrides', {})}"[:60])
+            results.append(_run_task(t))
+            bar.update()
+        bar.close()
+        return results
+    # longest first (main runs and fine spacings), so the pool ends together
+    order = sorted(range(len(tasks)), key=lambda i: (tasks[i]["kind"] != "main", -len(str(tasks[i]))))
+    import multiprocessing as mp
+
+    # spawn, not fork: a forked Numba threading layer can deadlock, and the
+    # one-thread setting must precede the worker's first import of numba
+    with cf.ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init,
+                                mp_context=mp.get_context("spawn")) as pool:
+        futs = {pool.submit(_run_task, tasks[i]): i for i in order}
+        bar = tqdm(total=len(tasks), desc="verify", disable=not progress,
+                   bar_format="{desc}: {n}/{total} runs |{bar}| {elapsed}<{remaining} {postfix}")
+        for f in cf.as_completed(futs):
+            r = f.result()
+            t = r["task"]
+            bar.set_postfix_str(f"{t['case']} {t['kind']} {r['status']} {r['elapsed_s']:.0f}s"[:60])
+            bar.update()
+            results.append(r)
+        bar.close()
+    return results
+
+
+# ------------------------------------------------------------------------------ analysis
+def observed_order(dx, err) -> float:
+    """Slope of log(err) against log(dx) (least squares); nan when undefined."""
+    dx, err = np.asarray(dx, float), np.asarray(err, float)
+    ok = np.isfinite(err) & (err > 0)
+    if ok.sum() < 2:
+        return float("nan")
+    return float(np.polyfit(np.log(dx[ok]), np.log(err[ok]), 1)[0])
+
+
+def classify(r: dict, noise_metric: str | None, noise_bound: float | None) -> str:
+    if r["status"] != "ok":
+        return "diverged" if r["status"] == "diverged" else "error"
+    if noise_metric and noise_bound is not None:
+        v = r["metrics"].get(noise_metric)
+        if v is None or not np.isfinite(v) or v > noise_bound:
+            return "noisy"
+    return "stable"
+
+
+def _savefig(fig, path: Path) -> str:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return path.as_posix()
+
+
+def _sweep_figure(name, rows, metric, fig_dir):
+    import matplotlib.pyplot as plt
+
+    df = pd.DataFrame(rows)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8))
+    table = []
+    for label, g in df.groupby("variant", sort=False):
+        g = g.sort_values("dx")
+        ok = g.status == "ok"
+        ax1.loglog(g.wall_time_s[ok], g.error[ok], "o-", label=label)
+        ax2.loglog(g.dx[ok], g.error[ok], "o-", label=label)
+        for _, row in g[~ok].iterrows():
+            ax2.axvline(row.dx, color="r", alpha=0.2)
+        table.append(dict(variant=label, order=observed_order(g.dx[ok], g.error[ok]),
+                          **{f"err(dx={d:g})": e for d, e in zip(g.dx, g.error)},
+                          **{f"time(dx={d:g}) [s]": w for d, w in zip(g.dx, g.wall_time_s)}))
+    ax1.set_xlabel("wall time [s]")
+    ax1.set_ylabel(metric)
+    ax1.set_title("accuracy against cost")
+    ax2.set_xlabel("dx [m]")
+    ax2.set_title("convergence")
+    for ax in (ax1, ax2):
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = _savefig(fig, fig_dir / f"{name}_sweep.png")
+    return path, pd.DataFrame(table)
+
+
+def _map_figure(name, spec, rows, fig_dir):
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+
+    codes = {"stable": 0, "noisy": 1, "diverged": 2, "error": 3}
+    xs, ys = list(spec["x_values"]), list(spec["y_values"])
+    grid = np.full((len(ys), len(xs)), np.nan)
+    for r in rows:
+        grid[ys.index(r["y"]), xs.index(r["x"])] = codes[r["class"]]
+    fig, ax = plt.subplots(figsize=(1.2 + 0.9 * len(xs), 1.0 + 0.55 * len(ys)))
+    cmap = ListedColormap(["#2da44e", "#d4a72c", "#cf222e", "#6e7781"])
+    ax.imshow(grid, cmap=cmap, vmin=0, vmax=3, aspect="auto")
+    ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
+    ax.set_yticks(range(len(ys)), ys)
+    ax.set_xlabel(spec.get("x_label", spec.get("x_param", "")))
+    ax.set_ylabel(spec.get("y_label", ""))
+    for (yi, xi), v in np.ndenumerate(grid):
+        if np.isfinite(v):
+            ax.text(xi, yi, ["stable", "noisy", "diverged", "error"][int(v)], ha="center", va="center",
+                    fontsize=7, color="white")
+    ax.set_title(spec.get("title", name), fontsize=10)
+    fig.tight_layout()
+    return _savefig(fig, fig_dir / f"{name}_stability.png")
+
+
+# ------------------------------------------------------------------------------ writing
+def _table(df: pd.DataFrame) -> str:
+    return df.to_html(index=False, float_format=lambda v: f"{v:.4g}", border=0, escape=True)
+
+
+def _fmt(v):
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return html.escape(str(v))
+
+
+def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=None, jobs: int = 0,
+           thresholds=None, sweeps: bool = True, maps: bool = True, progress: bool = True) -> int:
+    """Run the report; returns 0 when every bound holds, 1 otherwise (2 on bad input)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from cases import case_names, get_case
+    from sph.config import ConfigError
+
+    t_start = time.perf_counter()
+    out_dir = Path(out_dir)
+    names = cases or case_names()
+    try:
+        for n in names:
+            get_case(n)
+        bounds = th.load(thresholds)
+    except (ConfigError, OSError, ValueError) as e:
+        print(f"sph: error: {e}")
+        return 2
+    if out_dir.exists():
+        shutil.rmtree(out_dir / "cases", ignore_errors=True)
+        shutil.rmtree(out_dir / "figures", ignore_errors=True)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    fig_dir = out_dir / "figures"
+    mode = "quick" if quick else "full"
+    tasks = _plan(names, quick, sweeps, maps, out_dir)
+    jobs = jobs or min(os.cpu_count() or 1, len(tasks))
+    results = _execute(tasks, jobs, progress)
+
+    sections, summary_rows, metric_rows, failed_lines = [], [], [], []
+    for name in names:
+        mod = get_case(name)
+        main = next(r for r in results if r["task"]["case"] == name and r["task"]["kind"] == "main")
+        verdicts = th.check(name, main["metrics"], mode, bounds) if main["ok"] else []
+        bad = th.failures(verdicts)
+        problems = [v.line() for v in bad]
+        if main["status"] != "ok":
+            problems.insert(0, f"{name}: run {main['status']}: {main['reason']}")
+        failed_lines += problems
+        summary_rows.append(dict(case=name, status=main["status"],
+                                 bounds=f"{len(verdicts) - len(bad)}/{len(verdicts)} pass",
+                                 particles=main["n_particles"], steps=main["n_steps"],
+                                 wall_time_s=main["wall_time_s"]))
+        metric_rows.append({"case": name, "mode": mode, "status": main["status"],
+                            "n_particles": main["n_particles"], "n_steps": main["n_steps"],
+                            "wall_time_s": main["wall_time_s"],
+                            **{k: v for k, v in main["metrics"].items() if isinstance(v, (int, float))}})
+        parts = [f'<h2 id="{name}">{html.escape(name)} '
+                 f'<span class="{"pass" if not problems else "fail"}">{"pass" if not problems else "FAIL"}</span></h2>']
+        parts.append(f"<p>{html.escape(getattr(mod, 'DESCRIPTION', ''))}. Equations of the paper exercised: "
+                     f"{html.escape(getattr(mod, 'EQUATIONS', '-'))}.</p>")
+        doc = (mod.__doc__ or "").strip()
+        if doc:
+            parts.append(f"<details><summary>method and setup</summary><pre>{html.escape(doc)}</pre></details>")
+        if main["status"] != "ok":
+            parts.append(f'<p class="fail">{html.escape(str(main["reason"]))}</p>')
+            if "traceback" in main:
+                parts.append(f"<pre>{html.escape(main['traceback'])}</pre>")
+        # agreement plot
+        res = main.get("result")
+        if res is not None and hasattr(mod, "plot"):
+            try:
+                figs = mod.plot(res)
+                figs = figs if isinstance(figs, (list, tuple)) else [figs]
+                for k, fig in enumerate(figs):
+                    p = _savefig(fig, fig_dir / f"{name}_{k}.png")
+                    parts.append(f'<img src="{Path(p).relative_to(out_dir).as_posix()}" alt="{name} plot {k}">')
+            except Exception as e:  # noqa: BLE001
+                parts.append(f'<p class="warn">plot failed: {html.escape(repr(e))}</p>')
+        for m in main.get("media", []):
+            rel = Path(m).resolve().relative_to(out_dir.resolve()).as_posix()
+            parts.append(f'<img src="{rel}" alt="{name} picture">')
+        if main.get("media_error"):
+            parts.append(f'<p class="warn">pictures not rendered: {html.escape(main["media_error"])}</p>')
+        # thresholds table
+        if verdicts:
+            rows = "".join(
+                f"<tr><td>{html.escape(v.bound.metric)}</td><td>{_fmt(v.value)}</td><td>{html.escape(v.bound.describe())}</td>"
+                f'<td class="{"pass" if v.passed else "fail"}">{"pass" if v.passed else "FAIL"}</td>'
+                f'<td class="small">{html.escape(v.bound.source)}</td></tr>' for v in verdicts)
+            parts.append("<h3>Errors against thresholds</h3><table><tr><th>metric</th><th>value</th><th>bound</th>"
+                         f"<th>verdict</th><th>source of the bound</th></tr>{rows}</table>")
+        other = {k: v for k, v in main["metrics"].items() if k not in {v.bound.metric for v in verdicts}}
+        if other:
+            rows = "".join(f"<tr><td>{html.escape(k)}</td><td>{_fmt(v)}</td></tr>" for k, v in other.items())
+            parts.append(f"<details><summary>all metrics</summary><table>{rows}</table></details>")
+        if main["params"]:
+            rows = "".join(f"<tr><td>{html.escape(k)}</td><td>{_fmt(v)}</td></tr>" for k, v in main["params"].items())
+            parts.append(f"<details><summary>parameters used</summary><table>{rows}</table></details>")
+        parts.append(f'<p class="small">{main["n_particles"]} particles, {main["n_steps"]} steps, '
+                     f'wall time {main["wall_time_s"]:.1f} s.</p>')
+        # sweep
+        srows = [dict(variant=r["task"]["variant"], dx=r["task"]["overrides"]["dx"], status=r["status"],
+                      error=r["metrics"].get(r["task"]["metric"], float("nan")) if r["status"] == "ok" else float("nan"),
+                      wall_time_s=r["wall_time_s"], reason=r["reason"])
+                 for r in results if r["task"]["case"] == name and r["task"]["kind"] == "sweep"]
+        if srows:
+            sw = mod.SWEEP
+            p, tab = _sweep_figure(name, srows, sw["metric"], fig_dir)
+            exp = sw.get("order")
+            parts.append(f"<h3>Accuracy against cost</h3><p>{html.escape(sw['metric'])} over spacings and method "
+                         f"variants{f' (expected order {exp})' if exp else ''}; the cheapest setting meeting a "
+                         f"tolerance is the leftmost point below it.</p>")
+            parts.append(f'<img src="{Path(p).relative_to(out_dir).as_posix()}" alt="{name} sweep">')
+            parts.append(_table(tab))
+            for r in srows:
+                if r["status"] != "ok":
+                    parts.append(f'<p class="small">{html.escape(r["variant"])} dx={r["dx"]:g}: '
+                                 f'{html.escape(str(r["reason"]))}</p>')
+        # stability map
+        mrows = [r for r in results if r["task"]["case"] == name and r["task"]["kind"] == "map"]
+        if mrows:
+            spec = mod.stability_map(quick)
+            cls_rows = []
+            for r in mrows:
+                r["class"] = classify(r, spec.get("noise_metric"), spec.get("noise_bound"))
+                cls_rows.append(dict(x=r["task"]["x"], y=r["task"]["y"], **{"class": r["class"]},
+                                     noise=r["metrics"].get(spec.get("noise_metric"), float("nan")),
+                                     wall_time_s=r["wall_time_s"], reason=r["reason"] or ""))
+            mp = _map_figure(name, spec, [dict(x=r["task"]["x"], y=r["task"]["y"], **{"class": r["class"]})
+                                          for r in mrows], fig_dir)
+            parts.append(f"<h3>Where it fails</h3><p>{html.escape(spec.get('title', ''))}. "
+                         f"Noisy: {html.escape(str(spec.get('noise_metric')))} above {spec.get('noise_bound')}; "
+                         "diverged: the solver's own divergence check stopped the run (reason below).</p>")
+            parts.append(f'<img src="{Path(mp).relative_to(out_dir).as_posix()}" alt="{name} stability">')
+            parts.append(f"<details><summary>each run and the solver's reason</summary>"
+                         f"{_table(pd.DataFrame(cls_rows))}</details>")
+        sections.append("\n".join(parts))
+
+    elapsed = time.perf_counter() - t_start
+    summary = pd.DataFrame(summary_rows)
+    pd.DataFrame(metric_rows).to_csv(out_dir / "metrics.csv", index=False)
+    head = _header(mode, elapsed, summary, failed_lines, jobs, len(tasks))
+    (out_dir / "index.html").write_text(
+        f"<!doctype html><html><head><meta charset='utf-8'><title>SPH verification report ({mode})</title>"
+        f"<style>{CSS}</style></head><body>{head}{''.join(sections)}</body></html>")
+    md = [f"# SPH verification report ({mode})", "",
+          f"Run time {elapsed:.0f} s ({len(tasks)} runs on {jobs} processes). "
+          f"{'All bounds hold.' if not failed_lines else f'{len(failed_lines)} problem(s):'}", ""]
+    md += [f"- {line}" for line in failed_lines]
+    md += ["", summary.to_markdown(index=False) if _has_tabulate() else summary.to_string(index=False), ""]
+    (out_dir / "summary.md").write_text("\n".join(md))
+    print(f"report: {out_dir / 'index.html'} ({elapsed:.0f} s)")
+    for line in failed_lines:
+        print(f"FAIL {line}")
+    return 1 if failed_lines else 0
+
+
+def _has_tabulate() -> bool:
+    try:
+        import tabulate  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _header(mode, elapsed, summary, failed_lines, jobs, n_tasks) -> str:
+    import numba
+
+    rows = "".join(
+        f'<tr><td><a href="#{r.case}">{html.escape(r.case)}</a></td><td class="{"pass" if r.status == "ok" else "fail"}">'
+        f'{html.escape(r.status)}</td><td>{html.escape(r.bounds)}</td><td>{r.particles}</td><td>{r.steps}</td>'
+        f"<td>{r.wall_time_s:.1f}</td></tr>" for r in summary.itertuples())
+    verdict = ('<p class="pass">Every bound of reports/thresholds.toml holds.</p>' if not failed_lines else
+               '<p class="fail">Broken:</p><ul>' + "".join(f"<li>{html.escape(x)}</li>" for x in failed_lines) + "</ul>")
+    return (f"<h1>SPH verification report <span class='small'>({mode})</span></h1>"
+            f"<p class='small'>Generated {time.strftime('%Y-%m-%d %H:%M:%S')} on {html.escape(platform.node())} "
+            f"({os.cpu_count()} cores, Python {platform.python_version()}, Numba {numba.__version__}). "
+            f"<b>Report run time {elapsed:.0f} s</b> for {n_tasks} runs on {jobs} processes.</p>"
+            f"{verdict}<table><tr><th>case</th><th>status</th><th>bounds</th><th>particles</th><th>steps</th>"
+            f"<th>wall time [s]</th></tr>{rows}</table>"
+            "<p class='small'>Each case below: what it checks, the plot of SPH against its reference, the errors "
+            "with their thresholds, the accuracy-against-cost sweep and the stability map where the case has them. "
+            "Numbers come from the same <code>cases.&lt;name&gt;.run</code> that <code>sph run</code> and the tests call.</p>")
+
+
+__all__ = ["verify", "observed_order", "classify", "dataclasses", "math"]
