@@ -31,4 +31,4 @@ bench: $(STAMP)
 	$(PY) -m sph bench --scaling
 
 clean:
-	rm -rf reports/build out .pytest_cache
+	rm -rf reports/build out .pytest_cache $${XDG_CACHE_HOME:-$$HOME/.cache}/sph-workbench

@@ -28,10 +28,13 @@ def delta_diffusion(rho_i, rho_j, drho_hydro_ji, v_j, f_ij, delta, h, c0):
 
 @njit(cache=True, inline="always")
 def hydrostatic_density_difference(g_dot_xji, rho0, c0, gamma):
-    """rho^H_j - rho^H_i = rho0 [(1 + rho0 g.x_ji / B)^(1/gamma) - 1], B = c0^2 rho0 / gamma
-    (Fourtakas et al. 2019, eq. 14; g is the gravity vector, x_ji = x_j - x_i)."""
-    b = c0 * c0 * rho0 / gamma
-    s = 1.0 + rho0 * g_dot_xji / b
-    if s <= 0.0:
-        return 0.0
-    return rho0 * (s ** (1.0 / gamma) - 1.0)
+    """rho^H_j - rho^H_i = rho0 [(1 + eps)^(1/gamma) - 1],  eps = rho0 g.x_ji / B,  B = c0^2 rho0 / gamma
+    (Fourtakas et al. 2019, eq. 14; g is the gravity vector, x_ji = x_j - x_i).
+
+    Within one kernel support eps ~ gamma g 2h / c0^2 ~ 1e-3, so the power is expanded to
+    second order (relative error ~ eps^2 / 6, below 1e-6 of the term): a pow() per pair
+    would otherwise cost more than the rest of the density pass.
+    """
+    eps = g_dot_xji * gamma / (c0 * c0)
+    a = 1.0 / gamma
+    return rho0 * (a * eps + 0.5 * a * (a - 1.0) * eps * eps)
