@@ -7,7 +7,10 @@ eq. (4) is evaluated once, no time loop.  The exact force per mass is
 On a lattice the plain kernel-gradient sum misses its first moment by a few per cent
 at small h/dx, so the default applies the Bonet & Lok (1999) kernel-gradient
 correction; the plain result is reported beside it.  Near the edges the kernel support
-is truncated (no particles outside): ``rel_error_edge_max`` shows what that does.
+is truncated (no particles outside): ``rel_error_edge_max`` shows what that does.  The
+symmetric form's edge error is dominated by p_i sum_j V_j grad W_ij, which vanishes in
+the interior but not at a truncated edge, so it scales with the gauge |p| there (largest
+at the -450 Pa side): a free surface needs p = 0 on it for eq. (4) to be accurate.
 """
 from __future__ import annotations
 
@@ -110,14 +113,24 @@ def plot(result: CaseResult):
     import matplotlib.pyplot as plt
 
     df = result.series["profile.csv"]
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    f_ref = result.metrics["force_reference"]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 3.6))
     ax.plot(df.x, df.force_ref, "k-", lw=2, label="exact  -(1/rho) dp/dx")
-    ax.plot(df.x, df.force_sph_plain, "o", ms=3, mfc="none", label="SPH eq. (4), plain")
-    ax.plot(df.x, df.force_sph_corrected, ".", ms=4, label="SPH eq. (4), Bonet-Lok corrected")
+    ax.plot(df.x, df.force_sph_plain, "o", ms=3, mfc="none", label="eq. (4), plain")
+    ax.plot(df.x, df.force_sph_corrected, ".", ms=4, label="eq. (4), Bonet-Lok corrected")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("force per mass [N/kg]")
-    ax.set_title("Pressure force on the mid line")
+    ax.set_title("mid line (edges: truncated kernel support)", fontsize=10)
     ax.legend(fontsize=8)
+    floor = 1e-16
+    for col, style, lab in (("force_sph_plain", "o", "plain"), ("force_sph_corrected", ".", "corrected")):
+        err = np.maximum(np.abs(df[col] - f_ref) / abs(f_ref or 1.0), floor)
+        ax2.semilogy(df.x, err, style, ms=3, mfc="none" if style == "o" else None, label=lab)
+    ax2.axhline(1e-4, color="r", ls="--", lw=1, label="target 1e-4 (interior)")
+    ax2.axhline(2.6e-3 / 1.0, color="gray", ls=":", lw=1, label="paper 0.26 %")
+    ax2.set_xlabel("x [m]")
+    ax2.set_ylabel("relative error")
+    ax2.legend(fontsize=8)
     fig.tight_layout()
     return fig
 
