@@ -14,9 +14,21 @@ no-slip ghost velocities.  Physics: viscosity only (Morris et al. 1997, or the p
 kernel Laplacian), no pressure, no density update, no gravity.  Velocities stay along x, so
 each layer slides rigidly and the particles never leave their y.
 
+Accuracy (errors relative to u0, Wendland C2, h = 2 dx):
+
+* Morris's regulariser eta^2 = 0.01 h^2 weakens the nearest pairs (r = dx: r^2/(r^2 + eta^2) =
+  1/1.04) and makes nu act 1.5 % low at every spacing, an error floor of ~0.4 %; the cases use
+  eta^2 = 1e-6 h^2 (particles never come closer than ~0.2 dx here).  What is left of the lattice
+  error (nu 0.08 % low) stays below the first-order error of the wall extrapolation down to about
+  gap/80, and is what flattens the convergence beyond.
+* The eq. (6) kernel-Laplacian sum is 1.2 % high on the lattice (nu acts 1.2 % high): its error
+  stalls near 0.2 %; its Laplacian changes sign inside the support, so on disordered particles
+  (or with the cubic spline at h/dx = 1.5) it is anti-diffusive and diverges at any dt.
+
 Time step: the viscous limit 0.125 h^2/nu (Morris et al. 1997) with the CFL and force limits
-of :func:`sph.integrate.time_step`; a step forced above it (``dt=``) grows the shortest mode
-until the speed check (|v| <= 2 u0: the exact solution never leaves [0, u0]) stops the run.
+of :func:`sph.integrate.time_step`.  Measured stability (forced dt): Morris up to ~2.35 x that
+limit, eq. (6) up to ~6 x; beyond, the shortest mode grows until the speed check (|v| <= 2 u0:
+the exact solution never leaves [0, u0]) stops the run as diverged.
 """
 from __future__ import annotations
 
@@ -41,7 +53,8 @@ from ._common import run_simulation
 EQUATIONS = "(6)"
 FORMS = ("morris", "laplacian")
 DEFAULT_LAYERS = 40          # fluid layers across the gap when dx = 0
-MIN_LAYERS = 8               # fewer and the walls' kernel supports overlap across the gap
+QUICK_LAYERS = 20            # Config.quick()
+MIN_LAYERS = 8               # at h = 2 dx, fewer layers and a fluid particle's support reaches both plates
 SKIN = 0.15                  # Verlet skin / h (Simulation's default), sizes the periodic strip
 N_OUTPUTS = 4                # profiles at t_end and three earlier times (default output_every)
 RHO0 = 1000.0                # any density: the viscous acceleration depends on nu only
@@ -55,12 +68,13 @@ class CouetteConfig(StepConfig):
     u0: float = param(1e-3, positive=True, help="initial fluid speed along the plates [m/s]")
     t_end: float = param(0.25, positive=True, help="end time [s] (default 0.25 gap^2/nu)")
     dx: float = param(0.0, nonnegative=True, help=f"particle spacing [m]; 0 = gap/{DEFAULT_LAYERS}")
-    viscosity: str = param("morris", choices=FORMS, help="viscous term: Morris 1997 or eq. (6) kernel Laplacian")
+    viscosity: str = param("morris", choices=FORMS,
+                           help="viscous term: Morris 1997 or the eq. (6) kernel Laplacian")
     compare: bool = param(True, help="also run the other viscosity form and report its errors")
     jitter: float = param(0.0, nonnegative=True, max=0.4,
                           help="random offset of the fluid particles, fraction of dx (a disordered start)")
     eta2: float = param(1e-6, positive=True, max=0.1,
-                        help="Morris regulariser eta^2/h^2 (Morris 1997 used 0.01: nu ~1.4 % low at h/dx = 2)")
+                        help="Morris regulariser eta^2/h^2 (Morris 1997: 0.01, nu 1.5 % low at h/dx = 2)")
 
     @property
     def spacing(self) -> float:
@@ -80,7 +94,7 @@ class CouetteConfig(StepConfig):
         return self.output_every if self.output_every > 0 else self.t_end / N_OUTPUTS
 
     def output_times(self) -> np.ndarray:
-        """The times Simulation.run calls back at (after t = 0): multiples of the interval, and t_end."""
+        """The times Simulation.run calls back at after t = 0: multiples of the interval, and t_end."""
         k = np.arange(1, int(self.t_end / self.output_interval + 1e-9) + 1) * self.output_interval
         return np.append(k[k < self.t_end * (1 - 1e-12)], self.t_end)
 
@@ -89,14 +103,24 @@ class CouetteConfig(StepConfig):
         """The viscous time-step limit 0.125 h^2/nu (Morris, Fox & Zhu 1997)."""
         return 0.125 * self.h**2 / self.nu
 
+    @property
+    def strip_columns(self) -> int:
+        # a periodic axis must hold three cells of the neighbour cut-off (support + skin)
+        return int(math.ceil(3.0 * (SUPPORT + SKIN) * self.h / self.spacing * (1 + 1e-9)))
+
+    @property
+    def strip_width(self) -> float:
+        """Length of the periodic strip along the plates [m]."""
+        return self.strip_columns * self.spacing
+
     def check(self):
         n = self.gap / self.spacing
         if abs(n - round(n)) > 1e-6 * n:
-            raise ConfigError(f"parameter 'dx' ({self.dx:g} m) must divide gap ({self.gap:g} m) into whole layers "
-                              f"(gap/dx = {n:.6g})")
+            raise ConfigError(f"parameter 'dx' ({self.dx:g} m) must divide gap ({self.gap:g} m) into "
+                              f"whole layers (gap/dx = {n:.6g})")
         if round(n) < MIN_LAYERS:
-            raise ConfigError(f"parameter 'gap' ({self.gap:g} m) must hold at least {MIN_LAYERS} particle layers "
-                              f"of dx = {self.spacing:g} m (it holds {n:.3g})")
+            raise ConfigError(f"parameter 'gap' ({self.gap:g} m) must hold at least {MIN_LAYERS} "
+                              f"particle layers of dx = {self.spacing:g} m (it holds {n:.3g})")
         t_min = T_MIN_FRACTION * self.gap**2 / self.nu
         t_first = float(self.output_times()[0])
         if t_first < t_min:
@@ -104,20 +128,11 @@ class CouetteConfig(StepConfig):
             raise ConfigError(f"parameter '{what}': the first output time {t_first:.4g} s is earlier than "
                               f"{T_MIN_FRACTION:g} gap^2/nu = {t_min:.4g} s, where the reference is not "
                               f"yet accurate to 1e-4 u0")
-        check_memory(self._strip_columns() * (n + 2 * wall_layers(self.h, self.spacing)), 2)
-
-    def _strip_columns(self) -> int:
-        # a periodic axis must hold three cells of the neighbour cut-off (support + skin)
-        return int(math.ceil(3.0 * (SUPPORT + SKIN) * self.h / self.spacing * (1 + 1e-9)))
-
-    @property
-    def strip_width(self) -> float:
-        """Length of the periodic strip along the plates [m]."""
-        return self._strip_columns() * self.spacing
+        check_memory(self.strip_columns * (n + 2 * wall_layers(self.h, self.spacing)), 2)
 
     @classmethod
     def quick(cls):
-        return cls(dx=5e-5)
+        return cls(dx=cls().gap / QUICK_LAYERS)
 
 
 def build(cfg: CouetteConfig, moving: bool) -> Particles:
@@ -144,48 +159,53 @@ def build(cfg: CouetteConfig, moving: bool) -> Particles:
     )
 
 
-def _simulate(cfg: CouetteConfig, form: str, moving: bool, out_dir, vtk, progress, desc):
-    """One SPH run with viscosity ``form``; returns (outcome, recorded (t, y, u) arrays, n particles)."""
+def make_simulation(cfg: CouetteConfig, form: str, moving: bool) -> Simulation:
+    """The scene with viscosity ``form`` ("morris" | "laplacian"), ready to run."""
     pa = build(cfg, moving)
-    dx = cfg.spacing
-    t_wall = (wall_layers(cfg.h, dx) + 1) * dx
-    # Model no more than the scene needs: no pressure (c0 = 0), no density update, no gravity.
+    t_wall = (wall_layers(cfg.h, cfg.spacing) + 1) * cfg.spacing
+    # Model no more than the scene needs: no pressure (c0 = 0), no density update, no gravity;
+    # the wall pass then extrapolates only the no-slip ghost velocity.
     ph = Physics(h=cfg.h, kernel=cfg.kernel, rho0=RHO0, density="fixed", pressure=False,
                  viscosity=form, nu=cfg.nu, eta2=cfg.eta2, v_limit=2.0 * cfg.u0)
-    sim = Simulation(pa, ph, lo=(0.0, -t_wall), hi=(cfg.strip_width, cfg.gap + t_wall), periodic=(True, False),
-                     cfl=cfg.cfl, dt=cfg.dt, skin=SKIN)
-    fluid = pa.kind == FLUID
+    return Simulation(pa, ph, lo=(0.0, -t_wall), hi=(cfg.strip_width, cfg.gap + t_wall),
+                      periodic=(True, False), cfl=cfg.cfl, dt=cfg.dt, skin=SKIN)
+
+
+def _simulate(cfg: CouetteConfig, form: str, moving: bool, out_dir, vtk, progress, desc):
+    """One SPH run: (outcome, recorded t (n_t,), y and u (n_t, n_fluid) of the fluid, n particles)."""
+    sim = make_simulation(cfg, form, moving)
+    fluid = sim.pa.kind == FLUID
     rec = {"t": [], "y": [], "u": []}
 
     def record(s):
-        if s.t <= 0.0:
+        if s.t <= 0.0:  # profiles at the output times after the start
             return
         rec["t"].append(s.t)
         rec["y"].append(s.pa.x[fluid, 1].copy())
         rec["u"].append(s.pa.v[fluid, 0].copy())
 
     out = run_simulation(sim, cfg.t_end, cfg.output_interval, record, out_dir, vtk, progress, desc=desc)
-    return out, {k: np.array(v) for k, v in rec.items()}, pa.n
+    return out, {k: np.array(v) for k, v in rec.items()}, sim.pa.n
 
 
-def _layer_table(cfg, rec):
-    """Per-layer means of the recorded particles: t, y, u_sph, u_sph_std (one row per layer and time)."""
-    dx = cfg.spacing
+def _layer_table(cfg: CouetteConfig, rec) -> pd.DataFrame:
+    """Per-layer means of the recorded particles: t, y, u_sph, u_sph_std (rows: layers within each time)."""
+    n = cfg.n_layers
     rows = []
     for t, y, u in zip(rec["t"], rec["y"], rec["u"]):
-        layer = np.clip(np.floor(y / dx).astype(int), 0, cfg.n_layers - 1)
-        cnt = np.bincount(layer, minlength=cfg.n_layers)
-        y_m = np.bincount(layer, y, cfg.n_layers) / cnt
-        u_m = np.bincount(layer, u, cfg.n_layers) / cnt
-        u_s = np.sqrt(np.maximum(np.bincount(layer, u * u, cfg.n_layers) / cnt - u_m**2, 0.0))
+        layer = np.clip(np.floor(y / cfg.spacing).astype(int), 0, n - 1)
+        cnt = np.bincount(layer, minlength=n)
+        u_m = np.bincount(layer, u, n) / cnt
+        u_s = np.sqrt(np.maximum(np.bincount(layer, u * u, n) / cnt - u_m**2, 0.0))
+        y_m = np.bincount(layer, y, n) / cnt
         rows.append(pd.DataFrame({"t": t, "y": y_m, "u_sph": u_m, "u_sph_std": u_s}))
     return pd.concat(rows, ignore_index=True)
 
 
-def _errors(cfg, rec, moving):
-    """Errors of every recorded particle against the FE reference at its own y, relative to u0."""
-    y = rec["y"][0]
-    u_ref = solve_couette(y, rec["t"], cfg.u0, cfg.gap, cfg.nu, moving)     # (n_t, n_fluid)
+def _errors(cfg: CouetteConfig, rec, moving: bool):
+    """(L2, Linf, per-time table) of every recorded particle against the FE reference at its own y,
+    relative to u0."""
+    u_ref = solve_couette(rec["y"][0], rec["t"], cfg.u0, cfg.gap, cfg.nu, moving)     # (n_t, n_fluid)
     e = (rec["u"] - u_ref) / cfg.u0
     per_t = pd.DataFrame({"t": rec["t"], "l2_rel_error": np.sqrt(np.mean(e * e, axis=1)),
                           "linf_rel_error": np.max(np.abs(e), axis=1)})
@@ -199,59 +219,84 @@ def run_couette(cfg: CouetteConfig, name: str, moving: bool, out_dir=None, vtk: 
     runs = {}
     for k, form in enumerate(forms):
         t_form = time.perf_counter()
-        out, rec, n_particles = _simulate(cfg, form, moving, out_dir if k == 0 else None, vtk and k == 0, progress,
-                                f"{name} ({form})")
+        first = k == 0  # VTK frames of the chosen form only
+        out, rec, n_particles = _simulate(cfg, form, moving, out_dir if first else None, vtk and first,
+                                          progress, f"{name} ({form})")
         runs[form] = (out, rec, time.perf_counter() - t_form)
     main_out, main_rec, _ = runs[cfg.viscosity]
-    series_fn = couette_moving if moving else couette_fixed
+    n_out = len(main_rec["t"])
 
-    metrics = {"n_layers": cfg.n_layers, "dt_viscous_limit": cfg.dt_viscous,
-               "dt_max": main_out.stats.dt_max, "n_outputs": len(main_rec["t"])}
+    dt_max = float(main_out.stats.dt_max)
+    metrics = {"n_layers": cfg.n_layers, "n_fluid": int(main_rec["y"].shape[1]) if n_out else 0,
+               "dt_viscous_limit": cfg.dt_viscous, "dt_max": dt_max,
+               "dt_over_viscous_limit": dt_max / cfg.dt_viscous, "n_outputs": n_out}
     series = {}
-    if len(main_rec["t"]):
+    if n_out:
         prof = _layer_table(cfg, main_rec)
-        # rows run over layers within each time; particles keep their y, so one FE solve serves all
-        y_layers = prof.y.to_numpy()[: cfg.n_layers]
-        prof["u_ref"] = solve_couette(y_layers, main_rec["t"], cfg.u0, cfg.gap, cfg.nu, moving).ravel()
-        prof["u_series"] = series_fn(prof.y.to_numpy(), prof.t.to_numpy(), cfg.u0, cfg.gap, cfg.nu)
+        # particles keep their y, so one FE solve on the layer means serves every output time
+        prof["u_ref"] = solve_couette(prof.y.to_numpy()[: cfg.n_layers], main_rec["t"], cfg.u0, cfg.gap,
+                                      cfg.nu, moving).ravel()
+        exact = couette_moving if moving else couette_fixed
+        prof["u_series"] = exact(prof.y.to_numpy(), prof.t.to_numpy(), cfg.u0, cfg.gap, cfg.nu)
         series["profiles.csv"] = prof
         metrics["ref_vs_series_max"] = float(np.max(np.abs(prof.u_ref - prof.u_series)) / cfg.u0)
     per_time = []
     for form, (out, rec, secs) in runs.items():
         metrics[f"sph_time_s_{form}"] = secs
+        # 1 when that form's run stopped (its errors are then absent; the reason is in result.extra)
+        metrics[f"diverged_{form}"] = int(out.status != "ok")
         if out.status != "ok":
             continue
         l2, linf, per_t = _errors(cfg, rec, moving)
         metrics[f"l2_rel_error_{form}"] = l2
         metrics[f"linf_rel_error_{form}"] = linf
         per_time.append(per_t.assign(viscosity=form))
-        if form != cfg.viscosity and "profiles.csv" in series:
+        if form != cfg.viscosity and n_out == len(rec["t"]):
             series["profiles.csv"][f"u_sph_{form}"] = _layer_table(cfg, rec).u_sph.to_numpy()
     if main_out.status == "ok":
         metrics["l2_rel_error"] = metrics[f"l2_rel_error_{cfg.viscosity}"]
         metrics["linf_rel_error"] = metrics[f"linf_rel_error_{cfg.viscosity}"]
     if per_time:
         series["errors.csv"] = pd.concat(per_time, ignore_index=True)
-    res = CaseResult(name, main_out.status,
-                     config_params(cfg, dx=cfg.spacing, h=cfg.h, strip_width=cfg.strip_width, moving=moving),
-                     n_particles, main_out.n_steps, time.perf_counter() - t0, metrics, series, main_out.reason)
+    params = config_params(cfg, dx=cfg.spacing, h=cfg.h, strip_width=cfg.strip_width, moving=moving)
+    res = CaseResult(name, main_out.status, params, n_particles, main_out.n_steps, time.perf_counter() - t0,
+                     metrics, series, main_out.reason,
+                     extra={"reasons": {f: o.reason for f, (o, _, _) in runs.items() if o.reason}})
     if out_dir is not None:
         res.write(out_dir)
     return res
 
 
 def couette_sweep(cfg_cls) -> dict:
-    """Accuracy against cost: both forms at three spacings (halving), and the Laplacian form on a
-    jittered start (disordered particles)."""
+    """Accuracy against cost: both forms at three spacings (halving), Morris with its original
+    regulariser (the eta floor), and both forms on a jittered start (disordered particles)."""
     gap = cfg_cls().gap
+    one = {"compare": False}
     return dict(metric="l2_rel_error",
                 dx=tuple(gap / n for n in (20, 40, 80)),
                 quick_dx=tuple(gap / n for n in (10, 20, 40)),
-                variants={"Morris 1997": {"viscosity": "morris", "compare": False},
-                          "eq. (6) Laplacian": {"viscosity": "laplacian", "compare": False},
-                          "Morris, jitter 0.1 dx": {"viscosity": "morris", "compare": False, "jitter": 0.1},
-                          "eq. (6), jitter 0.1 dx": {"viscosity": "laplacian", "compare": False, "jitter": 0.1}},
+                variants={"Morris 1997": {**one, "viscosity": "morris"},
+                          "eq. (6) Laplacian": {**one, "viscosity": "laplacian"},
+                          "Morris, eta^2 = 0.01 h^2": {**one, "viscosity": "morris", "eta2": 0.01},
+                          "Morris, jitter 0.1 dx": {**one, "viscosity": "morris", "jitter": 0.1},
+                          "eq. (6), jitter 0.1 dx": {**one, "viscosity": "laplacian", "jitter": 0.1}},
                 order=1.0)
+
+
+def couette_stability_map(cfg_cls, name: str, quick: bool) -> dict:
+    """Stable / noisy / diverged over the forced time step (in units of 0.125 h^2/nu) for both forms;
+    "noisy" = status ok but l2_rel_error above the issue's 1 % target (read from thresholds.toml)."""
+    from reports.thresholds import load
+
+    cfg = cfg_cls.quick() if quick else cfg_cls()
+    target = next(b.max for b in load()
+                  if b.case == name and b.metric == "l2_rel_error_morris" and b.mode == "full")
+    return dict(title=f"{name}: forced dt at dx = gap/{cfg.n_layers}", x_param="dt",
+                x_label="dt / (0.125 h^2/nu)", x_values=(0.5, 1.0, 2.0, 2.4, 3.0, 6.0, 8.0),
+                y_label="viscosity", y_values={"Morris 1997": {"viscosity": "morris"},
+                                               "eq. (6) Laplacian": {"viscosity": "laplacian"}},
+                noise_metric="l2_rel_error", noise_bound=target, base={"compare": False},
+                x_to_overrides=lambda f: {"dt": f * cfg.dt_viscous})
 
 
 def plot_couette(result: CaseResult, title: str):
@@ -277,12 +322,12 @@ def plot_couette(result: CaseResult, title: str):
     ax.set_title(f"Couette flow, {title}")
     err = result.series.get("errors.csv")
     if err is not None:
-        for f, g in err.groupby("viscosity"):
-            ax2.semilogy(g.t, g.l2_rel_error, "o-", label=f"{f}: L2")
-            ax2.semilogy(g.t, g.linf_rel_error, "s--", mfc="none", label=f"{f}: Linf")
+        for k, (f, g) in enumerate(err.groupby("viscosity")):
+            ax2.semilogy(g.t, g.l2_rel_error, "o-", color=f"C{k}", label=f"{f}: L2")
+            ax2.semilogy(g.t, g.linf_rel_error, "s--", color=f"C{k}", mfc="none", label=f"{f}: Linf")
         ax2.set_xlabel("t [s]")
         ax2.set_ylabel("error / u0")
         ax2.legend(fontsize=7)
-    ax2.set_title(f"dx = gap/{result.metrics.get('n_layers', '?')}")
+    ax2.set_title(f"errors against scikit-fem, dx = gap/{result.metrics.get('n_layers', '?')}")
     fig.tight_layout()
     return fig

@@ -10,11 +10,12 @@ from dataclasses import dataclass
 
 from sph.case import CaseResult
 
-from ._couette import EQUATIONS, CouetteConfig, couette_sweep, plot_couette, run_couette
+from ._couette import (EQUATIONS, CouetteConfig, couette_stability_map, couette_sweep, plot_couette,
+                       run_couette)
 
 NAME = "couette-fixed"
 DESCRIPTION = "viscous decay between two fixed plates vs scikit-fem and the series (paper Fig. 5)"
-__all__ = ["NAME", "DESCRIPTION", "EQUATIONS", "Config", "run", "plot", "SWEEP"]
+__all__ = ["NAME", "DESCRIPTION", "EQUATIONS", "Config", "run", "plot", "SWEEP", "stability_map"]
 
 
 @dataclass(frozen=True)
@@ -31,6 +32,10 @@ def plot(result: CaseResult):
 
 
 SWEEP = couette_sweep(Config)
+
+
+def stability_map(quick: bool) -> dict:
+    return couette_stability_map(Config, NAME, quick)
 
 
 if __name__ == "__main__":

@@ -77,7 +77,7 @@ class Physics:
     move: bool = True                     # False: particles stay put (conduction scenes)
     rho_tol: float = 0.2                  # divergence check: |rho/rho0 - 1| <= rho_tol
     v_limit: float = 0.0                  # divergence check: fluid speed <= v_limit (0 = off)
-    eta2: float = 0.01                    # eta^2/h^2 regulariser of the Morris and Monaghan terms (Morris 1997)
+    eta2: float = 0.01                    # eta^2/h^2 in the Morris and Monaghan denominators (Morris 1997)
 
     def __post_init__(self):
         if self.density not in ("continuity", "summation", "fixed"):
@@ -114,7 +114,12 @@ class Simulation:
 
     def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
                  moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
-                 alpha_thermal: float = 0.0, skin: float = 0.15):
+                 alpha_thermal: float = 0.0, skin: float = 0.15, wall_temperature=None):
+        # wall_temperature: optional callable(particles) -> (N,) temperatures the conduction
+        # term uses (fluid entries = their own T); lets walls present an image temperature
+        # (a mirrored Dirichlet or insulated boundary) while their own T stays fixed, as the
+        # wall pass does for the no-slip ghost velocity.  None: every particle's own T.
+        self.wall_temperature = wall_temperature
         self.pa = particles
         self.ph = physics
         dim = particles.dim
@@ -220,7 +225,8 @@ class Simulation:
         if self._correction is not None:
             self._correction(pa.x, pa.m, pa.rho, pa.kind, start, nbr, self.grid.box_len, prm, self.L)
         t0 = self._timed("density", t0)
-        self._forces(pa.x, pa.v, pa.vv, pa.rho, pa.p, pa.m, pa.kind, pa.T, pa.k, start, nbr,
+        temp = pa.T if self.wall_temperature is None else self.wall_temperature(pa)
+        self._forces(pa.x, pa.v, pa.vv, pa.rho, pa.p, pa.m, pa.kind, temp, pa.k, start, nbr,
                      self.grid.box_len, self.L, prm, self.acc, self.dH)
         for hook in self.force_hooks:
             hook(self)
