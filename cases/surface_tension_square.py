@@ -1,27 +1,47 @@
 """A square of liquid that surface tension alone pulls into a circle (paper sec. 3.3, Fig. 8).
 
 A 2D square drop of side ``side`` in a void, no gravity, no walls: Tait pressure, Morris
-viscosity, continuity density with delta-SPH, and colour-field surface tension
-(sph.terms.surface_tension) with ``curvature=divergence`` (CSF, Brackbill et al. 1992,
-Morris 2000) or ``curvature=laplacian`` (the paper's eq. 8).  Checked beyond the shape:
+viscosity, continuity density, and colour-field surface tension (sph.terms.surface_tension)
+with ``curvature=divergence`` (CSF, Brackbill et al. 1992, Morris 2000) or
+``curvature=laplacian`` (the paper's eq. 8).  Checked beyond the shape:
 
 * Laplace's law: at rest the pressure inside is sigma / R in 2D (ambient 0), R = sqrt(A / pi)
-  from the drop's area A = sum m / rho;
+  from the drop's area A = sum m / rho; ``laplace_dp`` is the mean pressure of the particles
+  within R/2 of the centre;
 * spurious currents: colour-field methods never reach rest exactly; ``parasitic_speed_max``
-  is the largest speed at t_end, and mu u / sigma its capillary number;
-* relaxation: the kinetic energy at t_end against its peak.
+  is the largest speed at t_end, and ``parasitic_capillary_number`` = mu u / sigma;
+* relaxation: ``ke_end_over_peak``, the kinetic energy at t_end over its peak (at the outputs);
+* the shape: ``radius_std_rel`` = std / mean of the distance from the centre of the outer row
+  (colour below SURFACE_COLOUR; a flat edge row has c = 0.69, the next 0.93).
 
 Scales.  Capillary time t_c = sqrt(rho R^3 / sigma), capillary speed u_c = R / t_c =
 sqrt(sigma / (rho R)), Ohnesorge number Oh = mu / sqrt(rho sigma R) = nu / (R u_c).  The
 defaults (a 1 mm square of a viscous liquid, sigma of water, nu = 1e-4 m^2/s) give Oh ~ 0.5:
-the drop is near critical damping and settles within a few t_c.  The sound speed is
-c0 = c_factor u_c, so the Laplace pressure compresses the drop by rho/rho0 - 1 = 1 / c_factor^2
-(c0^2 >> sigma / (rho R)) and c0 exceeds the capillary flow speeds by c_factor.  The time step
-is the least of the acoustic, force, viscous and capillary limits, the last
-0.25 sqrt(rho h^3 / (2 pi sigma)) (Brackbill 1992, Morris 2000).
+the drop is near critical damping and settles within a few t_c; t_end = 0.02 s ~ 12.7 t_c.
+The sound speed is c0 = c_factor u_c, so the Laplace pressure compresses the drop by
+rho/rho0 - 1 = 1 / c_factor^2 (c0^2 >> sigma / (rho R)) and c0 exceeds the capillary flow
+speeds by c_factor.  The time step is the least of the acoustic, force, viscous and capillary
+limits, the last 0.25 sqrt(rho h^3 / (2 pi sigma)) (Brackbill 1992, Morris 2000).  With
+c0 = c_factor u_c the ratio of the capillary to the acoustic limit is c_factor sqrt(h / (2 pi R))
+(1.7 at the quick spacing, 1.2 at the default): the acoustic limit binds whenever c0 is high
+enough for the Laplace pressure.
+
+Choices this case measured (the numbers are in the issue 5 notes):
+
+* delta-SPH is off by default.  The Molteni-Colagrossi diffusion (without a renormalised
+  gradient) smooths the density rise across the surface band that holds the Laplace pressure;
+  the surface tension then keeps pushing against it and the band drifts into pairs: with
+  delta = 0.1 the default run clumps and diverges at t ~ 2.3 t_c.
+* n_threshold = 0.05 (force ramped in from 0.05 / h to 0.1 / h): at 0.01-0.02 the normals of the
+  disordered interior (|n| h up to ~0.05) get curvature and the quick run is 17 % to 135 % off
+  Laplace or clumps.
+* the laplacian option (paper eq. 8) is reported beside the CSF: on a free surface lap c
+  carries an O(sigma / h) inward "surface pressure" that does not depend on the curvature, so
+  its Laplace pressure grows like R / h under refinement and it needs a large Oh to stay stable.
 
 Stability is watched at every output: ``min_pair_distance_rel`` (closest pair over dx, over the
-run: clumping) and ``n_ejected`` (particles farther than R + 2h from the centre at t_end).
+run: clumping; ``clumping_index`` is its inverse) and ``n_ejected`` (particles farther than
+R + 2h from the centre at t_end).  ``stability_map`` charts stable / clumping / diverged over Oh.
 """
 from __future__ import annotations
 
@@ -57,8 +77,9 @@ class Config(StepConfig):
     curvature: str = param("divergence", choices=("divergence", "laplacian"),
                            help="curvature: -div(n/|n|) (CSF) or the paper's eq. 8 lap(c)")
     c_factor: float = param(10.0, min=3.0, max=100.0, help="c0 = c_factor sqrt(sigma / (rho0 R))")
-    delta: float = param(0.1, nonnegative=True, max=1.0, help="delta-SPH coefficient")
-    n_threshold: float = param(0.01, positive=True, max=1.0, help="|grad c| threshold in units of 1/h")
+    delta: float = param(0.0, nonnegative=True, max=1.0, help="delta-SPH coefficient (off: see the module docstring)")
+    n_threshold: float = param(0.05, positive=True, max=1.0,
+                               help="|grad c| threshold in units of 1/h (force ramps in up to twice it)")
     dx: float = param(2.5e-5, positive=True, help="particle spacing [m]")
     t_end: float = param(0.02, positive=True, help="end time [s] (default ~12.7 capillary times)")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = t_end / 200)")
@@ -182,6 +203,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         "kinetic_energy_end": float(ke[-1]),
         "ke_end_over_peak": float(ke[-1] / ke.max()) if ke.max() > 0 else math.nan,
         "min_pair_distance_rel": float(df.min_pair_distance.min() / cfg.dx),
+        "clumping_index": float(cfg.dx / max(df.min_pair_distance.min(), 1e-300)),
         "n_ejected": int(np.sum(d["r"] > d["radius_area"] + 2 * h)),
         "centre_drift_rel": float(np.linalg.norm(d["centre"] - np.average(x0, axis=0, weights=pa.m))
                                   / d["radius_area"]),
@@ -196,7 +218,8 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     for name, count in sim.stats.dt_limit_counts.items():
         metrics[f"dt_steps_{name}"] = count
     series = {"shape.csv": df}
-    res = CaseResult(NAME, out.status, config_params(cfg, h=h, c0=cfg.c0, radius=cfg.radius), pa.n,
+    res = CaseResult(NAME, out.status, config_params(cfg, h=h, c0=cfg.c0, radius=cfg.radius,
+                                                  output_interval=output_every), pa.n,
                      out.n_steps, out.wall_time_s, metrics, series, out.reason,
                      extra={"x0": x0, "x": pa.x.copy(), "p": pa.p.copy()})
     if out_dir is not None:
@@ -229,7 +252,8 @@ def plot(result: CaseResult):
     ax.legend(fontsize=8)
     ax = axes[2]
     ax.semilogy(df.t, df.radius_std / df.radius_mean, label="radius std / mean")
-    ax.semilogy(df.t, np.maximum(df.kinetic_energy / df.kinetic_energy.max(), 1e-16), label="KE / peak")
+    moving = df.kinetic_energy > 0  # t = 0 starts at rest
+    ax.semilogy(df.t[moving], df.kinetic_energy[moving] / df.kinetic_energy.max(), label="KE / peak")
     ax.set_xlabel("t [s]")
     ax.legend(fontsize=8)
     ax.set_title("shape and relaxation")
@@ -237,12 +261,34 @@ def plot(result: CaseResult):
     return fig
 
 
+def stability_map(quick: bool) -> dict:
+    """Stable / noisy / diverged over the Ohnesorge number (set through nu, so t_end stays ~10 t_c)
+    for both curvature options; "noisy" = ran to t_end but some pair came closer than the
+    min_pair_distance_rel bound of thresholds.toml (clumping)."""
+    from reports.thresholds import load
+
+    cfg = Config.quick() if quick else Config()
+    closest = next(b.min for b in load() if b.case == NAME and b.metric == "min_pair_distance_rel")
+    nu_per_oh = cfg.radius * cfg.capillary_speed
+    return dict(title=f"{NAME}: Ohnesorge number at dx = side/{cfg.side / cfg.dx:.0f}, t_end = "
+                      f"{cfg.t_end / cfg.capillary_time:.0f} t_c",
+                x_param="nu", x_label="Oh = nu / sqrt(sigma R / rho)", x_values=(0.03, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5),
+                y_label="curvature", y_values={"divergence (CSF)": {"curvature": "divergence"},
+                                               "laplacian (eq. 8)": {"curvature": "laplacian"}},
+                noise_metric="clumping_index", noise_bound=1.0 / closest, base={},
+                x_to_overrides=lambda oh: {"nu": oh * nu_per_oh})
+
+
 SWEEP = dict(
     metric="rel_error_laplace",
     dx=(5.0e-5, 3.333e-5, 2.5e-5),
-    quick_dx=(5.0e-5,),
-    variants={"divergence (CSF)": {"curvature": "divergence"}, "laplacian (eq. 8)": {"curvature": "laplacian"}},
-    order=1.0,
+    quick_dx=(1.0e-4, 6.667e-5, 5.0e-5),
+    # the laplacian option diverges at the default Oh ~ 0.5; at Oh ~ 2.5 it runs on coarse spacings
+    variants={"divergence (CSF)": {"curvature": "divergence"},
+              "laplacian (eq. 8)": {"curvature": "laplacian"},
+              "laplacian (eq. 8), nu x 5": {"curvature": "laplacian", "nu": 5.0e-4},
+              "divergence (CSF), nu x 5": {"curvature": "divergence", "nu": 5.0e-4}},
+    order=1.0,  # one-sided (surface-band) first-order curvature; observed ~1.9 over side/10..side/40
 )
 
 

@@ -18,24 +18,33 @@ Two curvature options (``curvature=``):
 
       kappa_i = -div(n / |n|)_i,      a_i = sigma kappa_i n_i / (rho_i (1 - c_s))
 
-  The divergence is taken over the neighbours that have a reliable normal, with the
-  Bonet & Lok (1999) first-order correction built from those same neighbours,
+  The divergence is taken over the neighbours that have a reliable normal (weights omega_j,
+  below), with the Bonet & Lok (1999) first-order correction built from those same neighbours,
 
-      div(u)_i = sum_j V_j (u_j - u_i) . L_i grad_i W_ij,    L_i^-1 = -sum_j V_j F_ij x_ij (x) x_ij,
+      div(u)_i = sum_j w_j (u_j - u_i) . L_i grad_i W_ij,    L_i^-1 = -sum_j w_j F_ij x_ij (x) x_ij,
 
-  so that the truncated support at the surface (half the kernel is empty) does not halve
-  kappa (Morris 2000 renormalises with sum_j V_j W_ij instead, a zeroth-order correction).
+  with w_j = omega_j V_j, so that the truncated support at the surface (half the kernel is
+  empty) does not halve kappa (Morris 2000 renormalises with sum_j V_j W_ij instead, a
+  zeroth-order correction).  The stencil is one-sided, so kappa is first order: on a drop of
+  concentric rings kappa R comes out 1.18 at R = 10 dx and 1.05 at R = 30 dx (h = 2 dx).
 
-A particle gets a normal, and a force, only where |n_i| > n_threshold / h (Morris 2000 uses
-0.01 / h); below it n_i is numerical noise of the particle disorder and interior particles
-get no spurious force.
+A particle gets a normal, and a force, only where |n_i| > n_min = n_threshold / h (Morris 2000
+uses 0.01 / h); below it n_i is numerical noise of the particle disorder and interior particles
+get no spurious force.  The switch is a ramp, not a step,
+
+    omega_i = clamp((|n_i| - n_min) / n_min, 0, 1),
+
+which weights both the force of i and the share of neighbour j in the divergence, so that a
+particle crossing the threshold does not get (or lose) its full force in one step: with a
+step switch, pairs across the threshold were pushed together (clumping, then divergence).
 
 Free surface (a liquid against a void): the smoothed colour falls from 1 inside to
 c_s = 1/2 on the interface (the kernel half-space integral), so the particles carry only the
 part of the CSF delta function on their side, whose integral across the interface is
 1 - c_s = 1/2.  In a two-phase run the other half acts on the outer phase and reaches the
 liquid through the pressure; without an outer phase it would be lost and the drop would
-hold only half Laplace's pressure.  The divergence option therefore divides n_i by
+hold only half Laplace's pressure (sum_i V_i n_i over half a ring drop is 0.45-0.49 of the
+jump times the chord at R = 10-40 dx).  The divergence option therefore divides n_i by
 (1 - c_s): the integral of the surface force across the interface is then sigma kappa, as
 in Brackbill's continuum.  The laplacian option is left as the paper prints it: on a free
 surface lap c does not integrate to the curvature term (its d2c/ds2 part integrates to
@@ -50,13 +59,21 @@ import numpy as np
 from numba import njit, prange
 
 from ..neighbors import minimum_image
-from ..passes import P_H, P_NG, P_NW, KERNEL_ID, kernel_dw_q, kernel_lap_q, kernel_w
+from ..passes import KERNEL_ID, P_H, P_NG, P_NW, kernel_dw_q, kernel_lap_q, kernel_w
 
 CURVATURE_ID = {"laplacian": 0, "divergence": 1}
 C_INTERFACE = 0.5  # smoothed colour on a free surface: the half-space integral of W
 
 
 # ---------------------------------------------------------------- per-pair and per-particle terms
+@njit(cache=True, inline="always")
+def band_weight(n_norm, n_min):
+    """omega = clamp((|n| - n_min) / n_min, 0, 1): 0 in the interior, 1 well inside the surface band."""
+    if n_norm <= n_min:
+        return 0.0
+    return min((n_norm - n_min) / n_min, 1.0)
+
+
 @njit(cache=True, inline="always")
 def colour(v_j, w_ij):
     """c_i = sum_j V_j W_ij (paper eq. 7 with A = c, colour 1 on every liquid particle)."""
@@ -76,16 +93,16 @@ def colour_laplacian(v_j, lap_w_ij):
 
 
 @njit(cache=True, inline="always")
-def laplacian_acceleration(sigma, rho_i, lap_c_i, n_k, n_norm):
-    """Component k of the paper's eq. (8): -(sigma / rho_i) lap c_i n_k / |n|."""
-    return -sigma / rho_i * lap_c_i * n_k / n_norm
+def laplacian_acceleration(sigma, rho_i, lap_c_i, n_k, n_norm, omega_i):
+    """Component k of the paper's eq. (8), switched by omega_i: -omega_i (sigma / rho_i) lap c_i n_k / |n|."""
+    return -omega_i * sigma / rho_i * lap_c_i * n_k / n_norm
 
 
 @njit(cache=True, inline="always")
-def csf_acceleration(sigma, rho_i, kappa_i, n_k, colour_jump):
-    """Component k of the CSF force per mass sigma kappa_i n_k / (rho_i colour_jump)
+def csf_acceleration(sigma, rho_i, kappa_i, n_k, colour_jump, omega_i):
+    """Component k of the CSF force per mass omega_i sigma kappa_i n_k / (rho_i colour_jump)
     (Brackbill et al. 1992, eq. 13; Morris 2000, eq. 12); colour_jump = 1 - c_s on a free surface."""
-    return sigma * kappa_i * n_k / (rho_i * colour_jump)
+    return omega_i * sigma * kappa_i * n_k / (rho_i * colour_jump)
 
 
 # ---------------------------------------------------------------- passes
@@ -135,9 +152,9 @@ def make_colour_pass(dim: int, kid: int):
 
 @lru_cache(maxsize=None)
 def make_divergence_curvature_pass(dim: int, kid: int):
-    """kappa_i = -div(n / |n|)_i over neighbours with a normal (|n_j| > n_min), with the
-    Bonet & Lok correction matrix of that neighbour set; kappa = 0 where |n_i| <= n_min or
-    the set is degenerate (det of the moment matrix below 1e-6: collinear neighbours)."""
+    """kappa_i = -div(n / |n|)_i over neighbours with a normal, weighted by omega_j, with the
+    Bonet & Lok correction matrix of that weighted neighbour set; kappa = 0 where |n_i| <= n_min
+    or the set is degenerate (det of the moment matrix below 1e-6: collinear neighbours)."""
     DIM, KID = dim, kid
 
     @njit(cache=True, parallel=True)
@@ -173,7 +190,7 @@ def make_divergence_curvature_pass(dim: int, kid: int):
                 q = math.sqrt(r2) / h
                 if q >= 2.0:
                     continue
-                f = ng * kernel_dw_q(KID, q) * m[j] / rho[j]
+                f = ng * kernel_dw_q(KID, q) * m[j] / rho[j] * band_weight(nj, n_min)
                 for a in range(DIM):
                     for b in range(DIM):
                         mat[a, b] -= f * d[a] * d[b]
@@ -190,11 +207,11 @@ def make_divergence_curvature_pass(dim: int, kid: int):
     return divergence_curvature
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)  # O(N), no neighbours: a parallel region would cost more than it saves
 def add_laplacian_force(acc, kind, rho, n, lap_c, sigma, n_min):
-    """acc_i += paper eq. (8) for fluid i with |n_i| > n_min."""
+    """acc_i += paper eq. (8), weighted by omega_i, for fluid i with |n_i| > n_min."""
     dim = acc.shape[1]
-    for i in prange(acc.shape[0]):
+    for i in range(acc.shape[0]):
         if kind[i] != 0:
             continue
         nn = 0.0
@@ -202,23 +219,26 @@ def add_laplacian_force(acc, kind, rho, n, lap_c, sigma, n_min):
             nn += n[i, k] * n[i, k]
         nn = math.sqrt(nn)
         if nn > n_min:
+            om = band_weight(nn, n_min)
             for k in range(dim):
-                acc[i, k] += laplacian_acceleration(sigma, rho[i], lap_c[i], n[i, k], nn)
+                acc[i, k] += laplacian_acceleration(sigma, rho[i], lap_c[i], n[i, k], nn, om)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)  # O(N), no neighbours: a parallel region would cost more than it saves
 def add_csf_force(acc, kind, rho, n, kappa, sigma, n_min, colour_jump):
-    """acc_i += sigma kappa_i n_i / (rho_i colour_jump) for fluid i with |n_i| > n_min."""
+    """acc_i += omega_i sigma kappa_i n_i / (rho_i colour_jump) for fluid i with |n_i| > n_min."""
     dim = acc.shape[1]
-    for i in prange(acc.shape[0]):
+    for i in range(acc.shape[0]):
         if kind[i] != 0:
             continue
         nn = 0.0
         for k in range(dim):
             nn += n[i, k] * n[i, k]
-        if math.sqrt(nn) > n_min:
+        nn = math.sqrt(nn)
+        if nn > n_min:
+            om = band_weight(nn, n_min)
             for k in range(dim):
-                acc[i, k] += csf_acceleration(sigma, rho[i], kappa[i], n[i, k], colour_jump)
+                acc[i, k] += csf_acceleration(sigma, rho[i], kappa[i], n[i, k], colour_jump, om)
 
 
 # ---------------------------------------------------------------- the force hook
@@ -234,13 +254,13 @@ class SurfaceTensionHook:
     Simulation.evaluate after the fused force pass, on the same neighbour list).
 
     After each call it holds the fields of the last evaluation: ``colour`` (N,),
-    ``normal`` (N, d) = grad c, ``lap_colour`` (N,), ``curvature`` (N,) (divergence
-    option; for the laplacian option the implied -lap c / |n|), and ``surface`` (N,) bool,
-    the particles with |n| above the threshold.
+    ``normal`` (N, d) = grad c, ``lap_colour`` (N,), ``curvature`` (N,) (kappa of the
+    divergence option; :meth:`implied_curvature` gives it for both options), and ``surface``
+    (N,) bool, the particles with |n| above the threshold.
     """
 
     def __init__(self, n_particles: int, dim: int, kernel: str, curvature: str, sigma: float,
-                 h: float, n_threshold: float = 0.01):
+                 h: float, n_threshold: float = 0.05):
         if curvature not in CURVATURE_ID:
             raise ValueError(f"curvature must be one of {'|'.join(CURVATURE_ID)}, got {curvature!r}")
         self.curvature_option = curvature
@@ -285,11 +305,12 @@ class SurfaceTensionHook:
 
 
 def make_surface_tension_hook(n_particles: int, dim: int, kernel: str, curvature: str, sigma: float,
-                              h: float, n_threshold: float = 0.01) -> SurfaceTensionHook:
+                              h: float, n_threshold: float = 0.05) -> SurfaceTensionHook:
     """A force hook for :class:`sph.simulation.Simulation` (``force_hooks=[hook]``).
 
     curvature: ``laplacian`` (paper eq. 8) or ``divergence`` (CSF, kappa = -div n/|n|);
     sigma: surface tension [N/m] (in 2D per unit depth, so sigma / R is a pressure);
-    n_threshold: |n| threshold in units of 1/h below which a particle gets no normal and no force.
+    n_threshold: |n| threshold in units of 1/h below which a particle gets no normal and no force;
+    the force ramps in up to twice the threshold (omega in the module docstring).
     """
     return SurfaceTensionHook(n_particles, dim, kernel, curvature, sigma, h, n_threshold)
