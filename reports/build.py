@@ -119,8 +119,8 @@ def _execute(tasks, jobs, progress=True):
     from tqdm import tqdm
 
     results = []
-    if jobs <= 1:
-        _worker_init()
+    if jobs <= 1:  # in this process: its Numba threads are whatever it already runs with
+        os.environ.setdefault("MPLBACKEND", "Agg")
         bar = tqdm(total=len(tasks), desc="verify", disable=not progress)
         for t in tasks:
             bar.set_postfix_str(f"{t['case']} {t['kind']} {t.get('overrides', {})}"[:60])

@@ -1,0 +1,147 @@
+"""``sph bench``: particle-steps per second of a scene, compile time excluded.
+
+Runs S steps of the dam break scaled to about N particles (fluid and walls) after a
+warm-up, and reports particle-steps per second, neighbour interactions per second (pairs
+inside the kernel support, both passes of a step), the time split by phase, the compile
+(or cache-load) time of the first evaluation and step separately, and the memory per
+particle (arrays held by the simulation, and the process's peak resident set).
+
+The scene is the same ``cases._dam_break`` builds for ``sph run dam-break-2d``; the steps
+measured are the first S after release (the column collapsing), at the adaptive dt.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import resource
+import sys
+import time
+
+
+def _scene(case: str, n_target: int):
+    from cases import _dam_break as db
+    from cases import get_case
+
+    mod = get_case(case)
+    dim = 3 if case.endswith("3d") else 2
+
+    def count(n_across):
+        cfg = mod.Config(n_across=n_across).resolved()
+        return cfg, db.estimate_particles(cfg, dim)
+
+    lo, hi = 4, 4000
+    while hi - lo > 1:  # particle count grows monotonically with n_across
+        mid = (lo + hi) // 2
+        if count(mid)[1] < n_target:
+            lo = mid
+        else:
+            hi = mid
+    cfg = min((count(lo), count(hi)), key=lambda c: abs(c[1] - n_target))[0]
+    return cfg, dim, db.make_simulation(cfg, dim)
+
+
+def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backend="cpu") -> dict:
+    import numba
+
+    if backend != "cpu":
+        raise SystemExit(f"sph: error: backend {backend!r} is not available in this build")
+    if threads:
+        numba.set_num_threads(threads)
+    t0 = time.perf_counter()
+    cfg, dim, sim = _scene(case, particles)
+    t_build = time.perf_counter() - t0
+    pa = sim.pa
+    t0 = time.perf_counter()
+    sim.evaluate()
+    dt, _ = sim.stable_dt()
+    sim.step(dt)
+    compile_s = time.perf_counter() - t0
+    for _ in range(3):  # warm-up: caches, page faults, first neighbour rebuilds
+        sim.step(sim.stable_dt()[0])
+    for k in sim.stats.split:
+        sim.stats.split[k] = 0.0
+    builds0 = sim.n_builds
+    pairs = 0
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        sim.step(sim.stable_dt()[0])
+        start, nbr = sim.neighbours
+        pairs += nbr.shape[0]
+    wall = time.perf_counter() - t0
+    n = pa.n
+    nbytes = pa.nbytes() + sim.acc.nbytes + sim.drho.nbytes + sim.dH.nbytes + sim.L.nbytes
+    start, nbr = sim.neighbours
+    nbytes += start.nbytes + nbr.nbytes + (sim._x_built.nbytes if sim._x_built is not None else 0)
+    split = {k: v / steps for k, v in sim.stats.split.items()}
+    passes = 2 if sim._density_rate is not None else 1
+    return {
+        "case": case, "backend": backend, "threads": numba.get_num_threads(), "particles": n,
+        "fluid_particles": int(pa.fluid.sum()), "dx": cfg.dx, "h_factor": cfg.h_factor, "kernel": cfg.kernel,
+        "steps": steps, "wall_s": wall, "step_ms": 1e3 * wall / steps,
+        "particle_steps_per_s": n * steps / wall,
+        "interactions_per_s": passes * pairs / wall,
+        "neighbours_per_particle": nbr.shape[0] / n,
+        "neighbour_rebuilds": sim.n_builds - builds0,
+        "compile_s": compile_s, "scene_build_s": t_build,
+        "bytes_per_particle": nbytes / n,
+        "peak_rss_bytes_per_particle": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / n,
+        "split": split,
+        "split_fraction": {k: v / (wall / steps) for k, v in split.items()},
+    }
+
+
+def _print(r: dict) -> None:
+    print(f"{r['case']} [{r['backend']}, {r['threads']} threads]: {r['particles']} particles "
+          f"({r['fluid_particles']} fluid), {r['steps']} steps")
+    print(f"  {r['particle_steps_per_s'] / 1e6:.3f} M particle-steps/s   {r['step_ms']:.2f} ms/step   "
+          f"{r['interactions_per_s'] / 1e6:.1f} M interactions/s   {r['neighbours_per_particle']:.1f} listed neighbours")
+    print(f"  compile/cache load {r['compile_s']:.1f} s   memory {r['bytes_per_particle']:.0f} B/particle "
+          f"(peak RSS {r['peak_rss_bytes_per_particle']:.0f} B/particle)   rebuilds {r['neighbour_rebuilds']}")
+    print("  split: " + ", ".join(f"{k} {100 * v:.0f}%" for k, v in r["split_fraction"].items()))
+
+
+def main(args) -> int:
+    if args.scaling:
+        return scaling(args)
+    r = measure(args.case, args.particles, args.steps, args.threads, args.backend)
+    if args.json:
+        print(json.dumps(r))
+    else:
+        _print(r)
+    return 0
+
+
+def scaling(args) -> int:
+    """Cost per particle-step over N (all threads) and the thread speed-up at args.particles,
+    each measurement in a fresh process so memory and thread pools do not interfere."""
+    import subprocess
+
+    rows = []
+    n_max = os.cpu_count() or 1
+    plan = [(n, 0) for n in (10_000, 30_000, 100_000, 300_000, 1_000_000)]
+    plan += [(args.particles, t) for t in range(1, n_max + 1)]
+    for n, t in plan:
+        steps = max(10, min(args.steps, int(2e7 / n)))
+        cmd = [sys.executable, "-m", "sph", "bench", "--case", args.case, "--particles", str(n),
+               "--steps", str(steps), "--threads", str(t), "--json"]
+        out = subprocess.run(cmd, capture_output=True, text=True)
+        if out.returncode != 0:
+            print(out.stderr.strip().splitlines()[-1] if out.stderr else "bench failed", file=sys.stderr)
+            continue
+        rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+        r = rows[-1]
+        print(f"N={r['particles']:>8d} threads={r['threads']}  {r['particle_steps_per_s'] / 1e6:7.3f} M p-steps/s  "
+              f"{1e9 / r['particle_steps_per_s']:8.1f} ns/particle-step  nbr {100 * r['split_fraction']['neighbours']:.0f}%  "
+              f"{r['bytes_per_particle']:.0f} B/p", flush=True)
+    if args.json:
+        print(json.dumps(rows))
+    base = [r for r in rows if r["threads"] == 1 and r["particles"] == rows[-1]["particles"]]
+    best = [r for r in rows if r["threads"] == n_max and r["particles"] == rows[-1]["particles"]]
+    if base and best:
+        print(f"thread speed-up {n_max}/1 at N={best[-1]['particles']}: "
+              f"{best[-1]['particle_steps_per_s'] / base[-1]['particle_steps_per_s']:.2f}x")
+    return 0
+
+
+__all__ = ["measure", "main", "math"]
