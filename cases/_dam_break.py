@@ -36,7 +36,7 @@ import pandas as pd
 
 from reference.experiments import koshizuka_oka_front, martin_moyce_front, martin_moyce_height
 from sph.boundary import box_walls, wall_layers
-from sph.case import CaseResult
+from sph.case import CaseResult, config_params
 from sph.config import ConfigError, StepConfig, check_memory, param
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.simulation import Physics, Simulation
@@ -58,18 +58,22 @@ class DamBreakConfig(StepConfig):
     means the scale-free default (a / n_across, 5 a, T = 3, every 0.05 in T), so the scene is
     the same for any a.  :meth:`resolved` gives the values actually used."""
 
+    dim: ClassVar[int] = 2
+
     a: float = param(0.146, positive=True, help="column width [m] (Koshizuka & Oka 1996: 0.146 m)")
     height: float = param(0.0, nonnegative=True, help="column height [m] (0 = 2 a)")
     tank_length: float = param(0.0, nonnegative=True, help="tank length from the left wall [m] (0 = 5 a)")
     g: float = param(9.81, positive=True, help="gravity [m/s^2]")
     rho0: float = param(1000.0, positive=True, help="reference density [kg/m^3]")
-    c_factor: float = param(10.0, min=5.0, max=100.0,
-                            help="c0 = c_factor sqrt(g height) (about 7x the surge speed at 10)")
-    alpha: float = param(0.02, nonnegative=True, max=1.0, help="Monaghan artificial viscosity")
+    c_factor: float = param(20.0, min=5.0, max=100.0,
+                            help="c0 = c_factor sqrt(g height) (about 13x the largest flow speed at 20)")
+    alpha: float = param(0.01, nonnegative=True, max=1.0,
+                         help="Monaghan artificial viscosity (its viscosity ~ alpha h c0 / 8 grows with c0)")
     delta: float = param(0.1, nonnegative=True, max=1.0, help="delta-SPH coefficient (Fourtakas et al. 2019)")
     n_across: int = param(50, min=4, max=2000, help="particles across a when dx = 0")
     dx: float = param(0.0, nonnegative=True, help="particle spacing [m] (0 = a / n_across)")
-    wall_no_tension: bool = param(True, help="fluid-wall pressure pairs never attract (sph/terms/wall_contact.py)")
+    wall_no_tension: bool = param(True,
+                                  help="fluid-wall pressure pairs never attract (sph/terms/wall_contact.py)")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
     t_end: float = param(0.0, nonnegative=True, help="end time [s] (0 = until T = t sqrt(2g/a) = 3)")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = every 0.05 in T)")
@@ -85,8 +89,6 @@ class DamBreakConfig(StepConfig):
             dx=self.dx or a / self.n_across,
             t_end=self.t_end or T_END_DEFAULT * t_scale,
             output_every=self.output_every or DT_OUT_DEFAULT * t_scale)
-
-    dim: ClassVar[int] = 2
 
     def tank_width_used(self) -> float:
         """Tank width across the flow [m] (0 in 2D)."""
@@ -105,8 +107,14 @@ class DamBreakConfig(StepConfig):
         if r.tank_length < 2.0 * r.a:
             raise ConfigError(f"parameter 'tank_length' ({r.tank_length:g} m) must be at least 2 a "
                               f"({2 * r.a:g} m): the surge needs room to run")
+        for name in ("a", "height", "tank_length", "tank_width"):
+            n = getattr(r, name, 0.0) / r.dx
+            if n and abs(n - round(n)) > 1e-6 * n:
+                raise ConfigError(f"parameter 'dx' ({r.dx:g} m) must fit a whole number of times in {name} "
+                                  f"({getattr(r, name):g} m holds {n:.4g} spacings)")
         if r.output_every > r.t_end:
-            raise ConfigError(f"parameter 'output_every' ({r.output_every:g} s) must not exceed t_end ({r.t_end:g} s)")
+            raise ConfigError(f"parameter 'output_every' ({r.output_every:g} s) must not exceed "
+                              f"t_end ({r.t_end:g} s)")
         check_memory(self.n_particles_estimate(), self.dim)
 
     @property
@@ -162,7 +170,8 @@ def measure(x: np.ndarray, dx: float, dim: int, tank_width: float = 0.0) -> dict
             "h_left": float(x[near_wall, up].max()) + 0.5 * dx if near_wall.any() else 0.0}
 
 
-def penetration(x: np.ndarray, dim: int, tank_length: float, tank_width: float = 0.0, wall_top: float = np.inf):
+def penetration(x: np.ndarray, dim: int, tank_length: float, tank_width: float = 0.0,
+                wall_top: float = np.inf) -> float:
     """Largest distance of a fluid centre beyond a wall surface (0 when none crossed one)."""
     up = dim - 1
     below_top = x[:, up] < wall_top
@@ -207,19 +216,27 @@ def compare(front: pd.DataFrame, a: float, g: float, T_wall: float) -> dict:
     out["height_rel_error_mm"] = mean_rel_deviation(tau, H, e["tau"].to_numpy(), e["H"].to_numpy())
     out["height_points_mm"] = int(len(e))
     for T_at in (1.0, 2.0, 2.5):
-        out[f"Z_front_T{T_at:g}".replace(".", "_")] = float(np.interp(T_at, T, Z)) if T[-1] >= T_at else math.nan
+        z_at = float(np.interp(T_at, T, Z)) if T[-1] >= T_at else math.nan
+        out[f"Z_front_T{T_at:g}".replace(".", "_")] = z_at
     return out
+
+
+def front_spacing_differences(fronts, a: float, g: float, n_points: int = 50) -> list[float]:
+    """Mean |Z_k(T) - Z_k+1(T)| over 0 < T <= 2.5 between successive runs (coarse to fine):
+    the front converges when these shrink as the spacing does."""
+    T = np.linspace(T_COMPARE / n_points, T_COMPARE, n_points)
+    s = math.sqrt(2.0 * g / a)
+    z = [np.interp(T, f.t.to_numpy() * s, f.x_front.to_numpy() / a) for f in fronts]
+    return [float(np.mean(np.abs(z1 - z0))) for z0, z1 in zip(z[:-1], z[1:])]
 
 
 # ---------------------------------------------------------------------------- run
 def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: bool = False,
                   progress: bool = True) -> CaseResult:
     """Build, run and measure one dam break; ``cfg`` must already be resolved."""
-    from sph.case import config_params
-
     tank_width = cfg.tank_width_used()
     pa = build(cfg, dim, tank_width)
-    h, up = cfg.h, dim - 1
+    h = cfg.h
     v_scale = math.sqrt(2.0 * cfg.g * cfg.height)     # free-fall speed from the column top
     gravity = (0.0, -cfg.g) if dim == 2 else (0.0, 0.0, -cfg.g)
     ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
@@ -238,19 +255,26 @@ def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: b
         x = s.pa.x[fluid]
         row = {"t": s.t, **measure(x, cfg.dx, dim, tank_width),
                "penetration": penetration(x, dim, cfg.tank_length, tank_width, wall_top),
-               "kinetic_energy": s.kinetic_energy()}
+               "kinetic_energy": s.kinetic_energy(),
+               "max_speed": float(np.linalg.norm(s.pa.v[fluid], axis=1).max())}
         rows.append(row)
 
     out = run_simulation(sim, cfg.t_end, cfg.output_every, record, out_dir, vtk, progress, desc=name)
-    front = pd.DataFrame(rows, columns=["t", "x_front", "h_left", "x_front_max", "penetration", "kinetic_energy"])
+    columns = ["t", "x_front", "h_left", "x_front_max", "penetration", "kinetic_energy", "max_speed"]
+    front = pd.DataFrame(rows, columns=columns)
     # the front reaches the far wall: later points measure the wall, not the surge
     hit = front.x_front.to_numpy() >= cfg.tank_length - cfg.dx
     T_wall = (float(front.t[hit].iloc[0]) * math.sqrt(2.0 * cfg.g / cfg.a)) if hit.any() else math.inf
     metrics = {"max_penetration": float(front.penetration.max()) if len(front) else math.nan,
+               "max_penetration_over_dx": float(front.penetration.max()) / cfg.dx if len(front) else math.nan,
                "mass_drift": abs(sim.fluid_mass() - m0) / m0, "c0": cfg.c0,
+               "mach_max": float(front.max_speed.max()) / cfg.c0 if len(front) else math.nan,
                "n_fluid": int(fluid.sum()), "T_end": cfg.t_end * math.sqrt(2.0 * cfg.g / cfg.a),
                "T_front_at_far_wall": T_wall if math.isfinite(T_wall) else -1.0}
-    if len(front) > 1 and np.all(np.isfinite(front.x_front)):
+    # the experiments are for a column twice as high as wide (Martin & Moyce's n^2 = 2)
+    # and a diverged run's partial record must not pass for a comparison
+    if (out.status == "ok" and len(front) > 1 and np.all(np.isfinite(front.x_front))
+            and abs(cfg.height / (2.0 * cfg.a) - 1.0) < 1e-9):
         metrics.update(compare(front, cfg.a, cfg.g, T_wall))
     derived = {"h": h, "c0": cfg.c0}
     res = CaseResult(name, out.status, config_params(cfg, **derived), pa.n, out.n_steps, out.wall_time_s,

@@ -3,8 +3,14 @@ experiments of Koshizuka & Oka (1996) and Martin & Moyce (1952).
 
 A column a wide and 2a high stands at rest (hydrostatic density) against the left wall of a
 tank 5a long; at t = 0 it is released.  Weakly-compressible SPH: continuity density with
-delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS with c0 = c_factor sqrt(g 2a), pressure
-force (eq. 4), Monaghan artificial viscosity (alpha = 0.02), gravity (eq. 9), Adami dummy walls.
+delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS with c0 = c_factor sqrt(g 2a) (20, so
+c0 is about 13 times the largest flow speed), pressure force (eq. 4), Monaghan artificial
+viscosity (alpha = 0.01), gravity (eq. 9), Adami dummy walls.  The artificial viscosity acts
+like a kinematic viscosity alpha h c0 / 8 (Monaghan 2005), so it grows with c0 and shrinks with
+h: alpha = 0.01 at c_factor 20 dissipates as much as 0.02 at 10.  Measured at a/20, Z(T = 2.5)
+moves by 0.2 % between those two (the compressibility effect) but drops 1.5 % with alpha = 0.02
+at c_factor 20 (the dissipation effect); the same dissipation, shrinking with h, is why the
+front speeds up as dx shrinks.
 No physical viscosity and no surface tension: at these scales the flow is inertial (Re ~ 1e5).
 Measured every 0.05 in T = t sqrt(2g/a): the surge front Z = x_front / a (the furthest point of
 the connected bulk, see ``cases/_dam_break.py``) and the residual height at the left wall
@@ -29,8 +35,13 @@ cent.  The difference is in the experiments, not in the equations the models sol
 
 So the front is never tuned toward the experiment: its target (12 % from Koshizuka & Oka)
 sits just above the VOF solution's 10 %; the height, little affected by the gate and the
-floor, must agree to 5 %.  Reading the front: Martin & Moyce's own front is slower than
-Koshizuka & Oka's up to T ~ 2, and the two experiments differ by up to 10 % from each other.
+floor, must agree to 5 %.  The experiments scatter too: Martin & Moyce's front trails
+Koshizuka & Oka's by up to 6 % for T < 2 and leads it by 6 % at T = 2.3.
+
+Walls push, never pull (``sph/terms/wall_contact.py``): without adhesion in the model, a
+fluid-wall pressure pair that would attract is dropped; otherwise the slightly negative
+pressure at the top of the residual column pulls particles a fraction of a spacing into the
+left wall (``wall_no_tension=false`` shows it).
 """
 from __future__ import annotations
 
@@ -62,7 +73,7 @@ def plot(result: CaseResult):
 
 SWEEP = dict(metric="front_rel_error_ko", dx=(0.146 / 25, 0.146 / 35, 0.146 / 50),
              quick_dx=(0.146 / 16, 0.146 / 20, 0.146 / 25),
-             variants={"alpha=0.02": {}, "alpha=0.05": {"alpha": 0.05}}, order=None)
+             variants={"alpha=0.01": {}, "alpha=0.02": {"alpha": 0.02}}, order=None)
 
 
 if __name__ == "__main__":

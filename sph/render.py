@@ -4,7 +4,7 @@ Stable API (cases and the report call these):
 
     render_frame(source, path_png, color_by="speed", ...)        -> Path
     render_animation(source, path_gif, color_by="speed", ...)    -> Path
-    render_case_media(out_dir, color_by="speed", ...)            -> dict(png=Path, gif=Path, backend=str)
+    render_case_media(out_dir, color_by="speed", ...)            -> [png Path, gif Path]
     read_series(source)                                          -> list[Frame]
 
 ``source`` is any of: a :class:`sph.particles.Particles`, a pyvista data set, a ``.vtp``
@@ -29,6 +29,7 @@ all frames, the 0-99.5 percentile range of the coloured field), so frames are co
 """
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 import warnings
@@ -192,7 +193,8 @@ def make_view(frames: list[Frame], color_by: str, clim=None, window_size=None, s
             window_size = (w, int(np.clip(w * 0.84 / ext[0] * ext[1] / 0.84, 320, 900)))
         else:
             window_size = (1200, 800)
-    return View(dim, tuple(lo), tuple(hi), tuple(float(c) for c in clim), spacing, tuple(int(s) for s in window_size))
+    return View(dim, tuple(lo), tuple(hi), tuple(float(c) for c in clim), spacing,
+                tuple(int(s) for s in window_size))
 
 
 # ---------------------------------------------------------------------------- pyvista backend
@@ -211,7 +213,7 @@ def _pv_image(frame: Frame, view: View, color_by: str, cmap: str, title: str, sh
         # parallel projection: the domain fills the left 84 % (the colour bar takes the rest)
         ext = np.maximum(hi - lo, 1e-12)
         ppm = min(0.84 * win_w / ext[0], 0.84 * win_h / ext[1])      # pixels per metre
-        ps = max(1.0, view.spacing * ppm)
+        ps = float(max(1, math.ceil(view.spacing * ppm)))   # whole pixels: no seams between squares
         if show_walls and (~fl).any():
             pl.add_points(frame.points[~fl], color="#9a9a9a", point_size=ps, render_points_as_spheres=False)
         if fl.any():
@@ -244,14 +246,15 @@ def _pv_image(frame: Frame, view: View, color_by: str, cmap: str, title: str, sh
         pl.reset_camera(bounds=(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]))
         pl.camera.zoom(1.15)
     if title:
-        pl.add_text(title, position="upper_left", font_size=12, color="black")
+        pl.add_text(title, position=(12, win_h - 34), font_size=12, color="black")
     img = pl.screenshot(return_img=True)
     pl.close()
     return np.asarray(img)
 
 
 # ---------------------------------------------------------------------------- matplotlib backend
-def _mpl_image(frame: Frame, view: View, color_by: str, cmap: str, title: str, show_walls: bool) -> np.ndarray:
+def _mpl_image(frame: Frame, view: View, color_by: str, cmap: str, title: str,
+               show_walls: bool) -> np.ndarray:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -273,7 +276,8 @@ def _mpl_image(frame: Frame, view: View, color_by: str, cmap: str, title: str, s
         s = (max(0.5, view.spacing * ppm) * 72.0 / dpi) ** 2
         if show_walls and (~fl).any():
             ax.scatter(frame.points[~fl, 0], frame.points[~fl, 1], s=s, c="#9a9a9a", marker="s", linewidths=0)
-        sc = ax.scatter(frame.points[fl, 0], frame.points[fl, 1], s=s, c=frame.values(color_by)[fl], cmap=cmap,
+        sc = ax.scatter(frame.points[fl, 0], frame.points[fl, 1], s=s, c=frame.values(color_by)[fl],
+                        cmap=cmap,
                         vmin=view.clim[0], vmax=view.clim[1], marker="s", linewidths=0)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
@@ -392,13 +396,14 @@ def render_animation(source, path_gif, color_by: str = "speed", *, fps: float = 
 
 
 def render_case_media(out_dir, color_by: str = "speed", *, name: str | None = None, time: float | None = None,
-                      title: str | None = None, fps: float = 10.0, max_frames: int = 60, backend: str = "auto",
-                      **kwargs) -> dict:
+                      title: str | None = None, fps: float = 10.0, max_frames: int = 60,
+                      backend: str = "auto",
+                      **kwargs) -> list[Path]:
     """One PNG (the frame nearest ``time``, default the last) and one animated GIF of the VTK
     series a case wrote with ``--vtk`` into ``out_dir`` (``out_dir/vtk/*.pvd``).
 
     Writes ``out_dir/<name>.png`` and ``out_dir/<name>.gif`` (name defaults to the series'
-    file stem plus the field, e.g. ``particles_speed``); returns their paths and the backend.
+    file stem plus the field, e.g. ``particles_speed``) and returns ``[png, gif]``.
     """
     out = Path(out_dir)
     pvd = _find_pvd(out)
@@ -408,7 +413,7 @@ def render_case_media(out_dir, color_by: str = "speed", *, name: str | None = No
     png = render_frame(frames, out / f"{stem}.png", color_by, time=time, title=title, backend=be, **kwargs)
     gif = render_animation(frames, out / f"{stem}.gif", color_by, fps=fps, max_frames=max_frames, title=title,
                            backend=be, **kwargs)
-    return {"png": png, "gif": gif, "backend": be}
+    return [png, gif]
 
 
 def image_stats(path_png) -> dict:
