@@ -38,6 +38,7 @@ from reference.experiments import koshizuka_oka_front, martin_moyce_front, marti
 from sph.boundary import box_walls, wall_layers
 from sph.case import CaseResult, config_params
 from sph.config import ConfigError, StepConfig, check_memory, param
+from sph.diagnostics import pressure_noise
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.simulation import Physics, Simulation
 from sph.terms.eos import density_from_pressure
@@ -231,9 +232,9 @@ def front_spacing_differences(fronts, a: float, g: float, n_points: int = 50) ->
 
 
 # ---------------------------------------------------------------------------- run
-def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: bool = False,
-                  progress: bool = True) -> CaseResult:
-    """Build, run and measure one dam break; ``cfg`` must already be resolved."""
+def make_simulation(cfg: DamBreakConfig, dim: int) -> Simulation:
+    """The dam-break Simulation (scene, physics, domain, hooks) for a resolved config; shared by
+    the cases and ``sph bench`` so the benchmark steps exactly the scene that is validated."""
     tank_width = cfg.tank_width_used()
     pa = build(cfg, dim, tank_width)
     h = cfg.h
@@ -245,7 +246,28 @@ def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: b
     lo = [-margin] * dim
     hi = [cfg.tank_length + margin] + ([tank_width + margin] if dim == 3 else []) + [3.0 * cfg.height]
     hooks = [make_wall_contact_hook(dim, cfg.kernel)] if cfg.wall_no_tension else []
-    sim = Simulation(pa, ph, lo, hi, cfl=cfg.cfl, dt=cfg.dt, force_hooks=hooks)
+    return Simulation(pa, ph, lo, hi, cfl=cfg.cfl, dt=cfg.dt, force_hooks=hooks)
+
+
+def estimate_particles(cfg: DamBreakConfig, dim: int) -> int:
+    """Particle count (fluid and walls) of the scene, without building it."""
+    nl = wall_layers(cfg.h, cfg.dx)
+    n_a = round(cfg.a / cfg.dx)
+    n_h = round(cfg.height / cfg.dx)
+    n_l = round(cfg.tank_length / cfg.dx)
+    n_top = round(WALL_HEIGHT * cfg.height / cfg.dx)
+    if dim == 2:
+        return n_a * n_h + (n_l + 2 * nl) * (n_top + nl) - n_l * n_top
+    n_w = round(cfg.tank_width_used() / cfg.dx)
+    return n_a * n_w * n_h + (n_l + 2 * nl) * (n_w + 2 * nl) * (n_top + nl) - n_l * n_w * n_top
+
+
+def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: bool = False,
+                  progress: bool = True) -> CaseResult:
+    """Build, run and measure one dam break; ``cfg`` must already be resolved."""
+    tank_width = cfg.tank_width_used()
+    sim = make_simulation(cfg, dim)
+    pa, h = sim.pa, cfg.h
     fluid = pa.kind == FLUID
     m0 = sim.fluid_mass()
     wall_top = WALL_HEIGHT * cfg.height
@@ -256,11 +278,13 @@ def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: b
         row = {"t": s.t, **measure(x, cfg.dx, dim, tank_width),
                "penetration": penetration(x, dim, cfg.tank_length, tank_width, wall_top),
                "kinetic_energy": s.kinetic_energy(),
-               "max_speed": float(np.linalg.norm(s.pa.v[fluid], axis=1).max())}
+               "max_speed": float(np.linalg.norm(s.pa.v[fluid], axis=1).max()),
+               "pressure_noise": pressure_noise(s, cfg.rho0 * cfg.g * cfg.height)}
         rows.append(row)
 
     out = run_simulation(sim, cfg.t_end, cfg.output_every, record, out_dir, vtk, progress, desc=name)
-    columns = ["t", "x_front", "h_left", "x_front_max", "penetration", "kinetic_energy", "max_speed"]
+    columns = ["t", "x_front", "h_left", "x_front_max", "penetration", "kinetic_energy", "max_speed",
+               "pressure_noise"]
     front = pd.DataFrame(rows, columns=columns)
     # the front reaches the far wall: later points measure the wall, not the surge
     hit = front.x_front.to_numpy() >= cfg.tank_length - cfg.dx
@@ -268,6 +292,7 @@ def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: b
     metrics = {"max_penetration": float(front.penetration.max()) if len(front) else math.nan,
                "max_penetration_over_dx": float(front.penetration.max()) / cfg.dx if len(front) else math.nan,
                "mass_drift": abs(sim.fluid_mass() - m0) / m0, "c0": cfg.c0,
+               "pressure_noise": float(front.pressure_noise.mean()) if len(front) else math.nan,
                "mach_max": float(front.max_speed.max()) / cfg.c0 if len(front) else math.nan,
                "n_fluid": int(fluid.sum()), "T_end": cfg.t_end * math.sqrt(2.0 * cfg.g / cfg.a),
                "T_front_at_far_wall": T_wall if math.isfinite(T_wall) else -1.0}
