@@ -73,6 +73,10 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
     nbytes = pa.nbytes() + sim.acc.nbytes + sim.drho.nbytes + sim.dH.nbytes + sim.L.nbytes
     start, nbr = sim.neighbours
     nbytes += start.nbytes + nbr.nbytes + (sim._x_built.nbytes if sim._x_built is not None else 0)
+    t0 = time.perf_counter()
+    for _ in range(3):  # one full rebuild, timed apart: the skin makes rebuilds rare early in the run
+        sim.grid.build(pa.x)
+    build_ms = 1e3 * (time.perf_counter() - t0) / 3
     split = {k: v / steps for k, v in sim.stats.split.items()}
     passes = 2 if sim._density_rate is not None else 1
     return {
@@ -83,6 +87,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         "interactions_per_s": passes * pairs / wall,
         "neighbours_per_particle": nbr.shape[0] / n,
         "neighbour_rebuilds": sim.n_builds - builds0,
+        "neighbour_build_ms": build_ms,
         "compile_s": compile_s, "scene_build_s": t_build,
         "bytes_per_particle": nbytes / n,
         "peak_rss_bytes_per_particle": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / n,
@@ -97,7 +102,8 @@ def _print(r: dict) -> None:
     print(f"  {r['particle_steps_per_s'] / 1e6:.3f} M particle-steps/s   {r['step_ms']:.2f} ms/step   "
           f"{r['interactions_per_s'] / 1e6:.1f} M interactions/s   {r['neighbours_per_particle']:.1f} listed neighbours")
     print(f"  compile/cache load {r['compile_s']:.1f} s   memory {r['bytes_per_particle']:.0f} B/particle "
-          f"(peak RSS {r['peak_rss_bytes_per_particle']:.0f} B/particle)   rebuilds {r['neighbour_rebuilds']}")
+          f"(peak RSS {r['peak_rss_bytes_per_particle']:.0f} B/particle)   rebuilds {r['neighbour_rebuilds']}, "
+          f"one rebuild {r['neighbour_build_ms']:.1f} ms")
     print("  split: " + ", ".join(f"{k} {100 * v:.0f}%" for k, v in r["split_fraction"].items()))
 
 
