@@ -145,6 +145,11 @@ def plot(result: CaseResult):
     return fig
 
 
+SWEEP = dict(metric="rel_error_slope", dx=(0.04, 0.03, 0.02), quick_dx=(0.06, 0.05, 0.04),
+             variants={"wendland h/dx=2": {}, "cubic h/dx=2": {"kernel": "cubic"},
+                       "wendland h/dx=1.5": {"h_factor": 1.5}}, order=1)
+
+
 if __name__ == "__main__":
     r = run(Config())
     print(r.status, r.reason, r.wall_time_s, r.n_steps)

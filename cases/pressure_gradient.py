@@ -135,6 +135,13 @@ def plot(result: CaseResult):
     return fig
 
 
+# The plain sum's error is the lattice first-moment defect: set by h/dx and the kernel, not by
+# dx (order ~0), which is why the correction, not refinement, buys the 1e-4 target.
+SWEEP = dict(metric="rel_error_interior_plain", dx=(0.3, 0.2, 0.1), quick_dx=(0.45, 0.3, 0.2),
+             variants={"wendland h/dx=2": {"kernel": "wendland"}, "cubic h/dx=2": {"kernel": "cubic"},
+                       "wendland h/dx=1.3": {"kernel": "wendland", "h_factor": 1.3}}, order=0)
+
+
 if __name__ == "__main__":
     r = run(Config())
     for k, v in r.metrics.items():
