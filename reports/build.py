@@ -216,7 +216,7 @@ def _map_figure(name, spec, rows, fig_dir):
     grid = np.full((len(ys), len(xs)), np.nan)
     for r in rows:
         grid[ys.index(r["y"]), xs.index(r["x"])] = codes[r["class"]]
-    fig, ax = plt.subplots(figsize=(1.2 + 0.9 * len(xs), 1.0 + 0.55 * len(ys)))
+    fig, ax = plt.subplots(figsize=(max(7.0, 3.0 + 0.9 * len(xs)), 1.2 + 0.55 * len(ys)))
     cmap = ListedColormap(["#2da44e", "#d4a72c", "#cf222e", "#6e7781"])
     ax.imshow(grid, cmap=cmap, vmin=0, vmax=3, aspect="auto")
     ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
@@ -282,6 +282,9 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
         if main["status"] != "ok":
             problems.insert(0, f"{name}: run {main['status']}: {main['reason']}")
         failed_lines += problems
+        if main["ok"] and not verdicts:
+            problems.append(f"{name}: no bound in reports/thresholds.toml for mode {mode}")
+            failed_lines.append(problems[-1])
         summary_rows.append(dict(case=name, status=main["status"],
                                  bounds=f"{len(verdicts) - len(bad)}/{len(verdicts)} pass",
                                  particles=main["n_particles"], steps=main["n_steps"],
