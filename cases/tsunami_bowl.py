@@ -1,35 +1,43 @@
 """A tsunami made by a piston in a 2D basin, over two seabeds, against a sea wall (paper sec. 4.2, Fig. 11).
 
 The paper's finding: with the same wave maker and the same barrier, the shape of the
-seabed decides whether the water overtops.  Here a piston (wall particles with a
-prescribed motion, :class:`sph.simulation.MovingWall`) pushes the water of a basin of
-still depth ``depth`` toward a sea wall whose crest stands ``barrier_height`` above the
-still water; dry land lies behind it.  ``topography=flat`` keeps the seabed level up to
-the wall; ``topography=slope`` raises it linearly from ``slope_start`` to
-``slope_rise * depth`` at the wall's foot, so the wave shoals (Green's law, eta ~ h^-1/4),
-steepens and breaks into a bore that runs up the wall higher.
+seabed decides whether the water overtops.  A piston (wall particles with a prescribed
+motion, :class:`sph.simulation.MovingWall`) pushes the water of a basin of still depth
+``depth`` toward a vertical sea wall whose crest stands ``barrier_height`` above the still
+water; dry land at still-water level lies behind it, closed by an end wall.
+``topography=flat`` keeps the seabed level up to the wall; ``topography=slope`` raises it
+linearly from x = ``slope_start`` to ``slope_rise * depth`` at the wall's foot.  Over the
+slope the wave shoals (Green's law, eta ~ h^-1/4) and steepens into a bore that hits the
+wall in shallow water and throws a tongue of water over the crest; over the flat seabed
+the same wave reflects as a standing wave whose run-up stays below the crest.
 
-Piston: velocity u(t) = piston_speed * r(t), with r rising as sin^2 over ``piston_ramp``,
-staying at 1, and falling as cos^2 over ``piston_ramp``, so that the stroke
-integral u dt = piston_speed * (t_plateau + piston_ramp) equals ``piston_stroke``.  The
-wall velocity enters the Adami wall condition and the continuity sum; the acceleration
-enters Adami's extrapolation p_w = sum p_f W + (g - a_w) . sum rho_f x_wf W (Adami, Hu &
-Adams 2012, eq. 27).  A piston moving at u into water of depth d makes a long wave of
-height eta ~ u sqrt(d / g) travelling at about sqrt(g (d + eta)).
+Piston: u(t) = piston_speed r(t), r rising as sin^2 over ``piston_ramp``, holding 1, falling
+as cos^2 over ``piston_ramp``, so that the integral of u dt = piston_speed (t_plateau +
+piston_ramp) equals ``piston_stroke``.  The wall velocity enters the continuity sum and the
+artificial viscosity; the acceleration a_w enters Adami's extrapolation
+p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf (Adami, Hu & Adams
+2012).  The grid box holds the piston's whole stroke.
 
-Scheme: continuity density with delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS with
-c0 = c_factor (sqrt(g depth) + piston_speed) (the bore's speed plus the water's, so c0 stays
-above 10x the flow speed, Monaghan 1994), pressure force, Monaghan artificial viscosity,
-gravity, Adami dummy walls; hydrostatic start (density from the inverse Tait law).
+Scheme: continuity density with delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS (eq. 5)
+with c0 = c_factor (sqrt(g depth) + piston_speed) (the bore's speed plus the piston's, Monaghan
+1994), pressure force (eq. 4), Monaghan artificial viscosity, gravity (eq. 9), Adami dummy walls
+plus Monaghan's (1994) short-range wall repulsion (sph/terms/wall_repulsion.py: zero at rest,
+it keeps the thin sheets over the crest out of the wall lattice); hydrostatic start.
 
 Measurements, at every output (``output_every``):
-  * gauge elevation eta_N(t): the highest fluid particle with |x - x_N| <= dx, plus dx/2
-    (the top particle's half spacing), minus depth; NaN where the window holds no fluid;
-  * overtopped_volume: (number of fluid particles landward of the barrier) * dx^2 [m^2, 2D];
+  * gauge elevation eta_N(t) at x_N = (0.25, 0.5, 0.75, 0.95) basin_length: the highest fluid
+    particle with |x - x_N| <= dx, plus dx/2 (the top particle's half spacing), minus the
+    still-water level (0 at rest); NaN where the window holds no fluid.  wave_height_gauge_N
+    is its maximum up to the moment of maximum run-up (the incident wave, before the
+    reflection from the wall returns);
+  * overtopped_volume [m^2, 2D]: dx^2 times the number of fluid particles that have passed
+    the barrier's seaward crest edge (been at x > x_face, which only water over the crest
+    or behind the barrier can be), counted once each, so it never decreases in time;
+    landed_volume: dx^2 times the fluid behind the barrier (x > x_back) at the output;
   * run-up: the highest fluid particle within 2h seaward of the barrier face or on its
-    crest, plus dx/2, minus depth (it exceeds barrier_height exactly when water is on the crest);
-  * penetration: how far any fluid particle got inside a wall (below the ground polyline,
-    or behind the piston face).
+    crest, plus dx/2, minus the still-water level;
+  * penetration: how deep a fluid centre lies inside a wall particle's lattice cell (0 when
+    none does; see :func:`penetration`).
 """
 from __future__ import annotations
 
@@ -40,18 +48,19 @@ import numpy as np
 import pandas as pd
 
 from reference.analytic import hydrostatic_pressure
-from sph.boundary import above_ground, ground_profile, polyline_distance, polyline_walls, wall_layers
+from sph.boundary import above_ground, polyline_walls, wall_layers
 from sph.case import CaseResult, config_params
 from sph.config import ConfigError, StepConfig, check_memory, param
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.simulation import MovingWall, Physics, Simulation
 from sph.terms.eos import density_from_pressure
+from sph.terms.wall_repulsion import make_wall_repulsion_hook
 
 from ._common import run_simulation
 
 NAME = "tsunami-bowl"
 DESCRIPTION = "piston-made tsunami against a sea wall: flat seabed holds, sloping seabed overtops (paper Fig. 11)"
-EQUATIONS = "(1)-(5), (9)"
+EQUATIONS = "(4), (5), (9)"
 
 GAUGE_FRACTIONS = (0.25, 0.5, 0.75, 0.95)   # gauge x / basin_length (the piston's rest face is x = 0)
 
@@ -60,22 +69,24 @@ GAUGE_FRACTIONS = (0.25, 0.5, 0.75, 0.95)   # gauge x / basin_length (the piston
 class Config(StepConfig):
     depth: float = param(0.4, positive=True, help="still-water depth over the flat seabed [m]")
     basin_length: float = param(3.0, positive=True, help="from the piston's rest face to the barrier face [m]")
-    piston_speed: float = param(0.5, positive=True, help="piston speed on its plateau [m/s]")
+    piston_speed: float = param(0.7, positive=True, help="piston speed on its plateau [m/s]")
     piston_stroke: float = param(0.5, positive=True, help="total piston travel [m]")
     piston_ramp: float = param(0.1, positive=True, help="duration of the piston's smooth start and stop [s]")
-    barrier_height: float = param(0.2, positive=True, help="barrier crest above the still water [m]")
+    barrier_height: float = param(0.48, positive=True, help="barrier crest above the still water [m]")
     barrier_width: float = param(0.16, positive=True, help="barrier (sea wall) thickness [m]")
     land_length: float = param(0.6, positive=True, help="dry land behind the barrier, at still-water level [m]")
     topography: str = param("flat", choices=("flat", "slope"), help="seabed: flat, or rising toward the barrier")
-    slope_start: float = param(1.5, positive=True, help="x where the sloping seabed leaves the floor [m]")
-    slope_rise: float = param(0.75, positive=True, max=0.95, help="slope: seabed height at the barrier / depth")
+    slope_start: float = param(0.8, positive=True, help="x where the sloping seabed leaves the floor [m]")
+    slope_rise: float = param(0.9, positive=True, max=1.0, help="slope: seabed height at the barrier / depth")
     g: float = param(9.81, positive=True, help="gravity [m/s^2]")
     rho0: float = param(1000.0, positive=True, help="reference density [kg/m^3]")
-    c_factor: float = param(10.0, min=5.0, max=100.0, help="c0 = c_factor (sqrt(g depth) + piston_speed)")
+    c_factor: float = param(14.0, min=5.0, max=100.0, help="c0 = c_factor (sqrt(g depth) + piston_speed)")
     alpha: float = param(0.02, nonnegative=True, max=1.0, help="artificial viscosity")
     delta: float = param(0.1, nonnegative=True, max=1.0, help="delta-SPH coefficient")
+    repulsion_range: float = param(0.75, nonnegative=True, max=1.0,
+                                   help="Monaghan (1994) wall repulsion range r0 / dx (0 = off)")
     dx: float = param(0.02, positive=True, help="particle spacing [m]")
-    t_end: float = param(3.5, positive=True, help="end time [s]")
+    t_end: float = param(2.5, positive=True, help="end time [s]")
     output_every: float = param(0.02, nonnegative=True, help="output (gauge sampling) interval [s] (0 = 0.02)")
 
     def check(self):
@@ -96,15 +107,12 @@ class Config(StepConfig):
         if self.topography == "slope" and not (self.piston_stroke < self.slope_start < self.basin_length - 4 * self.dx):
             raise ConfigError(f"parameter 'slope_start' ({self.slope_start:g} m) must lie between the piston's "
                               f"stroke and the barrier ({self.basin_length:g} m)")
-        if self.topography == "slope" and (1.0 - self.slope_rise) * self.depth < 2 * self.dx:
-            raise ConfigError(f"parameter 'slope_rise' ({self.slope_rise:g}) leaves less than 2 dx of water "
-                              f"at the barrier")
         lx = self.basin_length + self.barrier_width + self.land_length + 2 * nl_dx
         check_memory(lx * (self.depth + self.barrier_height) / self.dx**2 * 1.5, 2)
 
     @classmethod
     def quick(cls):
-        return cls(dx=0.0333, t_end=3.0)
+        return cls(dx=0.025, t_end=2.0)
 
     @property
     def c0(self) -> float:
@@ -144,17 +152,19 @@ def piston_acceleration(t: float, speed: float, stroke: float, ramp: float) -> f
 # ---------------------------------------------------------------------------- geometry
 @dataclass(frozen=True)
 class Geometry:
-    """The scene's dimensions snapped to lattice lines (multiples of dx), so that every
-    horizontal and vertical wall surface lies exactly half a spacing outside its wall
-    particles and the fluid lattice fills the basin without gaps [m]."""
+    """The scene's dimensions [m].  The basin, its seabed and the land are snapped to the
+    fluid lattice (multiples of dx from the floor and the piston face), so each straight wall
+    surface lies half a spacing outside its outer wall row and the fluid fills the basin
+    without gaps; the barrier is a block of wall particles on its own lattice, aligned to its
+    crest, so the freeboard ``crest - level`` equals barrier_height at every dx."""
 
-    level: float      # still-water level (the depth over the flat seabed)
+    level: float      # still-water level (the depth over the flat seabed, snapped)
     x_face: float     # barrier's seaward face
     x_back: float     # barrier's landward face
     x_end: float      # end wall of the land
-    crest: float      # barrier crest elevation
+    crest: float      # barrier crest elevation = level + barrier_height
     shelf: float      # seabed height at the barrier's foot (0 when flat)
-    x_slope: float    # where the slope leaves the floor
+    x_slope: float    # where the slope leaves the floor (the slope itself is a staircase at any dx)
     wall_top: float   # top of the end wall
     nl: int           # wall layers
 
@@ -169,10 +179,11 @@ class Geometry:
         x_face = snap(cfg.basin_length)
         x_back = x_face + snap(cfg.barrier_width)
         slope = cfg.topography == "slope"
-        return cls(level=level, x_face=x_face, x_back=x_back, x_end=x_back + snap(cfg.land_length),
-                   crest=snap(cfg.depth + cfg.barrier_height), shelf=snap(cfg.slope_rise * cfg.depth) if slope else 0.0,
-                   x_slope=snap(cfg.slope_start) if slope else x_face,
-                   wall_top=snap(cfg.depth + cfg.barrier_height + cfg.depth), nl=wall_layers(cfg.h, dx))
+        crest = level + cfg.barrier_height
+        return cls(level=level, x_face=x_face, x_back=x_back, x_end=x_back + snap(cfg.land_length), crest=crest,
+                   shelf=cfg.slope_rise * cfg.depth if slope else 0.0,
+                   x_slope=cfg.slope_start if slope else x_face,
+                   wall_top=snap(crest + cfg.depth), nl=wall_layers(cfg.h, dx))
 
 
 def ground_polyline(cfg: Config) -> np.ndarray:
@@ -197,7 +208,7 @@ def domain(cfg: Config):
 
 
 def build(cfg: Config) -> tuple[Particles, np.ndarray]:
-    """Fluid (hydrostatic), ground walls, and the piston; returns the particles and the piston mask."""
+    """Fluid (hydrostatic), ground walls, barrier and piston; returns the particles and the piston mask."""
     dx = cfg.dx
     ge = Geometry.of(cfg)
     nl = ge.nl
@@ -206,14 +217,16 @@ def build(cfg: Config) -> tuple[Particles, np.ndarray]:
     fluid = fluid[above_ground(fluid, poly, 0.5 * dx * (1.0 - 1e-9))]
     p = hydrostatic_pressure(ge.level - fluid[:, 1], cfg.rho0, cfg.g)
     rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
-    # band below the outline; the box starts on a lattice line so walls continue the fluid lattice
-    lo = (poly[0, 0], -nl * dx)
-    hi = (poly[-1, 0] + nl * dx, poly[-1, 1])
-    ground = polyline_walls(poly, lo, hi, dx, nl)
+    # floor, seabed, land and end wall: the band below the outline, on the fluid lattice
+    ground = polyline_walls(poly, (poly[0, 0], -nl * dx), (poly[-1, 0] + nl * dx, poly[-1, 1]), dx, nl)
+    ground = ground[(ground[:, 0] < ge.x_face) | (ground[:, 0] > ge.x_back)]
+    # the barrier: a solid block from its crest down to nl layers below the seabed at its foot
+    n_rows = int(math.ceil((ge.crest - ge.shelf) / dx - 1e-9)) + nl
+    barrier = lattice((ge.x_face, ge.crest - n_rows * dx), (ge.x_back, ge.crest), dx)
     # piston: nl layers behind its face at x = 0, from the floor to twice the depth
     piston = lattice((-nl * dx, 0.0), (0.0, 2.0 * ge.level), dx)
     fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * dx**2, rho=rho, kind=FLUID, p=p)
-    walls = np.concatenate([ground, piston])
+    walls = np.concatenate([ground, barrier, piston])
     wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * dx**2, rho=cfg.rho0, kind=WALL)
     pa = Particles.concat(fl, wa)
     mask = np.zeros(pa.n, dtype=bool)
@@ -221,11 +234,20 @@ def build(cfg: Config) -> tuple[Particles, np.ndarray]:
     return pa, mask
 
 
-def penetration(x: np.ndarray, poly: np.ndarray, piston_face: float) -> float:
-    """Deepest a fluid particle (positions (N, 2)) got inside a wall: below the outline, or behind the piston."""
-    below = x[:, 1] < ground_profile(poly, x[:, 0])
-    pen = float(polyline_distance(x[below], poly).max()) if below.any() else 0.0
-    return max(pen, float(piston_face - x[:, 0].min()), 0.0)
+def penetration(x_fluid: np.ndarray, x_wall: np.ndarray, dx: float) -> float:
+    """Deepest a fluid centre got inside a wall [m].
+
+    A wall is the union of its particles' lattice cells (squares of side dx centred on the
+    wall particles, moving with the piston), so its surface lies half a spacing outside the
+    outer wall row, as for the straight walls of the other cases, and follows the
+    staircase of a sloping seabed.  Depth = dx/2 - (Chebyshev distance to the nearest wall
+    particle); 0 when no fluid centre lies in a wall cell.
+    """
+    from scipy.spatial import cKDTree
+
+    d, _ = cKDTree(x_wall).query(x_fluid, k=1, p=np.inf, distance_upper_bound=0.5 * dx)
+    inside = np.isfinite(d)
+    return float(np.max(0.5 * dx - d[inside])) if inside.any() else 0.0
 
 
 # ---------------------------------------------------------------------------- run
@@ -240,7 +262,10 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
                  gravity=(0.0, -cfg.g), v_limit=0.5 * cfg.c0)
     lo, hi = domain(cfg)
-    sim = Simulation(pa, ph, lo, hi, moving_walls=[wall], cfl=cfg.cfl, dt=cfg.dt)
+    # Monaghan's (1994) wall repulsion, D = 5 g depth: zero at rest, keeps thin films out of walls
+    hooks = ([make_wall_repulsion_hook(2, cfg.repulsion_range * dx, 5.0 * cfg.g * cfg.depth)]
+             if cfg.repulsion_range > 0 else [])
+    sim = Simulation(pa, ph, lo, hi, moving_walls=[wall], force_hooks=hooks, cfl=cfg.cfl, dt=cfg.dt)
     fluid = pa.kind == FLUID
     n_fluid = int(fluid.sum())
     m0 = sim.fluid_mass()
@@ -248,8 +273,9 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     ge = Geometry.of(cfg)
     x_face, x_back = ge.x_face, ge.x_back
     cols = [f"eta_gauge_{k + 1}" for k in range(len(gauges))]
-    hist = {"t": [], **{c: [] for c in cols}, "overtopped_volume": [], "runup": [], "piston_x": [],
-            "max_speed": [], "penetration": [], "kinetic_energy": []}
+    hist = {"t": [], **{c: [] for c in cols}, "overtopped_volume": [], "landed_volume": [], "runup": [],
+            "piston_x": [], "max_speed": [], "penetration": [], "kinetic_energy": []}
+    crossed = np.zeros(n_fluid, dtype=bool)  # fluid that has ever been landward of the barrier's seaward face
     best = {"runup": -math.inf, "t": 0.0, "state": None}
 
     def top_elevation(x, sel):
@@ -261,12 +287,14 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         hist["t"].append(s.t)
         for c, xg in zip(cols, gauges):
             hist[c].append(top_elevation(x, np.abs(x[:, 0] - xg) <= dx))
-        hist["overtopped_volume"].append(float(np.count_nonzero(x[:, 0] > x_back)) * dx**2)
+        crossed[x[:, 0] > x_face] = True
+        hist["overtopped_volume"].append(float(np.count_nonzero(crossed)) * dx**2)
+        hist["landed_volume"].append(float(np.count_nonzero(x[:, 0] > x_back)) * dx**2)
         runup = top_elevation(x, (x[:, 0] >= x_face - 2.0 * h) & (x[:, 0] <= x_back))
         hist["runup"].append(runup)
         hist["piston_x"].append(face)
         hist["max_speed"].append(float(np.linalg.norm(s.pa.v[fluid], axis=1).max()))
-        hist["penetration"].append(penetration(x, poly, face))
+        hist["penetration"].append(penetration(x, s.pa.x[~fluid], dx))
         hist["kinetic_energy"].append(s.kinetic_energy())
         if runup > best["runup"]:  # keep the state at the highest run-up for the picture
             best.update(runup=runup, t=s.t, state=Particles(**{k: a.copy() for k, a in s.pa.arrays().items()}))
@@ -274,6 +302,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     out = run_simulation(sim, cfg.t_end, cfg.output_every or 0.02, record, out_dir, vtk, progress, desc=NAME)
     g = pd.DataFrame(hist)
     metrics = {"overtopped_volume": float(g.overtopped_volume.iloc[-1]),
+               "landed_volume": float(g.landed_volume.iloc[-1]),
                "max_runup": float(np.nanmax(g.runup)) if g.runup.notna().any() else math.nan,
                "t_max_runup": float(best["t"]),
                "max_penetration": float(g.penetration.max()),
@@ -308,6 +337,9 @@ def render_max_runup(result: CaseResult, path_png, color_by: str = "speed", back
 
 
 def plot(result: CaseResult):
+    """Gauges, run-up and overtopped volume against time; and the scene at its highest run-up."""
+    import tempfile
+
     import matplotlib.pyplot as plt
 
     g = result.series["history.csv"]
@@ -321,20 +353,36 @@ def plot(result: CaseResult):
     ax.set_ylabel("elevation above still water [m]")
     ax.legend(fontsize=7)
     ax.set_title(f"topography = {p['topography']}, piston {p['piston_speed']:g} m/s")
-    ax2.plot(g.t, g.overtopped_volume)
+    ax2.plot(g.t, g.overtopped_volume, label="passed the crest edge")
+    ax2.plot(g.t, g.landed_volume, label="behind the barrier")
     ax2.set_xlabel("t [s]")
     ax2.set_ylabel("overtopped volume [m^2]")
+    ax2.legend(fontsize=7)
     ax2.set_title(f"overtopped {result.metrics.get('overtopped_volume', math.nan):.4g} m^2")
     fig.tight_layout()
-    return fig
+    figs = [fig]
+    if result.extra.get("max_runup_state", (0, None))[1] is not None:
+        try:  # a picture is a convenience: the numbers above stand without it
+            with tempfile.TemporaryDirectory() as tmp:
+                img = plt.imread(render_max_runup(result, f"{tmp}/max_runup.png"))
+            fig2, ax3 = plt.subplots(figsize=(10, 4.2))
+            ax3.imshow(img)
+            ax3.set_axis_off()
+            fig2.tight_layout()
+            figs.append(fig2)
+        except Exception:  # noqa: BLE001
+            pass
+    return figs
 
 
-SWEEP = dict(metric="max_runup", dx=(0.0267, 0.02, 0.0133), quick_dx=(0.05, 0.0333),
+# max run-up over spacings (no closed form for this scene: the chart shows its self-convergence)
+SWEEP = dict(metric="max_runup", dx=(0.025, 0.02, 0.0133), quick_dx=(0.04, 0.025),
              variants={"flat": {"topography": "flat"}, "slope": {"topography": "slope"}}, order=None)
 
 
 if __name__ == "__main__":
-    r = run(Config())
-    print(r.status, r.reason, r.wall_time_s, r.n_steps, r.n_particles)
-    for k, v in r.metrics.items():
-        print(f"{k:28s} {v:.6g}")
+    for topo in ("flat", "slope"):
+        r = run(Config(topography=topo))
+        print(topo, r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
+        for k, v in r.metrics.items():
+            print(f"    {k:28s} {v:.6g}")

@@ -1,0 +1,169 @@
+"""tsunami-bowl (issue 6, paper Fig. 11): a piston-made wave against a sea wall over two seabeds.
+
+Bounds come from reports/thresholds.toml: the default case (flat seabed) under ``tsunami-bowl``,
+the sloping seabed under ``tsunami-bowl[topography=slope]``.
+"""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from cases import tsunami_bowl as tb
+from reports.thresholds import check, failures
+from sph.config import ConfigError, validate
+from sph.particles import FLUID, WALL, Particles, lattice
+from sph.simulation import MovingWall, Physics, Simulation
+
+SLOPE = f"{tb.NAME}[topography=slope]"
+SWEEP_CASE = f"{tb.NAME}[piston_speed sweep]"
+# piston speeds of the overtopping sweep (the default, 0.7 m/s, among them)
+SWEEP_SPEEDS = (0.5, 0.6, 0.7, 0.8)
+
+
+def assert_bounds(name, metrics, mode="quick"):
+    verdicts = check(name, metrics, mode)
+    assert verdicts, f"no bounds for {name} in mode {mode}"
+    bad = failures(verdicts)
+    assert not bad, "; ".join(v.line() for v in bad)
+
+
+@pytest.fixture(scope="module")
+def quick_runs():
+    cfg = tb.Config.quick()
+    return {topo: tb.run(dataclasses.replace(cfg, topography=topo), progress=False) for topo in ("flat", "slope")}
+
+
+# ---------------------------------------------------------------------------- input and building blocks
+@pytest.mark.parametrize("overrides, name", [
+    ({"topography": "bowl"}, "topography"),
+    ({"dx": 0.1}, "dx"),
+    ({"piston_stroke": 0.9}, "piston_stroke"),
+    ({"piston_stroke": 0.05}, "piston_stroke"),
+    ({"barrier_width": 0.05}, "barrier_width"),
+    ({"slope_start": 2.99, "topography": "slope"}, "slope_start"),
+    ({"depth": -1.0}, "depth"),
+])
+def test_bad_input_names_the_parameter(overrides, name):
+    cfg = dataclasses.replace(tb.Config(), **overrides)
+    with pytest.raises(ConfigError, match=f"'{name}'"):
+        validate(cfg)
+
+
+def test_defaults_validate():
+    validate(tb.Config())
+    validate(tb.Config.quick())
+
+
+def test_piston_profile_integrates_to_the_stroke():
+    """u(t) integrates to piston_stroke and a(t) is its derivative (the wall's prescribed motion)."""
+    speed, stroke, ramp = 1.0, 0.6, 0.1
+    t_stop = stroke / speed + ramp
+    t = np.linspace(0.0, t_stop + 0.1, 200001)
+    u = np.array([tb.piston_velocity(s, speed, stroke, ramp) for s in t])
+    a = np.array([tb.piston_acceleration(s, speed, stroke, ramp) for s in t])
+    travel = np.sum(0.5 * (u[1:] + u[:-1]) * np.diff(t))
+    assert abs(travel - stroke) < 1e-8
+    assert np.max(np.abs(np.gradient(u, t) - a)) < 1e-3 * speed / ramp
+    assert u.max() == pytest.approx(speed) and u[0] == 0.0 and u[-1] == 0.0
+
+
+def test_moving_wall_pressure_uses_wall_acceleration():
+    """Adami's extrapolation p_w = sum p_f W + (g - a_w) . sum rho_f x_wf W / sum W, with a_w from
+    MovingWall: a fluid block pushed by a wall accelerating at a carries p = rho0 a (L - x), and
+    the wall particles must continue that line exactly, p_w = rho0 a (L - x_w)."""
+    dx, length, acc, rho0 = 0.02, 0.4, 3.0, 1000.0
+    fluid = lattice((0.0, 0.0), (length, 0.4), dx)
+    wall = lattice((-4 * dx, 0.0), (0.0, 0.4), dx)
+    p_f = rho0 * acc * (length - fluid[:, 0])
+    fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho0 * dx**2, rho=rho0, kind=FLUID, p=p_f)
+    wa = Particles(x=wall, v=np.zeros_like(wall), m=rho0 * dx**2, rho=rho0, kind=WALL)
+    pa = Particles.concat(fl, wa)
+    mask = pa.kind == WALL
+    ph = Physics(h=2 * dx, rho0=rho0, c0=20.0, density="fixed")
+    sim = Simulation(pa, ph, (-0.2, -0.2), (0.6, 0.6),
+                     moving_walls=[MovingWall(mask, lambda t: np.array([0.5, 0.0]),
+                                              lambda t: np.array([acc, 0.0]))])
+    sim.evaluate()
+    np.testing.assert_allclose(pa.v[mask], [[0.5, 0.0]] * int(mask.sum()))
+    seen = mask & (pa.x[:, 0] > -3.0 * dx)  # the outer layer lies beyond the support (2h) of every fluid particle
+    assert seen.sum() == 3 * 20
+    np.testing.assert_allclose(pa.p[seen], rho0 * acc * (length - pa.x[seen, 0]), rtol=1e-12)
+
+
+# ---------------------------------------------------------------------------- the scene (quick spacing)
+def test_flat_holds_slope_overtops(quick_runs):
+    """The paper's finding with the same piston and barrier: flat seabed 0, sloping seabed > 0."""
+    flat, slope = quick_runs["flat"], quick_runs["slope"]
+    assert flat.status == "ok", flat.reason
+    assert slope.status == "ok", slope.reason
+    assert_bounds(tb.NAME, flat.metrics)
+    assert_bounds(SLOPE, slope.metrics)
+    assert flat.metrics["overtopped_volume"] == 0.0
+    assert slope.metrics["overtopped_volume"] > 0.0
+    assert slope.metrics["max_runup"] > flat.metrics["max_runup"]
+
+
+def test_mass_walls_and_piston(quick_runs):
+    """Mass exact, no fluid in a wall at any output, the piston travels its stroke."""
+    for r in quick_runs.values():
+        m = r.metrics
+        assert m["mass_drift"] == 0.0 and m["n_fluid_lost"] == 0
+        assert m["max_penetration"] == 0.0
+        assert m["piston_travel"] == pytest.approx(r.params["piston_stroke"], rel=1e-6)
+        assert r.series["history.csv"].penetration.max() == 0.0
+
+
+def test_gauges_csv(quick_runs):
+    for r in quick_runs.values():
+        df = r.series["gauges.csv"]
+        assert df.columns[0] == "t" and df.columns[-1] == "overtopped_volume"
+        eta = [c for c in df.columns if c.startswith("eta_gauge_")]
+        assert len(eta) >= 3
+        assert np.all(np.diff(df.t) > 0)
+        # still water at t = 0: the top particle's half spacing makes the elevation 0
+        assert np.allclose(df.loc[0, eta].to_numpy(dtype=float), 0.0, atol=1e-9)
+        # the overtopped volume counts fluid that has ever passed the barrier face: it never decreases
+        assert np.all(np.diff(df.overtopped_volume) >= 0.0)
+        for k in range(1, len(eta) + 1):
+            assert math.isfinite(r.metrics[f"wave_height_gauge_{k}"])
+
+
+def sweep_metrics(vols, dx):
+    """The sweep's verdict as metrics: the smallest step between neighbouring speeds, in particles
+    (the volume is counted in units of dx^2), and the gain from the slowest to the fastest."""
+    steps = np.diff(vols) / dx**2
+    return {"min_volume_step_particles": float(np.round(steps.min(), 6)), "volume_gain": float(vols[-1] - vols[0])}
+
+
+def test_overtopping_never_decreases_with_piston_speed(quick_runs):
+    """Slope, quick spacing: overtopped_volume over four piston speeds does not decrease (bound:
+    thresholds.toml, tsunami-bowl[piston_speed sweep]) and grows from the slowest to the fastest."""
+    base = tb.Config.quick()
+    vols = []
+    for u in SWEEP_SPEEDS:
+        if u == base.piston_speed:
+            r = quick_runs["slope"]
+        else:
+            r = tb.run(dataclasses.replace(base, topography="slope", piston_speed=u), progress=False)
+        assert r.status == "ok", r.reason
+        vols.append(r.metrics["overtopped_volume"])
+    print("overtopped volume by piston speed [m^2]:", dict(zip(SWEEP_SPEEDS, vols)))
+    assert_bounds(SWEEP_CASE, sweep_metrics(vols, base.dx))
+
+
+# ---------------------------------------------------------------------------- default spacing (slow)
+@pytest.mark.slow
+@pytest.mark.parametrize("topography", ["flat", "slope"])
+def test_full_defaults(topography):
+    r = tb.run(dataclasses.replace(tb.Config(), topography=topography), progress=False)
+    assert r.status == "ok", r.reason
+    assert_bounds(tb.NAME if topography == "flat" else SLOPE, r.metrics, "full")
+
+
+@pytest.mark.slow
+def test_overtopping_sweep_full():
+    cfg = tb.Config()
+    vols = [tb.run(dataclasses.replace(cfg, topography="slope", piston_speed=u),
+                   progress=False).metrics["overtopped_volume"] for u in SWEEP_SPEEDS]
+    assert_bounds(SWEEP_CASE, sweep_metrics(vols, cfg.dx), "full")
