@@ -59,7 +59,7 @@ from sph.terms.wall_repulsion import make_wall_repulsion_hook
 from ._common import run_simulation
 
 NAME = "tsunami-bowl"
-DESCRIPTION = "piston-made tsunami against a sea wall: flat seabed holds, sloping seabed overtops (paper Fig. 11)"
+DESCRIPTION = "piston-made tsunami vs a sea wall: flat seabed holds, sloping seabed overtops (paper Fig. 11)"
 EQUATIONS = "(4), (5), (9)"
 
 GAUGE_FRACTIONS = (0.25, 0.5, 0.75, 0.95)   # gauge x / basin_length (the piston's rest face is x = 0)
@@ -68,14 +68,14 @@ GAUGE_FRACTIONS = (0.25, 0.5, 0.75, 0.95)   # gauge x / basin_length (the piston
 @dataclass(frozen=True)
 class Config(StepConfig):
     depth: float = param(0.4, positive=True, help="still-water depth over the flat seabed [m]")
-    basin_length: float = param(3.0, positive=True, help="from the piston's rest face to the barrier face [m]")
+    basin_length: float = param(3.0, positive=True, help="piston's rest face to the barrier face [m]")
     piston_speed: float = param(0.7, positive=True, help="piston speed on its plateau [m/s]")
     piston_stroke: float = param(0.5, positive=True, help="total piston travel [m]")
     piston_ramp: float = param(0.1, positive=True, help="duration of the piston's smooth start and stop [s]")
-    barrier_height: float = param(0.48, positive=True, help="barrier crest above the still water [m]")
+    barrier_height: float = param(0.5, positive=True, help="barrier crest above the still water [m]")
     barrier_width: float = param(0.16, positive=True, help="barrier (sea wall) thickness [m]")
-    land_length: float = param(0.6, positive=True, help="dry land behind the barrier, at still-water level [m]")
-    topography: str = param("flat", choices=("flat", "slope"), help="seabed: flat, or rising toward the barrier")
+    land_length: float = param(0.6, positive=True, help="dry land behind the barrier, at still water [m]")
+    topography: str = param("flat", choices=("flat", "slope"), help="seabed: flat, or rising to the barrier")
     slope_start: float = param(0.8, positive=True, help="x where the sloping seabed leaves the floor [m]")
     slope_rise: float = param(0.9, positive=True, max=1.0, help="slope: seabed height at the barrier / depth")
     g: float = param(9.81, positive=True, help="gravity [m/s^2]")
@@ -87,26 +87,28 @@ class Config(StepConfig):
                                    help="Monaghan (1994) wall repulsion range r0 / dx (0 = off)")
     dx: float = param(0.02, positive=True, help="particle spacing [m]")
     t_end: float = param(2.5, positive=True, help="end time [s]")
-    output_every: float = param(0.02, nonnegative=True, help="output (gauge sampling) interval [s] (0 = 0.02)")
+    output_every: float = param(0.02, nonnegative=True, help="output and gauge interval [s] (0 = 0.02)")
 
     def check(self):
         nl_dx = wall_layers(self.h, self.dx) * self.dx
         if self.depth < 8 * self.dx:
-            raise ConfigError(f"parameter 'dx' ({self.dx:g} m) must be at most depth/8 ({self.depth / 8:g} m)")
+            raise ConfigError(f"parameter 'dx' ({self.dx:g} m) must be at most depth/8 "
+                              f"({self.depth / 8:g} m)")
         if round(self.barrier_width / self.dx) * self.dx < nl_dx * (1 - 1e-9):
-            raise ConfigError(f"parameter 'barrier_width' ({self.barrier_width:g} m) must hold the wall layers "
-                              f"(>= {nl_dx:g} m = ceil(2h/dx) dx at this dx)")
+            raise ConfigError(f"parameter 'barrier_width' ({self.barrier_width:g} m) must hold the wall "
+                              f"layers (>= {nl_dx:g} m = ceil(2h/dx) dx at this dx)")
         if self.land_length < 4 * self.dx:
             raise ConfigError(f"parameter 'land_length' ({self.land_length:g} m) must be at least 4 dx")
         if self.piston_stroke < self.piston_speed * self.piston_ramp:
             raise ConfigError(f"parameter 'piston_stroke' ({self.piston_stroke:g} m) must be at least "
                               f"piston_speed * piston_ramp ({self.piston_speed * self.piston_ramp:g} m)")
         if self.piston_stroke > GAUGE_FRACTIONS[0] * self.basin_length - 2 * self.dx:
-            raise ConfigError(f"parameter 'piston_stroke' ({self.piston_stroke:g} m) must stop short of the first "
-                              f"gauge at {GAUGE_FRACTIONS[0] * self.basin_length:g} m")
-        if self.topography == "slope" and not (self.piston_stroke < self.slope_start < self.basin_length - 4 * self.dx):
-            raise ConfigError(f"parameter 'slope_start' ({self.slope_start:g} m) must lie between the piston's "
-                              f"stroke and the barrier ({self.basin_length:g} m)")
+            raise ConfigError(f"parameter 'piston_stroke' ({self.piston_stroke:g} m) must stop short of the "
+                              f"first gauge at {GAUGE_FRACTIONS[0] * self.basin_length:g} m")
+        inside = self.piston_stroke < self.slope_start < self.basin_length - 4 * self.dx
+        if self.topography == "slope" and not inside:
+            raise ConfigError(f"parameter 'slope_start' ({self.slope_start:g} m) must lie between the "
+                              f"piston's stroke and the barrier ({self.basin_length:g} m)")
         lx = self.basin_length + self.barrier_width + self.land_length + 2 * nl_dx
         check_memory(lx * (self.depth + self.barrier_height) / self.dx**2 * 1.5, 2)
 
@@ -152,11 +154,12 @@ def piston_acceleration(t: float, speed: float, stroke: float, ramp: float) -> f
 # ---------------------------------------------------------------------------- geometry
 @dataclass(frozen=True)
 class Geometry:
-    """The scene's dimensions [m].  The basin, its seabed and the land are snapped to the
-    fluid lattice (multiples of dx from the floor and the piston face), so each straight wall
-    surface lies half a spacing outside its outer wall row and the fluid fills the basin
-    without gaps; the barrier is a block of wall particles on its own lattice, aligned to its
-    crest, so the freeboard ``crest - level`` equals barrier_height at every dx."""
+    """The scene's dimensions [m].  The still-water level, the barrier's faces and the land are
+    snapped to the fluid lattice (multiples of dx from the floor and the piston face), so each
+    straight wall surface lies half a spacing outside its outer wall row and the fluid fills the
+    basin without gaps; the barrier is a block of wall particles on its own lattice, aligned to
+    its crest, so the freeboard ``crest - level`` equals barrier_height at every dx; the sloping
+    seabed is a staircase of lattice points below the exact line (sph.boundary.polyline_walls)."""
 
     level: float      # still-water level (the depth over the flat seabed, snapped)
     x_face: float     # barrier's seaward face
@@ -180,7 +183,8 @@ class Geometry:
         x_back = x_face + snap(cfg.barrier_width)
         slope = cfg.topography == "slope"
         crest = level + cfg.barrier_height
-        return cls(level=level, x_face=x_face, x_back=x_back, x_end=x_back + snap(cfg.land_length), crest=crest,
+        return cls(level=level, x_face=x_face, x_back=x_back, x_end=x_back + snap(cfg.land_length),
+                   crest=crest,
                    shelf=cfg.slope_rise * cfg.depth if slope else 0.0,
                    x_slope=cfg.slope_start if slope else x_face,
                    wall_top=snap(crest + cfg.depth), nl=wall_layers(cfg.h, dx))
@@ -297,7 +301,8 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         hist["penetration"].append(penetration(x, s.pa.x[~fluid], dx))
         hist["kinetic_energy"].append(s.kinetic_energy())
         if runup > best["runup"]:  # keep the state at the highest run-up for the picture
-            best.update(runup=runup, t=s.t, state=Particles(**{k: a.copy() for k, a in s.pa.arrays().items()}))
+            state = Particles(**{k: a.copy() for k, a in s.pa.arrays().items()})
+            best.update(runup=runup, t=s.t, state=state)
 
     out = run_simulation(sim, cfg.t_end, cfg.output_every or 0.02, record, out_dir, vtk, progress, desc=NAME)
     g = pd.DataFrame(hist)
@@ -307,18 +312,19 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                "t_max_runup": float(best["t"]),
                "max_penetration": float(g.penetration.max()),
                "mass_drift": abs(sim.fluid_mass() - m0) / m0,
-               "n_fluid_lost": n_fluid - int(np.count_nonzero(sim.pa.kind == FLUID)),
                "max_speed": float(g.max_speed.max()),
                "c0": cfg.c0, "c0_over_max_speed": cfg.c0 / max(float(g.max_speed.max()), 1e-12),
                "piston_travel": float(g.piston_x.iloc[-1] - g.piston_x.iloc[0])}
-    incident = g[g.t <= best["t"]]  # up to the highest run-up: the incident wave, before the reflection returns
+    incident = g[g.t <= best["t"]]  # up to the highest run-up: the incident wave, before its reflection
     for k, c in enumerate(cols):
-        metrics[f"wave_height_gauge_{k + 1}"] = float(np.nanmax(incident[c])) if incident[c].notna().any() else math.nan
+        eta = incident[c]
+        metrics[f"wave_height_gauge_{k + 1}"] = float(np.nanmax(eta)) if eta.notna().any() else math.nan
     gauges_df = g[["t", *cols, "overtopped_volume"]]
     res = CaseResult(NAME, out.status, config_params(cfg, h=h, c0=cfg.c0, gauges_x=list(gauges)), pa.n,
                      out.n_steps, out.wall_time_s, metrics,
                      {"gauges.csv": gauges_df, "history.csv": g}, out.reason,
-                     extra={"max_runup_state": (best["t"], best["state"]), "polyline": poly, "n_fluid": n_fluid})
+                     extra={"max_runup_state": (best["t"], best["state"]), "polyline": poly,
+                            "n_fluid": n_fluid})
     if out_dir is not None:
         res.write(out_dir)
     return res
@@ -383,6 +389,7 @@ SWEEP = dict(metric="max_runup", dx=(0.025, 0.02, 0.0133), quick_dx=(0.04, 0.025
 if __name__ == "__main__":
     for topo in ("flat", "slope"):
         r = run(Config(topography=topo))
-        print(topo, r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
+        print(topo, r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps",
+              r.n_particles, "particles")
         for k, v in r.metrics.items():
             print(f"    {k:28s} {v:.6g}")

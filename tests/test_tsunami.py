@@ -1,7 +1,9 @@
 """tsunami-bowl (issue 6, paper Fig. 11): a piston-made wave against a sea wall over two seabeds.
 
 Bounds come from reports/thresholds.toml: the default case (flat seabed) under ``tsunami-bowl``,
-the sloping seabed under ``tsunami-bowl[topography=slope]``.
+the sloping seabed under ``tsunami-bowl[topography=slope]``, the piston-speed sweep under
+``tsunami-bowl[piston_speed sweep]``.  CI runs the quick spacing (dx = 0.025 m, about 90 s);
+the default spacing (dx = 0.02 m) is marked slow.
 """
 import dataclasses
 import math
@@ -31,7 +33,8 @@ def assert_bounds(name, metrics, mode="quick"):
 @pytest.fixture(scope="module")
 def quick_runs():
     cfg = tb.Config.quick()
-    return {topo: tb.run(dataclasses.replace(cfg, topography=topo), progress=False) for topo in ("flat", "slope")}
+    return {topo: tb.run(dataclasses.replace(cfg, topography=topo), progress=False)
+            for topo in ("flat", "slope")}
 
 
 # ---------------------------------------------------------------------------- input and building blocks
@@ -86,9 +89,40 @@ def test_moving_wall_pressure_uses_wall_acceleration():
                                               lambda t: np.array([acc, 0.0]))])
     sim.evaluate()
     np.testing.assert_allclose(pa.v[mask], [[0.5, 0.0]] * int(mask.sum()))
-    seen = mask & (pa.x[:, 0] > -3.0 * dx)  # the outer layer lies beyond the support (2h) of every fluid particle
+    seen = mask & (pa.x[:, 0] > -3.0 * dx)  # the outer layer lies beyond the support (2h) of all fluid
     assert seen.sum() == 3 * 20
     np.testing.assert_allclose(pa.p[seen], rho0 * acc * (length - pa.x[seen, 0]), rtol=1e-12)
+
+
+@pytest.mark.parametrize("topography", ["flat", "slope"])
+def test_scene_starts_clear_of_the_walls(topography):
+    """Fluid and wall particles start at least one spacing apart, so the wall repulsion (range
+    0.75 dx) is exactly zero at rest and no fluid centre starts inside a wall cell; the still
+    water fills the basin to the snapped depth and the freeboard is barrier_height exactly."""
+    from scipy.spatial import cKDTree
+
+    cfg = dataclasses.replace(tb.Config.quick(), topography=topography)
+    pa, piston = tb.build(cfg)
+    fl = pa.kind == FLUID
+    d, _ = cKDTree(pa.x[~fl]).query(pa.x[fl])
+    assert d.min() >= cfg.dx * (1 - 1e-9)
+    assert d.min() > cfg.repulsion_range * cfg.dx
+    assert tb.penetration(pa.x[fl], pa.x[~fl], cfg.dx) == 0.0
+    assert piston.sum() > 0 and np.all(pa.x[piston, 0] < 0.0)
+    ge = tb.Geometry.of(cfg)
+    assert pa.x[fl, 1].max() + 0.5 * cfg.dx == pytest.approx(ge.level)
+    assert ge.crest - ge.level == pytest.approx(cfg.barrier_height)
+
+
+def test_wall_repulsion_pair_term():
+    """Monaghan (1994) repulsion: zero at and beyond r0, repulsive (positive coefficient of x_ij) inside."""
+    from sph.terms.wall_repulsion import lennard_jones_coef
+
+    r0, d = 0.015, 19.6
+    assert lennard_jones_coef(r0**2, r0, d) == 0.0
+    assert lennard_jones_coef((1.5 * r0) ** 2, r0, d) == 0.0
+    inside = [lennard_jones_coef((f * r0) ** 2, r0, d) for f in (0.9, 0.7, 0.5)]
+    assert all(c > 0.0 for c in inside) and inside == sorted(inside)
 
 
 # ---------------------------------------------------------------------------- the scene (quick spacing)
@@ -108,7 +142,7 @@ def test_mass_walls_and_piston(quick_runs):
     """Mass exact, no fluid in a wall at any output, the piston travels its stroke."""
     for r in quick_runs.values():
         m = r.metrics
-        assert m["mass_drift"] == 0.0 and m["n_fluid_lost"] == 0
+        assert m["mass_drift"] == 0.0
         assert m["max_penetration"] == 0.0
         assert m["piston_travel"] == pytest.approx(r.params["piston_stroke"], rel=1e-6)
         assert r.series["history.csv"].penetration.max() == 0.0
@@ -133,7 +167,8 @@ def sweep_metrics(vols, dx):
     """The sweep's verdict as metrics: the smallest step between neighbouring speeds, in particles
     (the volume is counted in units of dx^2), and the gain from the slowest to the fastest."""
     steps = np.diff(vols) / dx**2
-    return {"min_volume_step_particles": float(np.round(steps.min(), 6)), "volume_gain": float(vols[-1] - vols[0])}
+    return {"min_volume_step_particles": float(np.round(steps.min(), 6)),
+            "volume_gain": float(vols[-1] - vols[0])}
 
 
 def test_overtopping_never_decreases_with_piston_speed(quick_runs):

@@ -67,7 +67,7 @@ def make_wall_repulsion_pass(dim: int):
 
 
 def make_wall_repulsion_hook(dim: int, r0: float, strength: float):
-    """A force hook ``hook(sim)`` adding the repulsion (range ``r0`` [m], D = ``strength`` [m^2/s^2]) to sim.acc."""
+    """A force hook ``hook(sim)`` adding the repulsion to sim.acc (range r0 [m], D = strength [m^2/s^2])."""
     if not (r0 > 0 and strength >= 0 and math.isfinite(r0 * strength)):
         raise ValueError(f"wall repulsion needs r0 > 0 and strength >= 0, got {r0}, {strength}")
     wall_pass = make_wall_repulsion_pass(dim)
