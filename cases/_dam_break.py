@@ -42,7 +42,6 @@ from sph.diagnostics import pressure_noise
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.simulation import Physics, Simulation
 from sph.terms.eos import density_from_pressure
-from sph.terms.wall_contact import make_wall_contact_hook
 
 from ._common import run_simulation
 
@@ -241,12 +240,11 @@ def make_simulation(cfg: DamBreakConfig, dim: int) -> Simulation:
     v_scale = math.sqrt(2.0 * cfg.g * cfg.height)     # free-fall speed from the column top
     gravity = (0.0, -cfg.g) if dim == 2 else (0.0, 0.0, -cfg.g)
     ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
-                 gravity=gravity, v_limit=5.0 * v_scale)
+                 gravity=gravity, v_limit=5.0 * v_scale, wall_no_tension=cfg.wall_no_tension)
     margin = (wall_layers(h, cfg.dx) + 2) * cfg.dx
     lo = [-margin] * dim
     hi = [cfg.tank_length + margin] + ([tank_width + margin] if dim == 3 else []) + [3.0 * cfg.height]
-    hooks = [make_wall_contact_hook(dim, cfg.kernel)] if cfg.wall_no_tension else []
-    return Simulation(pa, ph, lo, hi, cfl=cfg.cfl, dt=cfg.dt, force_hooks=hooks)
+    return Simulation(pa, ph, lo, hi, cfl=cfg.cfl, dt=cfg.dt)
 
 
 def estimate_particles(cfg: DamBreakConfig, dim: int) -> int:

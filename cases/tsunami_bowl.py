@@ -21,7 +21,7 @@ p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf (Adami, 
 Scheme: continuity density with delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS (eq. 5)
 with c0 = c_factor (sqrt(g depth) + piston_speed) (the bore's speed plus the piston's, Monaghan
 1994), pressure force (eq. 4), Monaghan artificial viscosity, gravity (eq. 9), Adami dummy walls
-plus Monaghan's (1994) short-range wall repulsion (sph/terms/wall_repulsion.py: zero at rest,
+plus Monaghan's (1994) short-range wall repulsion (sph/terms/wall_repulsion.py, fused into the force pass: zero at rest,
 it keeps the thin sheets over the crest out of the wall lattice); hydrostatic start.
 
 Measurements, at every output (``output_every``):
@@ -54,7 +54,6 @@ from sph.config import ConfigError, StepConfig, check_memory, param
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.simulation import MovingWall, Physics, Simulation
 from sph.terms.eos import density_from_pressure
-from sph.terms.wall_repulsion import make_wall_repulsion_hook
 
 from ._common import run_simulation
 
@@ -264,12 +263,12 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                       velocity=lambda t: np.array([piston_velocity(t, *args), 0.0]),
                       acceleration=lambda t: np.array([piston_acceleration(t, *args), 0.0]))
     ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
-                 gravity=(0.0, -cfg.g), v_limit=0.5 * cfg.c0)
+                 gravity=(0.0, -cfg.g), v_limit=0.5 * cfg.c0,
+                 # Monaghan's (1994) wall repulsion, D = 5 g depth: zero at rest, keeps thin films out of walls
+                 wall_repulsion=((cfg.repulsion_range * dx, 5.0 * cfg.g * cfg.depth)
+                                 if cfg.repulsion_range > 0 else ()))
     lo, hi = domain(cfg)
-    # Monaghan's (1994) wall repulsion, D = 5 g depth: zero at rest, keeps thin films out of walls
-    hooks = ([make_wall_repulsion_hook(2, cfg.repulsion_range * dx, 5.0 * cfg.g * cfg.depth)]
-             if cfg.repulsion_range > 0 else [])
-    sim = Simulation(pa, ph, lo, hi, moving_walls=[wall], force_hooks=hooks, cfl=cfg.cfl, dt=cfg.dt)
+    sim = Simulation(pa, ph, lo, hi, moving_walls=[wall], cfl=cfg.cfl, dt=cfg.dt)
     fluid = pa.kind == FLUID
     n_fluid = int(fluid.sum())
     m0 = sim.fluid_mass()

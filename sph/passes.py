@@ -26,10 +26,13 @@ from .terms.eos import tait_density
 from .terms.gravity import gravity
 from .terms.pressure import pressure_coef
 from .terms.viscosity import laplacian_coef, morris_coef
+from .terms.wall_contact import tension_cut
+from .terms.wall_repulsion import lennard_jones_coef
 
 # slots of the runtime parameter array
-P_H, P_NW, P_NG, P_RHO0, P_C0, P_GAMMA, P_ALPHA, P_DELTA, P_MU, P_ETA2, P_G0, P_G1, P_G2 = range(13)
-N_PRM = 13
+(P_H, P_NW, P_NG, P_RHO0, P_C0, P_GAMMA, P_ALPHA, P_DELTA, P_MU, P_ETA2, P_G0, P_G1, P_G2,
+ P_LJ_R0, P_LJ_D) = range(15)
+N_PRM = 15
 
 KERNEL_ID = {"wendland": 0, "cubic": 1}
 VISC_NONE, VISC_MORRIS, VISC_LAPLACIAN = 0, 1, 2
@@ -214,17 +217,21 @@ def make_density_rate_pass(dim: int, kid: int, delta_on: bool):
 
 @lru_cache(maxsize=None)
 def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, viscosity: int,
-                    conduction_on: bool, correction_on: bool, gravity_on: bool):
+                    conduction_on: bool, correction_on: bool, gravity_on: bool,
+                    wall_no_tension_on: bool = False, wall_repulsion_on: bool = False):
     """The fused right-hand side of momentum and energy for fluid particles: one loop over
     each i's neighbours accumulates dv_i/dt and dH_i/dt from the selected terms (sph.terms).
 
     Walls enter as neighbours j with their extrapolated p, rho (wall pass), their
     prescribed velocity v_j (artificial viscosity) and their no-slip ghost velocity vv_j
-    (physical viscosity).
+    (physical viscosity).  Optional wall terms: fluid-wall pressure pairs that would attract
+    are dropped (sph/terms/wall_contact.py), and Monaghan's short-range repulsion from wall
+    particles (sph/terms/wall_repulsion.py).
     """
     DIM, KID, VISC = dim, kid, viscosity
     PRES, AV = pressure_on, artvisc_on
     COND, CORR, GRAV = conduction_on, correction_on, gravity_on
+    WNT, REP = wall_no_tension_on, wall_repulsion_on
 
     @njit(cache=True, parallel=True)
     def forces(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
@@ -245,6 +252,12 @@ def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, vis
                 x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
                 x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
                 r2 = x0 * x0 + x1 * x1 + x2 * x2
+                if REP:
+                    if kind[j] != 0:
+                        cr = lennard_jones_coef(r2, prm[P_LJ_R0], prm[P_LJ_D])
+                        a0 += cr * x0
+                        a1 += cr * x1
+                        a2 += cr * x2
                 q = math.sqrt(r2) / h
                 if q >= 2.0:  # listed with the Verlet skin but outside the support
                     continue
@@ -254,6 +267,9 @@ def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, vis
                 gw2 = f * x2
                 if PRES:
                     cp = pressure_coef(m[j], p[i], rho[i], p[j], rho[j])
+                    if WNT:
+                        if kind[j] != 0:
+                            cp += tension_cut(m[j], p[i], rho[i], p[j], rho[j])
                     if CORR:
                         c0x = L[i, 0, 0] * gw0 + L[i, 0, 1] * gw1
                         c1x = L[i, 1, 0] * gw0 + L[i, 1, 1] * gw1
@@ -309,11 +325,12 @@ def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, vis
 
 
 def make_params(h, norm_w, norm_grad, rho0=1000.0, c0=1.0, gamma=7.0, alpha=0.0, delta=0.0, mu=0.0,
-                g=(0.0, 0.0, 0.0), eta2=0.01) -> np.ndarray:
+                g=(0.0, 0.0, 0.0), eta2=0.01, lj_r0=0.0, lj_d=0.0) -> np.ndarray:
     prm = np.zeros(N_PRM)
     prm[P_H], prm[P_NW], prm[P_NG] = h, norm_w, norm_grad
     prm[P_RHO0], prm[P_C0], prm[P_GAMMA] = rho0, c0, gamma
     prm[P_ALPHA], prm[P_DELTA], prm[P_MU], prm[P_ETA2] = alpha, delta, mu, eta2 * h * h
     g = tuple(g) + (0.0,) * (3 - len(g))
     prm[P_G0], prm[P_G1], prm[P_G2] = g[:3]
+    prm[P_LJ_R0], prm[P_LJ_D] = lj_r0, lj_d
     return prm

@@ -77,6 +77,8 @@ class Physics:
     move: bool = True                     # False: particles stay put (conduction scenes)
     rho_tol: float = 0.2                  # divergence check: |rho/rho0 - 1| <= rho_tol
     v_limit: float = 0.0                  # divergence check: fluid speed <= v_limit (0 = off)
+    wall_no_tension: bool = False         # fluid-wall pressure pairs never attract (sph/terms/wall_contact.py)
+    wall_repulsion: tuple = ()            # (r0 [m], D [m^2/s^2]): Monaghan 1994 wall repulsion; empty = off
     eta2: float = 0.01                    # eta^2/h^2 in the Morris and Monaghan denominators (Morris 1997)
 
     def __post_init__(self):
@@ -85,6 +87,10 @@ class Physics:
         if self.viscosity not in VISCOSITY_ID:
             raise ValueError(f"viscosity must be one of {sorted(VISCOSITY_ID)}, got {self.viscosity!r}")
         get_kernel(self.kernel)
+        if self.wall_repulsion:
+            r0, d = self.wall_repulsion
+            if not (r0 > 0 and d >= 0 and math.isfinite(r0 * d)):
+                raise ValueError(f"wall_repulsion needs r0 > 0 and D >= 0, got {self.wall_repulsion}")
 
 
 @dataclass
@@ -139,7 +145,9 @@ class Simulation:
         self.g = np.array(g, dtype=float)
         self.prm = make_params(physics.h, kern.norm_w(physics.h, dim), kern.norm_grad(physics.h, dim),
                                rho0=physics.rho0, c0=physics.c0, gamma=physics.gamma, alpha=physics.alpha,
-                               delta=physics.delta, mu=physics.nu * physics.rho0, g=g, eta2=physics.eta2)
+                               delta=physics.delta, mu=physics.nu * physics.rho0, g=g, eta2=physics.eta2,
+                               lj_r0=physics.wall_repulsion[0] if physics.wall_repulsion else 0.0,
+                               lj_d=physics.wall_repulsion[1] if physics.wall_repulsion else 0.0)
         kid = KERNEL_ID[physics.kernel]
         has_walls = bool(np.any(particles.kind != FLUID))
         moves = physics.move
@@ -159,6 +167,8 @@ class Simulation:
             physics.conduction,
             physics.gradient_correction,
             bool(physics.gravity) and bool(np.any(self.g != 0)),
+            physics.wall_no_tension and physics.pressure,
+            bool(physics.wall_repulsion),
         )
         n = particles.n
         self.acc = np.zeros((n, dim))
