@@ -93,16 +93,22 @@ def colour_laplacian(v_j, lap_w_ij):
 
 
 @njit(cache=True, inline="always")
-def laplacian_acceleration(sigma, rho_i, lap_c_i, n_k, n_norm, omega_i):
-    """Component k of the paper's eq. (8), switched by omega_i: -omega_i (sigma / rho_i) lap c_i n_k / |n|."""
-    return -omega_i * sigma / rho_i * lap_c_i * n_k / n_norm
+def laplacian_strength(lap_c_i, n_norm):
+    """The paper's eq. (8) as a force along n: a = -(sigma / rho) lap c n / |n|, so g = -lap c / |n|."""
+    return -lap_c_i / n_norm
 
 
 @njit(cache=True, inline="always")
-def csf_acceleration(sigma, rho_i, kappa_i, n_k, colour_jump, omega_i):
-    """Component k of the CSF force per mass omega_i sigma kappa_i n_k / (rho_i colour_jump)
-    (Brackbill et al. 1992, eq. 13; Morris 2000, eq. 12); colour_jump = 1 - c_s on a free surface."""
-    return omega_i * sigma * kappa_i * n_k / (rho_i * colour_jump)
+def csf_strength(kappa_i, colour_jump):
+    """CSF (Brackbill et al. 1992, eq. 13; Morris 2000, eq. 12): a = sigma kappa n / (rho colour_jump),
+    so g = kappa / colour_jump; colour_jump = 1 - c_s on a free surface."""
+    return kappa_i / colour_jump
+
+
+@njit(cache=True, inline="always")
+def surface_acceleration(sigma, rho_i, g_i, n_k, omega_i):
+    """Component k of either surface force, switched by omega_i: omega_i sigma g_i n_k / rho_i."""
+    return omega_i * sigma * g_i * n_k / rho_i
 
 
 # ---------------------------------------------------------------- passes
@@ -208,8 +214,9 @@ def make_divergence_curvature_pass(dim: int, kid: int):
 
 
 @njit(cache=True)  # O(N), no neighbours: a parallel region would cost more than it saves
-def add_laplacian_force(acc, kind, rho, n, lap_c, sigma, n_min):
-    """acc_i += paper eq. (8), weighted by omega_i, for fluid i with |n_i| > n_min."""
+def add_surface_force(acc, kind, rho, n, curv, sigma, n_min, laplacian, colour_jump):
+    """acc_i += omega_i sigma g_i n_i / rho_i for fluid i with |n_i| > n_min, g from eq. (8)
+    (``laplacian``: curv = lap c) or from the CSF curvature (curv = kappa)."""
     dim = acc.shape[1]
     for i in range(acc.shape[0]):
         if kind[i] != 0:
@@ -220,25 +227,9 @@ def add_laplacian_force(acc, kind, rho, n, lap_c, sigma, n_min):
         nn = math.sqrt(nn)
         if nn > n_min:
             om = band_weight(nn, n_min)
+            g = laplacian_strength(curv[i], nn) if laplacian else csf_strength(curv[i], colour_jump)
             for k in range(dim):
-                acc[i, k] += laplacian_acceleration(sigma, rho[i], lap_c[i], n[i, k], nn, om)
-
-
-@njit(cache=True)  # O(N), no neighbours: a parallel region would cost more than it saves
-def add_csf_force(acc, kind, rho, n, kappa, sigma, n_min, colour_jump):
-    """acc_i += omega_i sigma kappa_i n_i / (rho_i colour_jump) for fluid i with |n_i| > n_min."""
-    dim = acc.shape[1]
-    for i in range(acc.shape[0]):
-        if kind[i] != 0:
-            continue
-        nn = 0.0
-        for k in range(dim):
-            nn += n[i, k] * n[i, k]
-        nn = math.sqrt(nn)
-        if nn > n_min:
-            om = band_weight(nn, n_min)
-            for k in range(dim):
-                acc[i, k] += csf_acceleration(sigma, rho[i], kappa[i], n[i, k], colour_jump, om)
+                acc[i, k] += surface_acceleration(sigma, rho[i], g, n[i, k], om)
 
 
 # ---------------------------------------------------------------- the force hook
@@ -285,12 +276,13 @@ class SurfaceTensionHook:
         self._colour_pass(pa.x, pa.m, pa.rho, pa.kind, start, nbr, box_len, sim.prm,
                           self.colour, self.normal, self.lap_colour)
         if self._kappa_pass is None:
-            add_laplacian_force(sim.acc, pa.kind, pa.rho, self.normal, self.lap_colour, self.sigma, self.n_min)
+            add_surface_force(sim.acc, pa.kind, pa.rho, self.normal, self.lap_colour, self.sigma, self.n_min,
+                              True, 1.0)
         else:
             self._kappa_pass(pa.x, pa.m, pa.rho, pa.kind, start, nbr, box_len, sim.prm, self.normal,
                              self.n_min, self.curvature)
-            add_csf_force(sim.acc, pa.kind, pa.rho, self.normal, self.curvature, self.sigma, self.n_min,
-                          1.0 - C_INTERFACE)
+            add_surface_force(sim.acc, pa.kind, pa.rho, self.normal, self.curvature, self.sigma, self.n_min,
+                              False, 1.0 - C_INTERFACE)
 
     def implied_curvature(self) -> np.ndarray:
         """kappa of the last evaluation: -div(n/|n|) (divergence) or -lap c / |n| (laplacian,
