@@ -281,7 +281,7 @@ def laplacian_factor(scene: Scene, ph: Physics) -> tuple[float, float, float]:
     x0 = 0.5 * (scene.lo[0] + scene.hi[0])
     probe = Particles(x=pa.x, v=pa.v, m=pa.m, rho=pa.rho, kind=pa.kind, T=(pa.x[:, 0] - x0) ** 2,
                       k=1.0, cp=1.0)
-    sim = Simulation(probe, ph, scene.lo, scene.hi, periodic=(False, True))
+    sim = Simulation(probe, ph, scene.lo, scene.hi, periodic=(False, True), backend="cpu")  # a probe
     sim.evaluate()
     f = slice(0, scene.n_fluid)
     c = (2.0 / probe.rho[f]) / sim.dH[f]
@@ -315,7 +315,8 @@ class HeldEdgeLedger:
             sel = scene.held[im.index]  # held images only; the insulated ones are not in the subset
             images = ThermalImages(sub.n, np.searchsorted(keep, im.index[sel]),
                                    np.searchsorted(keep, im.source[sel]), im.offset[sel], im.sign[sel])
-        self.sim = Simulation(sub, ph, scene.lo, scene.hi, periodic=(False, True), wall_temperature=images)
+        self.sim = Simulation(sub, ph, scene.lo, scene.hi, periodic=(False, True), wall_temperature=images,
+                              backend="cpu")  # a small host-side ledger, whatever the main backend
         self.heat = 0.0
         self._q = 0.0
         self._t = 0.0
@@ -390,21 +391,30 @@ def reference(cfg: ConductionConfig, x, times) -> tuple[np.ndarray, np.ndarray]:
     return T, heat
 
 
-def run_conduction(cfg: ConductionConfig, name: str, out_dir=None, vtk: bool = False, progress: bool = True,
-                   series_fn=None) -> CaseResult:
-    """One SPH run against FiPy (and, when given, the closed form ``series_fn(x, t)``)."""
-    t0 = time.perf_counter()
+def make_simulation(cfg: ConductionConfig):
+    """(sim, scene, heat ledger, temperature guard, lattice factor (c, min, max)): the plate with
+    its held-edge ledger and temperature guard as force hooks and the thermal images of the walls."""
     scene = build(cfg)
     pa = scene.particles
     ph = physics(cfg)
-    c, c_min, c_max = laplacian_factor(scene, ph)
-    scale = c if cfg.renormalise else 1.0
+    factor = laplacian_factor(scene, ph)
+    scale = factor[0] if cfg.renormalise else 1.0
     pa.k *= scale  # renormalised eq. (10): every pair coefficient carries the (uniform) lattice factor
     ledger = HeldEdgeLedger(cfg, scene, ph)
     guard = TemperatureGuard(cfg, scene.n_fluid)
     sim = Simulation(pa, ph, scene.lo, scene.hi, periodic=(False, True), force_hooks=(ledger, guard),
                      cfl=cfg.cfl, dt=cfg.dt, alpha_thermal=scale * max(cfg.diffusivities()),
                      wall_temperature=scene.images)
+    return sim, scene, ledger, guard, factor
+
+
+def run_conduction(cfg: ConductionConfig, name: str, out_dir=None, vtk: bool = False, progress: bool = True,
+                   series_fn=None) -> CaseResult:
+    """One SPH run against FiPy (and, when given, the closed form ``series_fn(x, t)``)."""
+    t0 = time.perf_counter()
+    sim, scene, ledger, guard, (c, c_min, c_max) = make_simulation(cfg)
+    pa = sim.pa
+    scale = c if cfg.renormalise else 1.0
     nf, n, rows = scene.n_fluid, cfg.n_columns, cfg.n_rows
     walls = pa.kind == WALL
     T_walls0 = pa.T[walls].copy()

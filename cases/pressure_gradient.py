@@ -54,22 +54,35 @@ class Config:
         return cls(dx=0.2)
 
 
-def _forces(pa, cfg, correction: bool):
+def build(cfg: Config) -> Particles:
+    """The lattice of fluid particles carrying the linear pressure field (no walls)."""
+    x = lattice((0.0, 0.0), (cfg.width, cfg.width), cfg.dx)
+    p = cfg.p_left + (cfg.p_right - cfg.p_left) * x[:, 0] / cfg.width
+    return Particles(x=x, v=np.zeros_like(x), m=cfg.rho * cfg.dx**2, rho=cfg.rho, kind=FLUID, p=p)
+
+
+def make_simulation(pa: Particles, cfg: Config, correction: bool) -> Simulation:
+    """Pressure term only, particles held still, density fixed (the imposed p is used as is)."""
     h = cfg.h_factor * cfg.dx
     ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho, density="fixed", move=False,
                  gradient_correction=correction)
     margin = 2 * h
-    sim = Simulation(pa, ph, lo=(-margin, -margin), hi=(cfg.width + margin, cfg.width + margin))
+    return Simulation(pa, ph, lo=(-margin, -margin), hi=(cfg.width + margin, cfg.width + margin))
+
+
+def _forces(pa, cfg, correction: bool):
+    sim = make_simulation(pa, cfg, correction)
     sim.evaluate()
+    if sim.backend == "cuda":
+        sim.to_host()
     return sim.acc[:, 0].copy()
 
 
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
     t0 = time.perf_counter()
-    x = lattice((0.0, 0.0), (cfg.width, cfg.width), cfg.dx)
+    pa = build(cfg)
+    x = pa.x
     n = x.shape[0]
-    p = cfg.p_left + (cfg.p_right - cfg.p_left) * x[:, 0] / cfg.width
-    pa = Particles(x=x, v=np.zeros_like(x), m=cfg.rho * cfg.dx**2, rho=cfg.rho, kind=FLUID, p=p)
     f_ref = pressure_gradient_force(cfg.p_left, cfg.p_right, cfg.width, cfg.rho)
     f_plain = _forces(pa, cfg, correction=False)
     f_corr = _forces(pa, cfg, correction=True)

@@ -254,10 +254,10 @@ def penetration(x_fluid: np.ndarray, x_wall: np.ndarray, dx: float) -> float:
 
 
 # ---------------------------------------------------------------------------- run
-def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+def make_simulation(cfg: Config) -> Simulation:
+    """The scene, its physics and the piston as a moving wall (also used by sph bench and tests)."""
     pa, piston = build(cfg)
     dx, h = cfg.dx, cfg.h
-    poly = ground_polyline(cfg)
     args = (cfg.piston_speed, cfg.piston_stroke, cfg.piston_ramp)
     wall = MovingWall(piston,
                       velocity=lambda t: np.array([piston_velocity(t, *args), 0.0]),
@@ -268,7 +268,14 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                  wall_repulsion=((cfg.repulsion_range * dx, 5.0 * cfg.g * cfg.depth)
                                  if cfg.repulsion_range > 0 else ()))
     lo, hi = domain(cfg)
-    sim = Simulation(pa, ph, lo, hi, moving_walls=[wall], cfl=cfg.cfl, dt=cfg.dt)
+    return Simulation(pa, ph, lo, hi, moving_walls=[wall], cfl=cfg.cfl, dt=cfg.dt)
+
+
+def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+    sim = make_simulation(cfg)
+    pa, dx, h = sim.pa, cfg.dx, cfg.h
+    piston = sim.moving_walls[0].mask
+    poly = ground_polyline(cfg)
     fluid = pa.kind == FLUID
     n_fluid = int(fluid.sum())
     m0 = sim.fluid_mass()

@@ -44,12 +44,22 @@ def _scene(case: str, n_target: int):
 def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backend="cpu") -> dict:
     import numba
 
-    if backend != "cpu":
-        raise SystemExit(f"sph: error: backend {backend!r} is not available in this build")
+    from .simulation import set_default_backend
+
+    if backend == "cuda":
+        from .cuda import unavailable_reason
+
+        reason = unavailable_reason()
+        if reason:
+            raise SystemExit(f"sph: error: --backend cuda: {reason}")
     if threads:
         numba.set_num_threads(threads)
     t0 = time.perf_counter()
-    cfg, dim, sim = _scene(case, particles)
+    set_default_backend(backend)
+    try:
+        cfg, dim, sim = _scene(case, particles)
+    finally:
+        set_default_backend("cpu")
     t_build = time.perf_counter() - t0
     pa = sim.pa
     t0 = time.perf_counter()
@@ -73,6 +83,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
     nbytes = pa.nbytes() + sim.acc.nbytes + sim.drho.nbytes + sim.dH.nbytes + sim.L.nbytes
     start, nbr = sim.neighbours
     nbytes += start.nbytes + nbr.nbytes + (sim._x_built.nbytes if sim._x_built is not None else 0)
+    device_nbytes = sim.device_nbytes() if backend == "cuda" else 0
     t0 = time.perf_counter()
     for _ in range(3):  # one full rebuild, timed apart: the skin makes rebuilds rare early in the run
         sim.grid.build(pa.x)
@@ -81,6 +92,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
     passes = 2 if sim._density_rate is not None else 1
     return {
         "case": case, "backend": backend, "threads": numba.get_num_threads(), "particles": n,
+        "cuda_simulator": backend == "cuda" and os.environ.get("NUMBA_ENABLE_CUDASIM", "0") == "1",
         "fluid_particles": int(pa.fluid.sum()), "dx": cfg.dx, "h_factor": cfg.h_factor, "kernel": cfg.kernel,
         "steps": steps, "wall_s": wall, "step_ms": 1e3 * wall / steps,
         "particle_steps_per_s": n * steps / wall,
@@ -90,6 +102,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         "neighbour_build_ms": build_ms,
         "compile_s": compile_s, "scene_build_s": t_build,
         "bytes_per_particle": nbytes / n,
+        "device_bytes_per_particle": device_nbytes / n,
         "peak_rss_bytes_per_particle": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / n,
         "split": split,
         "split_fraction": {k: v / (wall / steps) for k, v in split.items()},

@@ -30,11 +30,12 @@ class CaseResult:
     series: dict = field(default_factory=dict)     # file name -> DataFrame
     reason: str | None = None                      # divergence message
     extra: dict = field(default_factory=dict)      # arrays for plots (not written)
+    backend: str = field(default_factory=lambda: _backend())  # cpu | cuda: where the run stepped
 
     def metrics_json(self) -> dict:
         out = {"case": self.case, "status": self.status, "params": self.params,
                "n_particles": int(self.n_particles), "n_steps": int(self.n_steps),
-               "wall_time_s": float(self.wall_time_s)}
+               "wall_time_s": float(self.wall_time_s), "backend": self.backend}
         if self.reason:
             out["reason"] = self.reason
         for k, v in self.metrics.items():
@@ -49,6 +50,11 @@ class CaseResult:
                 df.to_csv(out / name, index=False, float_format="%.10g")
         write_json(out / "metrics.json", self.metrics_json())
         return out
+
+
+def _backend() -> str:
+    from .simulation import default_backend
+    return default_backend()
 
 
 def config_params(cfg, **derived) -> dict:

@@ -54,6 +54,14 @@ def cmd_run(args) -> int:
         mod, cfg = build_config(args.case, args.set, args.quick)
     except ConfigError as e:
         return _fail(str(e))
+    if args.backend == "cuda":
+        from sph.cuda import unavailable_reason
+        from sph.simulation import set_default_backend
+
+        reason = unavailable_reason()
+        if reason:
+            return _fail(f"--backend cuda: {reason}")
+        set_default_backend("cuda")
     out = Path(args.out) if args.out else Path("out") / args.case
     res = mod.run(cfg, out_dir=out, vtk=args.vtk, progress=not args.no_progress)
     res.write(out)
@@ -105,6 +113,8 @@ def make_parser() -> argparse.ArgumentParser:
     r.add_argument("--vtk", action="store_true", help="write VTK frames (.vtp + .pvd) and pictures")
     r.add_argument("--no-render", action="store_true", help="with --vtk: skip the PNG/GIF pictures")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    r.add_argument("--backend", default="cpu", choices=("cpu", "cuda"),
+                   help="where the passes run (cuda: numba-cuda kernels of the same row functions)")
     r.set_defaults(func=cmd_run)
 
     v = sub.add_parser("verify", help="run every case, write the report, check thresholds")

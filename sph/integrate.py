@@ -25,59 +25,123 @@ import numpy as np
 from numba import njit, prange
 
 
+# Per-particle rows, shared by the CPU loops below and the CUDA kernels of sph.cuda.
+
+@njit(cache=True, inline="always")
+def kick_row(i, v, kind, acc, half_dt):
+    if kind[i] == 0:
+        for k in range(v.shape[1]):
+            v[i, k] += half_dt * acc[i, k]
+
+
+@njit(cache=True, inline="always")
+def advance_density_row(i, rho, kind, drho, dt):
+    if kind[i] == 0:
+        rho[i] += dt * drho[i]
+
+
+@njit(cache=True, inline="always")
+def advance_enthalpy_row(i, H, T, cp, kind, dH, dt):
+    if kind[i] == 0:
+        H[i] += dt * dH[i]
+        T[i] = H[i] / cp[i]
+
+
+@njit(cache=True, inline="always")
+def drift_row(i, x, v, kind, dt, lo, box_len, move_walls):
+    if kind[i] != 0 and not move_walls:
+        return
+    for k in range(x.shape[1]):
+        xk = x[i, k] + dt * v[i, k]
+        if box_len[k] > 0.0:
+            xk = lo[k] + (xk - lo[k]) % box_len[k]
+        x[i, k] = xk
+
+
+@njit(cache=True, inline="always")
+def displacement2_row(i, x, x_ref, box_len):
+    """|x_i - x_ref_i|^2 (minimum image on periodic axes)."""
+    s = 0.0
+    for k in range(x.shape[1]):
+        d = x[i, k] - x_ref[i, k]
+        if box_len[k] > 0.0:
+            d -= box_len[k] * math.floor(d / box_len[k] + 0.5)
+        s += d * d
+    return s
+
+
+@njit(cache=True, inline="always")
+def speed2_accel2_row(i, v, acc, kind):
+    """(|v_i|^2, |a_i|^2) for a fluid particle, (0, 0) for a wall."""
+    s = 0.0
+    t = 0.0
+    if kind[i] == 0:
+        for k in range(v.shape[1]):
+            s += v[i, k] * v[i, k]
+            t += acc[i, k] * acc[i, k]
+    return s, t
+
+
+@njit(cache=True, inline="always")
+def check_row(i, x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit):
+    """Failure code of particle i (see :func:`check_state`); 0 = healthy or a wall."""
+    if kind[i] != 0:
+        return 0
+    dim = x.shape[1]
+    ok = math.isfinite(rho[i]) and math.isfinite(H[i])
+    for k in range(dim):
+        ok = ok and math.isfinite(x[i, k]) and math.isfinite(v[i, k])
+    if not ok:
+        return 1
+    if rho0 > 0.0 and abs(rho[i] / rho0 - 1.0) > rho_tol:
+        return 2
+    for k in range(dim):
+        if not (x[i, k] >= lo[k] and x[i, k] < hi[k]):
+            return 3
+    if v_limit > 0.0:
+        s = 0.0
+        for k in range(dim):
+            s += v[i, k] * v[i, k]
+        if s > v_limit * v_limit:
+            return 4
+    return 0
+
+
+# CPU loops
+
 @njit(cache=True, parallel=True)
 def kick(v, kind, acc, half_dt):
     """v += dt/2 a for fluid particles; walls keep their prescribed velocity."""
-    n, dim = v.shape
-    for i in prange(n):
-        if kind[i] == 0:
-            for k in range(dim):
-                v[i, k] += half_dt * acc[i, k]
+    for i in prange(v.shape[0]):
+        kick_row(i, v, kind, acc, half_dt)
 
 
 @njit(cache=True, parallel=True)
 def advance_density(rho, kind, drho, dt):
     for i in prange(rho.shape[0]):
-        if kind[i] == 0:
-            rho[i] += dt * drho[i]
+        advance_density_row(i, rho, kind, drho, dt)
 
 
 @njit(cache=True, parallel=True)
 def advance_enthalpy(H, T, cp, kind, dH, dt):
     """H += dt dH/dt and T = H / cp for fluid (conducting) particles; walls hold their T."""
     for i in prange(H.shape[0]):
-        if kind[i] == 0:
-            H[i] += dt * dH[i]
-            T[i] = H[i] / cp[i]
+        advance_enthalpy_row(i, H, T, cp, kind, dH, dt)
 
 
 @njit(cache=True, parallel=True)
 def drift(x, v, kind, dt, lo, box_len, move_walls):
     """x += dt v for fluid (and for walls when some move); periodic axes wrap into the box."""
-    n, dim = x.shape
-    for i in prange(n):
-        if kind[i] != 0 and not move_walls:
-            continue
-        for k in range(dim):
-            xk = x[i, k] + dt * v[i, k]
-            if box_len[k] > 0.0:
-                xk = lo[k] + (xk - lo[k]) % box_len[k]
-            x[i, k] = xk
+    for i in prange(x.shape[0]):
+        drift_row(i, x, v, kind, dt, lo, box_len, move_walls)
 
 
 @njit(cache=True)
 def max_displacement(x, x_ref, box_len):
     """Largest |x - x_ref| (minimum image on periodic axes)."""
-    n, dim = x.shape
     dmax = 0.0
-    for i in range(n):
-        s = 0.0
-        for k in range(dim):
-            d = x[i, k] - x_ref[i, k]
-            if box_len[k] > 0.0:
-                d -= box_len[k] * np.floor(d / box_len[k] + 0.5)
-            s += d * d
-        dmax = max(dmax, s)
+    for i in range(x.shape[0]):
+        dmax = max(dmax, displacement2_row(i, x, x_ref, box_len))
     return math.sqrt(dmax)
 
 
@@ -86,15 +150,8 @@ def fluid_extrema(v, acc, kind):
     """(max |v|, max |a|) over fluid particles (serial: a deterministic reduction)."""
     vmax2 = 0.0
     amax2 = 0.0
-    n, dim = v.shape
-    for i in range(n):
-        if kind[i] != 0:
-            continue
-        s = 0.0
-        t = 0.0
-        for k in range(dim):
-            s += v[i, k] * v[i, k]
-            t += acc[i, k] * acc[i, k]
+    for i in range(v.shape[0]):
+        s, t = speed2_accel2_row(i, v, acc, kind)
         vmax2 = max(vmax2, s)
         amax2 = max(amax2, t)
     return math.sqrt(vmax2), math.sqrt(amax2)
@@ -105,26 +162,10 @@ def check_state(x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit):
     """First failure among fluid particles: (code, index); code 0 = healthy,
     1 = not finite, 2 = density beyond rho0 (1 +- rho_tol), 3 = outside the domain,
     4 = speed above v_limit (when v_limit > 0)."""
-    n, dim = x.shape
-    for i in range(n):
-        if kind[i] != 0:
-            continue
-        ok = math.isfinite(rho[i]) and math.isfinite(H[i])
-        for k in range(dim):
-            ok = ok and math.isfinite(x[i, k]) and math.isfinite(v[i, k])
-        if not ok:
-            return 1, i
-        if rho0 > 0.0 and abs(rho[i] / rho0 - 1.0) > rho_tol:
-            return 2, i
-        for k in range(dim):
-            if not (x[i, k] >= lo[k] and x[i, k] < hi[k]):
-                return 3, i
-        if v_limit > 0.0:
-            s = 0.0
-            for k in range(dim):
-                s += v[i, k] * v[i, k]
-            if s > v_limit * v_limit:
-                return 4, i
+    for i in range(x.shape[0]):
+        code = check_row(i, x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit)
+        if code != 0:
+            return code, i
     return 0, -1
 
 

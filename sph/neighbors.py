@@ -26,7 +26,7 @@ class ParticleOutsideGrid(ValueError):
 def minimum_image(d, box_len_k):
     """Wrap one component of x_i - x_j onto (-L/2, L/2] on a periodic axis (L > 0)."""
     if box_len_k > 0.0:
-        d -= box_len_k * np.floor(d / box_len_k + 0.5)
+        d -= box_len_k * math.floor(d / box_len_k + 0.5)
     return d
 
 

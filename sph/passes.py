@@ -1,10 +1,14 @@
 """Neighbour passes: the loops that fuse the per-pair terms a scene selects.
 
-Each builder freezes its selection (dimension, kernel id, which terms) into a closure
-over plain ints and bools only, so Numba compiles just what the scene uses, dead
-branches fold away, and the compiled pass is cached on disk (a closure over
-dispatcher objects would not cache reproducibly; numba#6264).  Under ``prange`` each
-particle i writes only its own outputs: no races, and results identical run to run.
+The body of each pass is a per-particle *row* function (module level, inlined) that
+takes the scene's selection as a tuple of ints ``cfg`` (dimension, kernel id, which
+terms).  Each builder freezes its cfg into a closure over plain ints only and loops the
+row under ``prange``; the same rows become CUDA device functions in :mod:`sph.cuda`.
+After inlining, cfg is a constant, so LLVM folds the branches of unselected terms away
+and Numba compiles only what a scene uses; the compiled pass is cached on disk (a
+closure over dispatcher objects would not cache at all, which is why the rows are
+module-level functions and not closures).  Each particle i writes only its own
+outputs: no races, and results identical run to run.
 
 Runtime numbers (h, normalisations, rho0, c0, ...) travel in one float64 array ``prm``
 indexed by the constants below, instead of a 15-argument signature.
@@ -54,27 +58,278 @@ def kernel_lap_q(kid, q, dim):
     return wendland_lap_q(q, dim) if kid == 0 else cubic_lap_q(q, dim)
 
 
+# ------------------------------------------------------------------ per-particle rows
+# One row = everything a pass computes for particle i over its neighbours.  ``cfg`` is a
+# tuple of ints frozen by the builder (dimension, kernel id, which terms); the row is
+# inlined into the CPU prange loop below and compiled as a CUDA device function by
+# sph.cuda, so the CPU and GPU backends run the same physics source.  Rows use scalars
+# only (no array allocation), which is what a GPU thread can do.
+
+@njit(cache=True, inline="always")
+def summation_row(i, cfg, x, m, kind, start, nbr, box_len, prm, rho):
+    """rho_i = m_i W(0) + sum_j m_j W_ij over all neighbours (walls included), fluid i only."""
+    DIM, KID = cfg[0], cfg[1]
+    if kind[i] != 0:
+        return
+    h, nw = prm[P_H], prm[P_NW]
+    acc = summation(m[i], nw * kernel_w(KID, 0.0))
+    for s in range(start[i], start[i + 1]):
+        j = nbr[s]
+        r2 = 0.0
+        for k in range(DIM):
+            d = minimum_image(x[i, k] - x[j, k], box_len[k])
+            r2 += d * d
+        acc += summation(m[j], nw * kernel_w(KID, math.sqrt(r2) / h))
+    rho[i] = acc
+
+
+@njit(cache=True, inline="always")
+def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
+    """Dummy-wall extrapolation for wall particle i (see :func:`make_wall_pass`)."""
+    DIM, KID, PRES = cfg[0], cfg[1], cfg[2]
+    if kind[i] == 0:
+        return
+    h, nw = prm[P_H], prm[P_NW]
+    sw = 0.0
+    sp = 0.0
+    sg = 0.0
+    sv0 = 0.0
+    sv1 = 0.0
+    sv2 = 0.0
+    for s in range(start[i], start[i + 1]):
+        j = nbr[s]
+        if kind[j] != 0:
+            continue
+        d0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+        d1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+        d2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
+        w = nw * kernel_w(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / h)
+        sw += w
+        sp += p[j] * w
+        gx = (prm[P_G0] - aw[i, 0]) * d0 + (prm[P_G1] - aw[i, 1]) * d1
+        if DIM == 3:
+            gx += (prm[P_G2] - aw[i, 2]) * d2
+        sg += rho[j] * gx * w
+        sv0 += v[j, 0] * w
+        sv1 += v[j, 1] * w
+        if DIM == 3:
+            sv2 += v[j, 2] * w
+    if sw > 0.0:
+        if PRES:
+            p[i] = (sp + sg) / sw
+            rho[i] = tait_density(p[i], prm[P_RHO0], prm[P_C0], prm[P_GAMMA])
+        vv[i, 0] = 2.0 * v[i, 0] - sv0 / sw
+        vv[i, 1] = 2.0 * v[i, 1] - sv1 / sw
+        if DIM == 3:
+            vv[i, 2] = 2.0 * v[i, 2] - sv2 / sw
+    else:
+        if PRES:
+            p[i] = 0.0
+            rho[i] = prm[P_RHO0]
+        for k in range(DIM):
+            vv[i, k] = v[i, k]
+
+
+@njit(cache=True, inline="always")
+def correction_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, L):
+    """L_i = M_i^-1 (see :func:`make_correction_pass`); M is symmetric, inverted in closed form."""
+    DIM, KID = cfg[0], cfg[1]
+    h, ng = prm[P_H], prm[P_NG]
+    m00 = 0.0
+    m01 = 0.0
+    m02 = 0.0
+    m11 = 0.0
+    m12 = 0.0
+    m22 = 0.0
+    for s in range(start[i], start[i + 1]):
+        j = nbr[s]
+        d0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+        d1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+        d2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
+        f = ng * kernel_dw_q(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / h) * m[j] / rho[j]
+        m00 -= f * d0 * d0
+        m01 -= f * d0 * d1
+        m11 -= f * d1 * d1
+        if DIM == 3:
+            m02 -= f * d0 * d2
+            m12 -= f * d1 * d2
+            m22 -= f * d2 * d2
+    if DIM == 2:
+        det = m00 * m11 - m01 * m01
+        if abs(det) > 1e-12:
+            L[i, 0, 0] = m11 / det
+            L[i, 0, 1] = -m01 / det
+            L[i, 1, 0] = -m01 / det
+            L[i, 1, 1] = m00 / det
+            return
+    else:
+        c00 = m11 * m22 - m12 * m12
+        c01 = m02 * m12 - m01 * m22
+        c02 = m01 * m12 - m02 * m11
+        det = m00 * c00 + m01 * c01 + m02 * c02
+        if abs(det) > 1e-12:
+            L[i, 0, 0] = c00 / det
+            L[i, 0, 1] = c01 / det
+            L[i, 0, 2] = c02 / det
+            L[i, 1, 0] = c01 / det
+            L[i, 1, 1] = (m00 * m22 - m02 * m02) / det
+            L[i, 1, 2] = (m01 * m02 - m00 * m12) / det
+            L[i, 2, 0] = c02 / det
+            L[i, 2, 1] = L[i, 1, 2]
+            L[i, 2, 2] = (m00 * m11 - m01 * m01) / det
+            return
+    for a in range(DIM):  # singular (too few neighbours): no correction
+        for b in range(DIM):
+            L[i, a, b] = 1.0 if a == b else 0.0
+
+
+@njit(cache=True, inline="always")
+def density_rate_row(i, cfg, x, v, rho, m, kind, start, nbr, box_len, prm, drho):
+    """drho_i/dt: continuity plus, when cfg[2], delta-SPH (see :func:`make_density_rate_pass`)."""
+    DIM, KID, DELTA = cfg[0], cfg[1], cfg[2]
+    if kind[i] != 0:
+        return
+    h, ng = prm[P_H], prm[P_NG]
+    rho0, c0, gamma, delta = prm[P_RHO0], prm[P_C0], prm[P_GAMMA], prm[P_DELTA]
+    g0, g1, g2 = prm[P_G0], prm[P_G1], prm[P_G2]
+    dr = 0.0
+    for s in range(start[i], start[i + 1]):
+        j = nbr[s]
+        x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+        x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+        x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
+        f = ng * kernel_dw_q(KID, math.sqrt(x0 * x0 + x1 * x1 + x2 * x2) / h)
+        vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
+        if DIM == 3:
+            vx += (v[i, 2] - v[j, 2]) * x2
+        dr += continuity(m[j], f * vx)
+        if DELTA:
+            if kind[j] == 0:
+                dh_ji = hydrostatic_density_difference(-(g0 * x0 + g1 * x1 + g2 * x2), rho0, c0, gamma)
+                dr += delta_diffusion(rho[i], rho[j], dh_ji, m[j] / rho[j], f, delta, h, c0)
+    drho[i] = dr
+
+
+@njit(cache=True, inline="always")
+def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
+    """dv_i/dt and dH_i/dt from the terms cfg selects (see :func:`make_force_pass`)."""
+    DIM, KID, PRES, AV, VISC, COND, CORR, GRAV, WNT, REP = cfg
+    if kind[i] != 0:
+        return
+    h, ng = prm[P_H], prm[P_NG]
+    c0 = prm[P_C0]
+    alpha, mu, eta2 = prm[P_ALPHA], prm[P_MU], prm[P_ETA2]
+    a0 = 0.0
+    a1 = 0.0
+    a2 = 0.0
+    dh = 0.0
+    for s in range(start[i], start[i + 1]):
+        j = nbr[s]
+        x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+        x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+        x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
+        r2 = x0 * x0 + x1 * x1 + x2 * x2
+        if REP:
+            if kind[j] != 0:
+                cr = lennard_jones_coef(r2, prm[P_LJ_R0], prm[P_LJ_D])
+                a0 += cr * x0
+                a1 += cr * x1
+                a2 += cr * x2
+        q = math.sqrt(r2) / h
+        if q >= 2.0:  # listed with the Verlet skin but outside the support
+            continue
+        f = ng * kernel_dw_q(KID, q)  # F_ij: grad_i W_ij = f * x_ij
+        gw0 = f * x0
+        gw1 = f * x1
+        gw2 = f * x2
+        if PRES:
+            cp = pressure_coef(m[j], p[i], rho[i], p[j], rho[j])
+            if WNT:
+                if kind[j] != 0:
+                    cp += tension_cut(m[j], p[i], rho[i], p[j], rho[j])
+            if CORR:
+                c0x = L[i, 0, 0] * gw0 + L[i, 0, 1] * gw1
+                c1x = L[i, 1, 0] * gw0 + L[i, 1, 1] * gw1
+                c2x = 0.0
+                if DIM == 3:
+                    c0x += L[i, 0, 2] * gw2
+                    c1x += L[i, 1, 2] * gw2
+                    c2x = L[i, 2, 0] * gw0 + L[i, 2, 1] * gw1 + L[i, 2, 2] * gw2
+                a0 += cp * c0x
+                a1 += cp * c1x
+                a2 += cp * c2x
+            else:
+                a0 += cp * gw0
+                a1 += cp * gw1
+                a2 += cp * gw2
+        if AV:
+            vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
+            if DIM == 3:
+                vx += (v[i, 2] - v[j, 2]) * x2
+            ca = monaghan_coef(m[j], vx, r2, h, c0, 0.5 * (rho[i] + rho[j]), alpha, eta2)
+            a0 += ca * gw0
+            a1 += ca * gw1
+            a2 += ca * gw2
+        if VISC != 0:
+            if kind[j] == 0:
+                u0 = v[i, 0] - v[j, 0]
+                u1 = v[i, 1] - v[j, 1]
+                u2 = v[i, 2] - v[j, 2] if DIM == 3 else 0.0
+            else:
+                u0 = v[i, 0] - vv[j, 0]
+                u1 = v[i, 1] - vv[j, 1]
+                u2 = v[i, 2] - vv[j, 2] if DIM == 3 else 0.0
+            if VISC == 1:
+                cv = morris_coef(m[j], rho[i], rho[j], mu, f, r2, eta2)
+            else:
+                cv = -laplacian_coef(mu, rho[i], m[j] / rho[j], ng * kernel_lap_q(KID, q, DIM))
+            a0 += cv * u0
+            a1 += cv * u1
+            a2 += cv * u2
+        if COND:
+            dh += cleary_monaghan(m[j], rho[i], rho[j], kcond[i], kcond[j], temp[i], temp[j], f)
+    if GRAV:
+        a0 += gravity(prm[P_G0])
+        a1 += gravity(prm[P_G1])
+        a2 += gravity(prm[P_G2])
+    acc[i, 0] = a0
+    acc[i, 1] = a1
+    if DIM == 3:
+        acc[i, 2] = a2
+    dH[i] = dh
+
+
+# ------------------------------------------------------------------ CPU passes
+# Each builder freezes its cfg and loops the row over particles with prange.
+
+def summation_cfg(dim: int, kid: int) -> tuple:
+    return (int(dim), int(kid))
+
+
+def wall_cfg(dim: int, kid: int, pressure_on: bool = True) -> tuple:
+    return (int(dim), int(kid), int(pressure_on))
+
+
+def density_rate_cfg(dim: int, kid: int, delta_on: bool) -> tuple:
+    return (int(dim), int(kid), int(delta_on))
+
+
+def force_cfg(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, viscosity: int,
+              conduction_on: bool, correction_on: bool, gravity_on: bool,
+              wall_no_tension_on: bool = False, wall_repulsion_on: bool = False) -> tuple:
+    return tuple(int(f) for f in (dim, kid, pressure_on, artvisc_on, viscosity, conduction_on,
+                                  correction_on, gravity_on, wall_no_tension_on, wall_repulsion_on))
+
+
 @lru_cache(maxsize=None)
 def make_summation_pass(dim: int, kid: int):
-    """rho_i = m_i W(0) + sum_j m_j W_ij over all neighbours (walls included), fluid i only."""
-    DIM, KID = dim, kid
+    """Density by summation over all neighbours (walls included), fluid particles only."""
+    CFG = summation_cfg(dim, kid)
 
     @njit(cache=True, parallel=True)
     def density_summation(x, m, kind, start, nbr, box_len, prm, rho):
-        h, nw = prm[P_H], prm[P_NW]
-        w0 = nw * kernel_w(KID, 0.0)
         for i in prange(x.shape[0]):
-            if kind[i] != 0:
-                continue
-            acc = summation(m[i], w0)
-            for s in range(start[i], start[i + 1]):
-                j = nbr[s]
-                r2 = 0.0
-                for k in range(DIM):
-                    d = minimum_image(x[i, k] - x[j, k], box_len[k])
-                    r2 += d * d
-                acc += summation(m[j], nw * kernel_w(KID, math.sqrt(r2) / h))
-            rho[i] = acc
+            summation_row(i, CFG, x, m, kind, start, nbr, box_len, prm, rho)
 
     return density_summation
 
@@ -91,53 +346,12 @@ def make_wall_pass(dim: int, kid: int, pressure_on: bool = True):
     ``pressure_on=False`` (scenes without pressure, e.g. Couette flow with c0 = 0, where the
     Tait inverse is undefined) extrapolates only the ghost velocity; walls keep their p, rho.
     """
-    DIM, KID, PRES = dim, kid, pressure_on
+    CFG = wall_cfg(dim, kid, pressure_on)
 
     @njit(cache=True, parallel=True)
     def wall_extrapolate(x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
-        h, nw = prm[P_H], prm[P_NW]
-        rho0, c0, gamma = prm[P_RHO0], prm[P_C0], prm[P_GAMMA]
         for i in prange(x.shape[0]):
-            if kind[i] == 0:
-                continue
-            sw = 0.0
-            sp = 0.0
-            sg = 0.0
-            sv0 = 0.0
-            sv1 = 0.0
-            sv2 = 0.0
-            for s in range(start[i], start[i + 1]):
-                j = nbr[s]
-                if kind[j] != 0:
-                    continue
-                d0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
-                d1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
-                d2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-                w = nw * kernel_w(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / h)
-                sw += w
-                sp += p[j] * w
-                gx = (prm[P_G0] - aw[i, 0]) * d0 + (prm[P_G1] - aw[i, 1]) * d1
-                if DIM == 3:
-                    gx += (prm[P_G2] - aw[i, 2]) * d2
-                sg += rho[j] * gx * w
-                sv0 += v[j, 0] * w
-                sv1 += v[j, 1] * w
-                if DIM == 3:
-                    sv2 += v[j, 2] * w
-            if sw > 0.0:
-                if PRES:
-                    p[i] = (sp + sg) / sw
-                    rho[i] = tait_density(p[i], rho0, c0, gamma)
-                vv[i, 0] = 2.0 * v[i, 0] - sv0 / sw
-                vv[i, 1] = 2.0 * v[i, 1] - sv1 / sw
-                if DIM == 3:
-                    vv[i, 2] = 2.0 * v[i, 2] - sv2 / sw
-            else:
-                if PRES:
-                    p[i] = 0.0
-                    rho[i] = rho0
-                for k in range(DIM):
-                    vv[i, k] = v[i, k]
+            wall_row(i, CFG, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv)
 
     return wall_extrapolate
 
@@ -151,29 +365,12 @@ def make_correction_pass(dim: int, kid: int):
     so that sum_j V_j (f_j - f_i) L_i grad_i W_ij is exact for every linear f.
     Particles whose M is singular (too few neighbours) keep L = I.
     """
-    DIM, KID = dim, kid
+    CFG = summation_cfg(dim, kid)
 
     @njit(cache=True, parallel=True)
     def correction_matrix(x, m, rho, kind, start, nbr, box_len, prm, L):
-        h, ng = prm[P_H], prm[P_NG]
         for i in prange(x.shape[0]):
-            mat = np.zeros((DIM, DIM))
-            d = np.zeros(DIM)
-            for s in range(start[i], start[i + 1]):
-                j = nbr[s]
-                r2 = 0.0
-                for k in range(DIM):
-                    d[k] = minimum_image(x[i, k] - x[j, k], box_len[k])
-                    r2 += d[k] * d[k]
-                f = ng * kernel_dw_q(KID, math.sqrt(r2) / h) * m[j] / rho[j]
-                for a in range(DIM):
-                    for b in range(DIM):
-                        mat[a, b] -= f * d[a] * d[b]
-            det = np.linalg.det(mat)
-            if abs(det) > 1e-12:
-                L[i] = np.linalg.inv(mat)
-            else:
-                L[i] = np.eye(DIM)
+            correction_row(i, CFG, x, m, rho, kind, start, nbr, box_len, prm, L)
 
     return correction_matrix
 
@@ -185,32 +382,12 @@ def make_density_rate_pass(dim: int, kid: int, delta_on: bool):
     Walls enter the continuity sum with their prescribed velocity; the diffusion acts
     between fluid pairs only (Fourtakas et al. 2019).
     """
-    DIM, KID, DELTA = dim, kid, delta_on
+    CFG = density_rate_cfg(dim, kid, delta_on)
 
     @njit(cache=True, parallel=True)
     def density_rate(x, v, rho, m, kind, start, nbr, box_len, prm, drho):
-        h, ng = prm[P_H], prm[P_NG]
-        rho0, c0, gamma, delta = prm[P_RHO0], prm[P_C0], prm[P_GAMMA], prm[P_DELTA]
-        g0, g1, g2 = prm[P_G0], prm[P_G1], prm[P_G2]
         for i in prange(x.shape[0]):
-            if kind[i] != 0:
-                continue
-            dr = 0.0
-            for s in range(start[i], start[i + 1]):
-                j = nbr[s]
-                x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
-                x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
-                x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-                f = ng * kernel_dw_q(KID, math.sqrt(x0 * x0 + x1 * x1 + x2 * x2) / h)
-                vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
-                if DIM == 3:
-                    vx += (v[i, 2] - v[j, 2]) * x2
-                dr += continuity(m[j], f * vx)
-                if DELTA:
-                    if kind[j] == 0:
-                        dh_ji = hydrostatic_density_difference(-(g0 * x0 + g1 * x1 + g2 * x2), rho0, c0, gamma)
-                        dr += delta_diffusion(rho[i], rho[j], dh_ji, m[j] / rho[j], f, delta, h, c0)
-            drho[i] = dr
+            density_rate_row(i, CFG, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
 
     return density_rate
 
@@ -228,98 +405,13 @@ def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, vis
     are dropped (sph/terms/wall_contact.py), and Monaghan's short-range repulsion from wall
     particles (sph/terms/wall_repulsion.py).
     """
-    DIM, KID, VISC = dim, kid, viscosity
-    PRES, AV = pressure_on, artvisc_on
-    COND, CORR, GRAV = conduction_on, correction_on, gravity_on
-    WNT, REP = wall_no_tension_on, wall_repulsion_on
+    CFG = force_cfg(dim, kid, pressure_on, artvisc_on, viscosity, conduction_on, correction_on,
+                    gravity_on, wall_no_tension_on, wall_repulsion_on)
 
     @njit(cache=True, parallel=True)
     def forces(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
-        h, ng = prm[P_H], prm[P_NG]
-        c0 = prm[P_C0]
-        alpha, mu, eta2 = prm[P_ALPHA], prm[P_MU], prm[P_ETA2]
-        g0, g1, g2 = prm[P_G0], prm[P_G1], prm[P_G2]
         for i in prange(x.shape[0]):
-            if kind[i] != 0:
-                continue
-            a0 = 0.0
-            a1 = 0.0
-            a2 = 0.0
-            dh = 0.0
-            for s in range(start[i], start[i + 1]):
-                j = nbr[s]
-                x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
-                x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
-                x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-                r2 = x0 * x0 + x1 * x1 + x2 * x2
-                if REP:
-                    if kind[j] != 0:
-                        cr = lennard_jones_coef(r2, prm[P_LJ_R0], prm[P_LJ_D])
-                        a0 += cr * x0
-                        a1 += cr * x1
-                        a2 += cr * x2
-                q = math.sqrt(r2) / h
-                if q >= 2.0:  # listed with the Verlet skin but outside the support
-                    continue
-                f = ng * kernel_dw_q(KID, q)  # F_ij: grad_i W_ij = f * x_ij
-                gw0 = f * x0
-                gw1 = f * x1
-                gw2 = f * x2
-                if PRES:
-                    cp = pressure_coef(m[j], p[i], rho[i], p[j], rho[j])
-                    if WNT:
-                        if kind[j] != 0:
-                            cp += tension_cut(m[j], p[i], rho[i], p[j], rho[j])
-                    if CORR:
-                        c0x = L[i, 0, 0] * gw0 + L[i, 0, 1] * gw1
-                        c1x = L[i, 1, 0] * gw0 + L[i, 1, 1] * gw1
-                        c2x = 0.0
-                        if DIM == 3:
-                            c0x += L[i, 0, 2] * gw2
-                            c1x += L[i, 1, 2] * gw2
-                            c2x = L[i, 2, 0] * gw0 + L[i, 2, 1] * gw1 + L[i, 2, 2] * gw2
-                        a0 += cp * c0x
-                        a1 += cp * c1x
-                        a2 += cp * c2x
-                    else:
-                        a0 += cp * gw0
-                        a1 += cp * gw1
-                        a2 += cp * gw2
-                if AV:
-                    vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
-                    if DIM == 3:
-                        vx += (v[i, 2] - v[j, 2]) * x2
-                    ca = monaghan_coef(m[j], vx, r2, h, c0, 0.5 * (rho[i] + rho[j]), alpha, eta2)
-                    a0 += ca * gw0
-                    a1 += ca * gw1
-                    a2 += ca * gw2
-                if VISC != 0:
-                    if kind[j] == 0:
-                        u0 = v[i, 0] - v[j, 0]
-                        u1 = v[i, 1] - v[j, 1]
-                        u2 = v[i, 2] - v[j, 2] if DIM == 3 else 0.0
-                    else:
-                        u0 = v[i, 0] - vv[j, 0]
-                        u1 = v[i, 1] - vv[j, 1]
-                        u2 = v[i, 2] - vv[j, 2] if DIM == 3 else 0.0
-                    if VISC == 1:
-                        cv = morris_coef(m[j], rho[i], rho[j], mu, f, r2, eta2)
-                    else:
-                        cv = -laplacian_coef(mu, rho[i], m[j] / rho[j], ng * kernel_lap_q(KID, q, DIM))
-                    a0 += cv * u0
-                    a1 += cv * u1
-                    a2 += cv * u2
-                if COND:
-                    dh += cleary_monaghan(m[j], rho[i], rho[j], kcond[i], kcond[j], temp[i], temp[j], f)
-            if GRAV:
-                a0 += gravity(g0)
-                a1 += gravity(g1)
-                a2 += gravity(g2)
-            acc[i, 0] = a0
-            acc[i, 1] = a1
-            if DIM == 3:
-                acc[i, 2] = a2
-            dH[i] = dh
+            force_row(i, CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH)
 
     return forces
 

@@ -46,6 +46,21 @@ from .passes import (
 from .terms.eos import pressure_from_density
 
 PHASES = ("neighbours", "density", "forces", "integrate", "checks", "output")
+BACKENDS = ("cpu", "cuda")
+_DEFAULT_BACKEND = [None]
+
+
+def default_backend() -> str:
+    """The backend a Simulation gets when none is named: set_default_backend (``sph run
+    --backend``), else the SPH_BACKEND environment variable, else cpu."""
+    import os
+    return _DEFAULT_BACKEND[0] or os.environ.get("SPH_BACKEND", "cpu")
+
+
+def set_default_backend(name: str) -> None:
+    if name not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {name!r}")
+    _DEFAULT_BACKEND[0] = name
 
 
 class SimulationDiverged(RuntimeError):
@@ -116,16 +131,25 @@ class RunStats:
 
 
 class Simulation:
-    """A particle set, its physics and its domain; :meth:`run` steps it to t_end."""
+    """A particle set, its physics and its domain; :meth:`run` steps it to t_end.
+
+    ``backend="cuda"`` (or ``sph run --backend cuda``) runs every pass and update as CUDA
+    kernels built from the same row functions (:mod:`sph.cuda`)."""
+
+    backend = "cpu"
 
     def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
                  moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
-                 alpha_thermal: float = 0.0, skin: float = 0.15, wall_temperature=None):
+                 alpha_thermal: float = 0.0, skin: float = 0.15, wall_temperature=None,
+                 backend: str | None = None):
         # wall_temperature: optional callable(particles) -> (N,) temperatures the conduction
         # term uses (fluid entries = their own T); lets walls present an image temperature
         # (a mirrored Dirichlet or insulated boundary) while their own T stays fixed, as the
         # wall pass does for the no-slip ghost velocity.  None: every particle's own T.
         self.wall_temperature = wall_temperature
+        backend = backend or default_backend()
+        if backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
         self.pa = particles
         self.ph = physics
         dim = particles.dim
@@ -151,25 +175,24 @@ class Simulation:
         kid = KERNEL_ID[physics.kernel]
         has_walls = bool(np.any(particles.kind != FLUID))
         moves = physics.move
-        self._summation = make_summation_pass(dim, kid) if physics.density == "summation" else None
         needs_walls = has_walls and (physics.pressure or physics.viscosity != "none" or physics.alpha > 0)
+        # the passes this scene needs, as the arguments of their builders (None = not used);
         # without pressure or artificial viscosity the walls need only their ghost velocity
-        self._walls = (make_wall_pass(dim, kid, physics.pressure or physics.alpha > 0)
-                       if needs_walls else None)
-        self._correction = make_correction_pass(dim, kid) if physics.gradient_correction else None
-        self._density_rate = (make_density_rate_pass(dim, kid, physics.delta > 0)
-                              if moves and physics.density == "continuity" else None)
-        self._forces = make_force_pass(
-            dim, kid,
-            physics.pressure,
-            physics.alpha > 0,
-            VISCOSITY_ID[physics.viscosity],
-            physics.conduction,
-            physics.gradient_correction,
-            bool(physics.gravity) and bool(np.any(self.g != 0)),
-            physics.wall_no_tension and physics.pressure,
-            bool(physics.wall_repulsion),
-        )
+        self._selection = sel = {
+            "summation": (dim, kid) if physics.density == "summation" else None,
+            "walls": (dim, kid, physics.pressure or physics.alpha > 0) if needs_walls else None,
+            "correction": (dim, kid) if physics.gradient_correction else None,
+            "density_rate": (dim, kid, physics.delta > 0) if moves and physics.density == "continuity" else None,
+            "forces": (dim, kid, physics.pressure, physics.alpha > 0, VISCOSITY_ID[physics.viscosity],
+                       physics.conduction, physics.gradient_correction,
+                       bool(physics.gravity) and bool(np.any(self.g != 0)),
+                       physics.wall_no_tension and physics.pressure, bool(physics.wall_repulsion)),
+        }
+        self._summation = make_summation_pass(*sel["summation"]) if sel["summation"] else None
+        self._walls = make_wall_pass(*sel["walls"]) if sel["walls"] else None
+        self._correction = make_correction_pass(*sel["correction"]) if sel["correction"] else None
+        self._density_rate = make_density_rate_pass(*sel["density_rate"]) if sel["density_rate"] else None
+        self._forces = make_force_pass(*sel["forces"])
         n = particles.n
         self.acc = np.zeros((n, dim))
         self.drho = np.zeros(n)
@@ -184,6 +207,16 @@ class Simulation:
         self.any_moving_walls = bool(self.moving_walls)
         for w in self.moving_walls:
             self._apply_wall_motion(w, 0.0)
+        if self.backend == "cuda":
+            self._setup_device()
+
+    def __new__(cls, *args, backend: str | None = None, **kw):
+        # Simulation(..., backend="cuda") is the same class with sph.cuda's device stepping
+        # in front; a case's own subclass keeps its overrides either way.
+        if (backend or default_backend()) == "cuda" and getattr(cls, "backend", "cpu") != "cuda":
+            from .cuda import cuda_class
+            return super().__new__(cuda_class(cls))
+        return super().__new__(cls)
 
     # ---------------------------------------------------------------- evaluation
     @property

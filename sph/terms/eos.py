@@ -24,12 +24,18 @@ def tait_density(p, rho0, c0, gamma):
     return rho0 * s ** (1.0 / gamma)
 
 
+@njit(cache=True, inline="always")
+def pressure_row(i, rho, kind, rho0, c0, gamma, p):
+    """p_i = Tait(rho_i) for a fluid particle (kind 0); wall pressures come from the wall pass."""
+    if kind[i] == 0:
+        p[i] = tait_pressure(rho[i], rho0, c0, gamma)
+
+
 @njit(cache=True, parallel=True)
 def pressure_from_density(rho, kind, rho0, c0, gamma, p):
     """p_i = Tait(rho_i) for fluid particles (kind 0); wall pressures come from the wall pass."""
     for i in prange(rho.shape[0]):
-        if kind[i] == 0:
-            p[i] = tait_pressure(rho[i], rho0, c0, gamma)
+        pressure_row(i, rho, kind, rho0, c0, gamma, p)
 
 
 def density_from_pressure(p, rho0, c0, gamma):

@@ -1,0 +1,414 @@
+"""CUDA backend: the CPU's per-particle rows compiled as CUDA kernels, state on the device.
+
+Every pass of a step (density rate, density summation, EOS, wall extrapolation, kernel
+correction, fused forces) and every integrator update is a *row* function in
+:mod:`sph.passes`, :mod:`sph.integrate` or :mod:`sph.terms.eos`; the CPU backend loops it
+under ``prange``, this module launches it as one CUDA thread per particle.  Numba-CUDA
+compiles a CPU ``@njit`` function called from a kernel as a device function from the same
+Python source, so the physics exists once.  Under the CUDA simulator
+(``NUMBA_ENABLE_CUDASIM=1``, used by CI) kernels run as Python and call the rows' Python
+source (``py_func``), which in turn calls the compiled per-pair terms.
+
+What stays on the host: the neighbour list is built by the CPU code (sph.neighbors) and
+uploaded when the Verlet skin is exceeded (rare: every 10-30 steps in the dam break),
+force hooks (per-particle forces such as surface tension) and wall-temperature callables
+run on host copies, and outputs download the state first.  Reductions (time step limits,
+the Verlet check, the divergence check) are atomics into one small device array.
+"""
+from __future__ import annotations
+
+import math
+import os
+from functools import lru_cache
+
+import numpy as np
+
+from . import integrate as _int
+from . import passes as _ps
+from .terms.eos import pressure_row
+
+try:  # module level: the simulator swaps this global for its own inside kernels
+    from numba import cuda
+except ImportError:  # pragma: no cover - numba-cuda is a dependency; reported by unavailable_reason
+    cuda = None
+
+SIM = os.environ.get("NUMBA_ENABLE_CUDASIM", "0") == "1"
+TPB = 128  # threads per block
+
+
+def unavailable_reason() -> str | None:
+    """None when kernels can run here (a GPU, or the simulator), else why not (one line)."""
+    if cuda is None:
+        return "numba-cuda is not installed; pip install numba-cuda"
+    try:
+        if not cuda.is_available():
+            return "no CUDA device or driver found (set NUMBA_ENABLE_CUDASIM=1 to use the simulator)"
+    except Exception as e:  # driver errors surface here
+        return f"CUDA driver error: {e}"
+    return None
+
+
+def _dev(fn):
+    """The device form of a row: the Numba function on a GPU, its Python source in the simulator."""
+    return fn.py_func if SIM else fn
+
+
+def _grid(n: int) -> tuple[int, int]:
+    return (max(1, (n + TPB - 1) // TPB), TPB)
+
+
+# ---------------------------------------------------------------- pass kernels (one per cfg)
+
+@lru_cache(maxsize=None)
+def summation_kernel(cfg):
+    row, CFG = _dev(_ps.summation_row), cfg
+
+    @cuda.jit
+    def k(x, m, kind, start, nbr, box_len, prm, rho):
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            row(i, CFG, x, m, kind, start, nbr, box_len, prm, rho)
+    return k
+
+
+@lru_cache(maxsize=None)
+def wall_kernel(cfg):
+    row, CFG = _dev(_ps.wall_row), cfg
+
+    @cuda.jit
+    def k(x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            row(i, CFG, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv)
+    return k
+
+
+@lru_cache(maxsize=None)
+def correction_kernel(cfg):
+    row, CFG = _dev(_ps.correction_row), cfg
+
+    @cuda.jit
+    def k(x, m, rho, kind, start, nbr, box_len, prm, L):
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            row(i, CFG, x, m, rho, kind, start, nbr, box_len, prm, L)
+    return k
+
+
+@lru_cache(maxsize=None)
+def density_rate_kernel(cfg):
+    row, CFG = _dev(_ps.density_rate_row), cfg
+
+    @cuda.jit
+    def k(x, v, rho, m, kind, start, nbr, box_len, prm, drho):
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            row(i, CFG, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
+    return k
+
+
+@lru_cache(maxsize=None)
+def force_kernel(cfg):
+    row, CFG = _dev(_ps.force_row), cfg
+
+    @cuda.jit
+    def k(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            row(i, CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH)
+    return k
+
+
+# ---------------------------------------------------------------- integrator kernels
+
+@lru_cache(maxsize=None)
+def integrator_kernels():
+    """kick, drift, density/enthalpy updates, EOS, wall motion and the reductions."""
+    kick_r, drift_r = _dev(_int.kick_row), _dev(_int.drift_row)
+    adv_rho_r, adv_h_r = _dev(_int.advance_density_row), _dev(_int.advance_enthalpy_row)
+    eos_r, disp_r = _dev(pressure_row), _dev(_int.displacement2_row)
+    ext_r, check_r = _dev(_int.speed2_accel2_row), _dev(_int.check_row)
+
+    @cuda.jit
+    def kick(v, kind, acc, half_dt):
+        i = cuda.grid(1)
+        if i < v.shape[0]:
+            kick_r(i, v, kind, acc, half_dt)
+
+    @cuda.jit
+    def drift(x, v, kind, dt, lo, box_len, move_walls):
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            drift_r(i, x, v, kind, dt, lo, box_len, move_walls)
+
+    @cuda.jit
+    def advance_density(rho, kind, drho, dt):
+        i = cuda.grid(1)
+        if i < rho.shape[0]:
+            adv_rho_r(i, rho, kind, drho, dt)
+
+    @cuda.jit
+    def advance_enthalpy(H, T, cp, kind, dH, dt):
+        i = cuda.grid(1)
+        if i < H.shape[0]:
+            adv_h_r(i, H, T, cp, kind, dH, dt)
+
+    @cuda.jit
+    def eos(rho, kind, rho0, c0, gamma, p):
+        i = cuda.grid(1)
+        if i < rho.shape[0]:
+            eos_r(i, rho, kind, rho0, c0, gamma, p)
+
+    @cuda.jit
+    def set_rows(a, idx, value):
+        """a[idx[r], :] = value (prescribed wall velocity or acceleration)."""
+        r = cuda.grid(1)
+        if r < idx.shape[0]:
+            for k in range(a.shape[1]):
+                a[idx[r], k] = value[k]
+
+    @cuda.jit
+    def reduce_state(x, v, rho, H, acc, kind, x_ref, box_len, lo, hi, chk, out):
+        """out[0] = max |v|^2, out[1] = max |a|^2 (fluid), out[2] = max displacement^2 since the
+        last neighbour build; iout-like out[3] = smallest index failing the divergence check
+        (n when none).  chk = (rho0, rho_tol, v_limit)."""
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            s, t = ext_r(i, v, acc, kind)
+            cuda.atomic.max(out, 0, s)
+            cuda.atomic.max(out, 1, t)
+            cuda.atomic.max(out, 2, disp_r(i, x, x_ref, box_len))
+            if check_r(i, x, v, rho, H, kind, lo, hi, chk[0], chk[1], chk[2]) != 0:
+                cuda.atomic.min(out, 3, float(i))
+
+    return dict(kick=kick, drift=drift, advance_density=advance_density, advance_enthalpy=advance_enthalpy,
+                eos=eos, set_rows=set_rows, reduce_state=reduce_state)
+
+
+# ---------------------------------------------------------------- device-resident stepping
+
+class CudaMixin:
+    """Mixed in front of :class:`sph.simulation.Simulation` (or a case's subclass of it) by
+    ``Simulation(..., backend="cuda")``: the same step, every pass on the device.
+
+    ``self.pa`` and ``self.acc`` are host mirrors, refreshed by :meth:`to_host` before every
+    output and at the end of a run; code that reads them between outputs sees the state of
+    the last output."""
+
+    backend = "cuda"
+    _HOST_FIELDS = ("x", "v", "vv", "rho", "p", "T", "H")
+
+    def _setup_device(self):
+        reason = unavailable_reason()
+        if reason:
+            raise RuntimeError(f"backend cuda: {reason}")
+        pa = self.pa
+        self._cu = cuda
+        self._k = integrator_kernels()
+        self.d = {name: cuda.to_device(np.ascontiguousarray(getattr(pa, name)))
+                  for name in ("x", "v", "vv", "rho", "p", "m", "kind", "T", "H", "k", "cp", "aw")}
+        for name in ("acc", "drho", "dH", "L", "prm"):
+            self.d[name] = cuda.to_device(getattr(self, name))
+        g = self.grid
+        for name in ("lo", "hi", "box_len"):
+            self.d[name] = cuda.to_device(np.ascontiguousarray(getattr(g, name), dtype=np.float64))
+        self.d["x_ref"] = cuda.to_device(pa.x)
+        self._red = cuda.to_device(np.zeros(4))
+        self._wall_idx = [cuda.to_device(np.flatnonzero(w.mask).astype(np.int64)) for w in self.moving_walls]
+        self._reduced = None  # (vmax, amax, dmax, first_bad) of the current state
+        self._cfgs()
+
+    def _cfgs(self):
+        """Kernels for the passes the CPU constructor selected (same cfg tuples)."""
+        sel = self._selection
+        self._kern = {
+            "summation": summation_kernel(_ps.summation_cfg(*sel["summation"])) if sel["summation"] else None,
+            "walls": wall_kernel(_ps.wall_cfg(*sel["walls"])) if sel["walls"] else None,
+            "correction": correction_kernel(_ps.summation_cfg(*sel["correction"])) if sel["correction"] else None,
+            "density_rate": density_rate_kernel(_ps.density_rate_cfg(*sel["density_rate"]))
+            if sel["density_rate"] else None,
+            "forces": force_kernel(_ps.force_cfg(*sel["forces"])),
+        }
+
+    # ------------------------------------------------------------ transfers
+    def to_host(self) -> None:
+        """Copy the evolving state and the last rates into self.pa, self.acc, self.drho, self.dH."""
+        for name in self._HOST_FIELDS:
+            self.d[name].copy_to_host(getattr(self.pa, name))
+        for name in ("acc", "drho", "dH"):
+            self.d[name].copy_to_host(getattr(self, name))
+
+    def _launch(self, kern, n, *args):
+        kern[_grid(n)](*args)
+
+    # ------------------------------------------------------------ neighbours
+    def update_neighbours(self):
+        d = self.d
+        if self._nbrs is not None:
+            if not self.ph.move and not self.any_moving_walls:
+                return self._nbrs
+            if math.sqrt(self._reduce()[2]) < 0.5 * self.skin:
+                return self._nbrs
+        import time
+        t0 = time.perf_counter()
+        d["x"].copy_to_host(self.pa.x)
+        start, nbr, _ = self.grid.build(self.pa.x)
+        self._nbrs = (start, nbr)
+        self._dnbrs = (self._cu.to_device(start), self._cu.to_device(nbr))
+        d["x_ref"].copy_to_device(d["x"])
+        self._reduced = None
+        self.n_builds += 1
+        self.stats.n_pairs_last = int(nbr.shape[0])
+        self._timed("neighbours", t0)
+        return self._nbrs
+
+    def _reduce(self):
+        """(max |v|^2, max |a|^2, max displacement^2, first failing index) of the device state."""
+        if self._reduced is None:
+            d, n = self.d, self.pa.n
+            ph = self.ph
+            chk = np.array([ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol, ph.v_limit])
+            self._red.copy_to_device(np.array([0.0, 0.0, 0.0, float(n)]))
+            self._launch(self._k["reduce_state"], n, d["x"], d["v"], d["rho"], d["H"], d["acc"], d["kind"],
+                         d["x_ref"], d["box_len"], d["lo"], d["hi"], chk, self._red)
+            self._reduced = self._red.copy_to_host()
+        return self._reduced
+
+    # ------------------------------------------------------------ passes
+    def density_rate(self) -> None:
+        import time
+        d, n = self.d, self.pa.n
+        self.update_neighbours()
+        start, nbr = self._dnbrs
+        t0 = time.perf_counter()
+        self._launch(self._kern["density_rate"], n, d["x"], d["v"], d["rho"], d["m"], d["kind"], start, nbr,
+                     d["box_len"], d["prm"], d["drho"])
+        self._cu.synchronize()
+        self._timed("density", t0)
+
+    def evaluate(self) -> None:
+        import time
+        d, n, ph, kern = self.d, self.pa.n, self.ph, self._kern
+        self.update_neighbours()
+        start, nbr = self._dnbrs
+        t0 = time.perf_counter()
+        if kern["summation"] is not None:
+            self._launch(kern["summation"], n, d["x"], d["m"], d["kind"], start, nbr, d["box_len"], d["prm"],
+                         d["rho"])
+        if ph.pressure and ph.density != "fixed":
+            self._launch(self._k["eos"], n, d["rho"], d["kind"], ph.rho0, ph.c0, ph.gamma, d["p"])
+        if kern["walls"] is not None:
+            self._launch(kern["walls"], n, d["x"], d["v"], d["rho"], d["p"], d["kind"], d["aw"], start, nbr,
+                         d["box_len"], d["prm"], d["vv"])
+        if kern["correction"] is not None:
+            self._launch(kern["correction"], n, d["x"], d["m"], d["rho"], d["kind"], start, nbr, d["box_len"],
+                         d["prm"], d["L"])
+        self._cu.synchronize()
+        t0 = self._timed("density", t0)
+        temp = d["T"]
+        if self.wall_temperature is not None or self.force_hooks:
+            self.to_host()
+        if self.wall_temperature is not None:
+            temp = self._cu.to_device(np.ascontiguousarray(self.wall_temperature(self.pa)))
+        self._launch(kern["forces"], n, d["x"], d["v"], d["vv"], d["rho"], d["p"], d["m"], d["kind"], temp,
+                     d["k"], start, nbr, d["box_len"], d["L"], d["prm"], d["acc"], d["dH"])
+        if self.force_hooks:  # per-particle forces computed on the host, added on the host
+            d["acc"].copy_to_host(self.acc)
+            for hook in self.force_hooks:
+                hook(self)
+            d["acc"].copy_to_device(self.acc)
+        self._cu.synchronize()
+        self._reduced = None
+        self._timed("forces", t0)
+        self.stats.n_evaluations += 1
+
+    # ------------------------------------------------------------ stepping
+    def _apply_wall_motion(self, w, t):
+        super()._apply_wall_motion(w, t)
+        if getattr(self, "d", None) is None:  # constructor: device arrays not yet made
+            return
+        r = self.moving_walls.index(w)
+        idx = self._wall_idx[r]
+        self._launch(self._k["set_rows"], idx.shape[0], self.d["v"], idx,
+                     np.asarray(w.velocity(t), dtype=float))
+        if w.acceleration is not None:
+            self._launch(self._k["set_rows"], idx.shape[0], self.d["aw"], idx,
+                         np.asarray(w.acceleration(t), dtype=float))
+
+    def stable_dt(self):
+        if self.dt_fixed > 0:
+            return self.dt_fixed, "fixed"
+        if self.ph.move:
+            r = self._reduce()
+            vmax, amax = math.sqrt(r[0]), math.sqrt(r[1])
+        else:
+            vmax = amax = 0.0
+        return _int.time_step(self.ph.h, self.ph.c0 if self.ph.move else 0.0, vmax, amax, self.cfl,
+                              nu=self.ph.nu if self.ph.viscosity != "none" else 0.0,
+                              alpha_thermal=self.alpha_thermal if self.ph.conduction else 0.0)
+
+    def step(self, dt: float) -> None:
+        import time
+        d, n, ph, k = self.d, self.pa.n, self.ph, self._k
+        t0 = time.perf_counter()
+        if ph.move:
+            self._launch(k["kick"], n, d["v"], d["kind"], d["acc"], 0.5 * dt)
+            for w in self.moving_walls:
+                self._apply_wall_motion(w, self.t + 0.5 * dt)
+            self._launch(k["drift"], n, d["x"], d["v"], d["kind"], 0.5 * dt, d["lo"], d["box_len"],
+                         self.any_moving_walls)
+            self._reduced = None
+            self._cu.synchronize()
+            t0 = self._timed("integrate", t0)
+            if self._kern["density_rate"] is not None:
+                self.density_rate()
+                t0 = time.perf_counter()
+                self._launch(k["advance_density"], n, d["rho"], d["kind"], d["drho"], dt)
+            self._launch(k["drift"], n, d["x"], d["v"], d["kind"], 0.5 * dt, d["lo"], d["box_len"],
+                         self.any_moving_walls)
+        if ph.conduction:
+            self._launch(k["advance_enthalpy"], n, d["H"], d["T"], d["cp"], d["kind"], d["dH"], dt)
+        self.t += dt
+        for w in self.moving_walls:
+            self._apply_wall_motion(w, self.t)
+        self._reduced = None
+        self._cu.synchronize()
+        t0 = self._timed("integrate", t0)
+        self.evaluate()
+        t0 = time.perf_counter()
+        if ph.move:
+            self._launch(k["kick"], n, d["v"], d["kind"], d["acc"], 0.5 * dt)
+        self.step_no += 1
+        self._reduced = None
+        self._cu.synchronize()
+        t0 = self._timed("integrate", t0)
+        self.check()
+        self._timed("checks", t0)
+
+    def check(self) -> None:
+        if self._reduce()[3] < self.pa.n:  # a particle failed: name it with the CPU check
+            self.to_host()
+            super().check()
+
+    def run(self, t_end, output_every=0.0, on_output=None, **kw):
+        def out(sim):
+            sim.to_host()
+            on_output(sim)
+
+        try:
+            return super().run(t_end, output_every, out if on_output is not None else None, **kw)
+        finally:
+            self.to_host()
+
+    def device_nbytes(self) -> int:
+        """Bytes held on the device (particle arrays, forces, neighbour list)."""
+        total = sum(a.nbytes for a in self.d.values())
+        if self._nbrs is not None:
+            total += sum(a.nbytes for a in self._dnbrs)
+        return total
+
+
+@lru_cache(maxsize=None)
+def cuda_class(cls):
+    """``cls`` with the device stepping of :class:`CudaMixin` in front (cached per class)."""
+    return type(f"Cuda{cls.__name__}", (CudaMixin, cls), {})

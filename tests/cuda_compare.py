@@ -1,0 +1,78 @@
+"""Step small scenes on the CPU backend and on the CUDA backend and print how far apart they
+end, as one JSON object per line.  Run under the CUDA simulator by tests/test_cuda.py
+(``NUMBA_ENABLE_CUDASIM=1 python tests/cuda_compare.py``); on a GPU machine it runs as is.
+
+Each scene exercises a different set of rows: the dam break (continuity + delta-SPH, Tait,
+artificial viscosity, gravity, Adami walls, wall no-tension cut), the tsunami piston (moving
+walls, wall repulsion), moving-wall Couette flow (Morris viscosity, periodic axis, no-slip
+ghost velocity), the pressure gradient (Bonet-Lok correction), and conduction (eq. 10 with
+the wall-temperature images and force hooks that run on the host).
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from sph import simulation  # noqa: E402
+
+
+def _rel(a, b) -> float:
+    scale = float(np.abs(a).max())
+    return float(np.abs(a - b).max() / scale) if scale > 0 else float(np.abs(a - b).max())
+
+
+def compare(name: str, make, steps: int) -> dict:
+    sims = {}
+    for backend in ("cpu", "cuda"):
+        simulation.set_default_backend(backend)
+        try:
+            sim = make()
+        finally:
+            simulation.set_default_backend("cpu")
+        sim.evaluate()
+        for _ in range(steps):
+            sim.step(sim.stable_dt()[0])
+        if backend == "cuda":
+            sim.to_host()
+        sims[backend] = sim
+    a, b = sims["cpu"], sims["cuda"]
+    out = {"scene": name, "particles": a.pa.n, "steps": steps, "cuda_class": type(b).__name__,
+           "t_rel": abs(a.t - b.t) / a.t if a.t else abs(a.t - b.t)}
+    for field in ("x", "v", "rho", "p", "T"):
+        out[field] = _rel(getattr(a.pa, field), getattr(b.pa, field))
+    out["acc"] = _rel(a.acc, b.acc)
+    out["dH"] = _rel(a.dH, b.dH)
+    return out
+
+
+def scenes():
+    from cases import _couette, _dam_break, get_case
+    from cases import tsunami_bowl as tb
+
+    db2 = get_case("dam-break-2d").Config(n_across=5).resolved()
+    yield "dam-break-2d", (lambda: _dam_break.make_simulation(db2, 2)), 8
+    db3 = get_case("dam-break-3d").Config(n_across=4).resolved()
+    yield "dam-break-3d", (lambda: _dam_break.make_simulation(db3, 3)), 2
+    ts = tb.Config(dx=0.1)
+    yield "tsunami-bowl", (lambda: tb.make_simulation(ts)), 4
+    cm = get_case("couette-moving").Config(dx=get_case("couette-moving").Config().gap / 8)
+    yield "couette-moving", (lambda: _couette.make_simulation(cm, "morris", True)), 6
+    pg = get_case("pressure-gradient")
+    pgc = pg.Config(dx=1.0)
+    yield "pressure-gradient", (lambda: pg.make_simulation(pg.build(pgc), pgc, True)), 0
+    from cases import _conduction
+    cc = get_case("conduction-2d")
+    ccfg = cc.Config(dx=cc.Config().length / 10)
+    yield "conduction-2d", (lambda: _conduction.make_simulation(ccfg)[0]), 5
+
+
+if __name__ == "__main__":
+    only = set(sys.argv[1:])
+    for name, make, steps in scenes():
+        if not only or name in only:
+            print(json.dumps(compare(name, make, steps)), flush=True)

@@ -1,0 +1,52 @@
+"""The CUDA backend runs the CPU's row functions as kernels: on the CUDA simulator it must end
+where the CPU backend ends, scene by scene (bounds "<scene>/cuda" in reports/thresholds.toml).
+Without a GPU (and without the simulator) `--backend cuda` is refused with one line, exit 2."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from reports.thresholds import load
+
+ROOT = Path(__file__).resolve().parents[1]
+FIELDS = ("x", "v", "rho", "p", "T", "acc", "dH", "t_rel")
+
+
+@pytest.fixture(scope="module")
+def compared():
+    pytest.importorskip("numba_cuda")
+    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", NUMBA_NUM_THREADS="1")
+    r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_compare.py")], capture_output=True, text=True,
+                       env=env, cwd=ROOT, timeout=1200)
+    assert r.returncode == 0, r.stderr[-2000:]
+    return {d["scene"]: d for d in map(json.loads, r.stdout.strip().splitlines())}
+
+
+SCENES = ("dam-break-2d", "dam-break-3d", "tsunami-bowl", "couette-moving", "pressure-gradient", "conduction-2d")
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_cuda_matches_cpu(compared, scene):
+    d = compared[scene]
+    assert d["cuda_class"].startswith("Cuda")  # the device stepping really ran
+    bounds = [b for b in load() if b.case == f"{scene}/cuda" and b.metric == "max_rel_difference"]
+    assert len(bounds) == 1, f"no bound {scene}/cuda max_rel_difference in thresholds.toml"
+    worst = max(d[f] for f in FIELDS)
+    assert worst <= bounds[0].max, {f: d[f] for f in FIELDS}
+
+
+def test_backend_cuda_without_device_is_refused(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_ENABLE_CUDASIM"}
+    probe = subprocess.run([sys.executable, "-c", "from sph.cuda import unavailable_reason as u; print(u() or '')"],
+                           capture_output=True, text=True, env=env, cwd=ROOT)
+    if probe.stdout.strip() == "":
+        pytest.skip("a CUDA device is present: --backend cuda runs")
+    r = subprocess.run([sys.executable, "-m", "sph", "run", "couette-fixed", "--quick", "--backend", "cuda",
+                        "--out", str(tmp_path)], capture_output=True, text=True, env=env, cwd=ROOT)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--backend cuda" in lines[0], r.stderr
+    assert not (tmp_path / "metrics.json").exists()
