@@ -73,12 +73,16 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         sim.stats.split[k] = 0.0
     builds0 = sim.n_builds
     pairs = 0
+    step_s = []
     t0 = time.perf_counter()
     for _ in range(steps):
+        t1 = time.perf_counter()
         sim.step(sim.stable_dt()[0])
+        step_s.append(time.perf_counter() - t1)
         start, nbr = sim.neighbours
         pairs += nbr.shape[0]
     wall = time.perf_counter() - t0
+    step_median = sorted(step_s)[len(step_s) // 2]
     n = pa.n
     nbytes = pa.nbytes() + sim.acc.nbytes + sim.drho.nbytes + sim.dH.nbytes + sim.L.nbytes
     start, nbr = sim.neighbours
@@ -96,6 +100,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         "fluid_particles": int(pa.fluid.sum()), "dx": cfg.dx, "h_factor": cfg.h_factor, "kernel": cfg.kernel,
         "steps": steps, "wall_s": wall, "step_ms": 1e3 * wall / steps,
         "particle_steps_per_s": n * steps / wall,
+        "particle_steps_per_s_median_step": n / step_median,  # robust to a shared machine's hiccups
         "interactions_per_s": passes * pairs / wall,
         "neighbours_per_particle": nbr.shape[0] / n,
         "neighbour_rebuilds": sim.n_builds - builds0,
@@ -160,6 +165,12 @@ def scaling(args) -> int:
     if base and best:
         print(f"thread speed-up {n_max}/1 at N={best[-1]['particles']}: "
               f"{best[-1]['particle_steps_per_s'] / base[-1]['particle_steps_per_s']:.2f}x")
+    sweep = [r for r in rows[:5] if r["threads"] == n_max]
+    if len(sweep) > 1:
+        ns = [1e9 / r["particle_steps_per_s"] for r in sweep]
+        print(f"cost per particle-step over N = {sweep[0]['particles']}..{sweep[-1]['particles']}: "
+              f"{min(ns):.0f}..{max(ns):.0f} ns, spread {100 * (max(ns) / min(ns) - 1):.0f}% "
+              f"(O(N) means a constant)")
     return 0
 
 

@@ -84,27 +84,26 @@ def speed2_accel2_row(i, v, acc, kind):
 
 @njit(cache=True, inline="always")
 def check_row(i, x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit):
-    """Failure code of particle i (see :func:`check_state`); 0 = healthy or a wall."""
-    if kind[i] != 0:
-        return 0
-    dim = x.shape[1]
-    ok = math.isfinite(rho[i]) and math.isfinite(H[i])
-    for k in range(dim):
-        ok = ok and math.isfinite(x[i, k]) and math.isfinite(v[i, k])
-    if not ok:
-        return 1
-    if rho0 > 0.0 and abs(rho[i] / rho0 - 1.0) > rho_tol:
-        return 2
-    for k in range(dim):
-        if not (x[i, k] >= lo[k] and x[i, k] < hi[k]):
-            return 3
-    if v_limit > 0.0:
-        s = 0.0
-        for k in range(dim):
-            s += v[i, k] * v[i, k]
-        if s > v_limit * v_limit:
-            return 4
-    return 0
+    """Failure code of particle i (see :func:`check_state`); 0 = healthy or a wall.
+
+    Written branch-free (bitwise & on bools, selects at the end): with short-circuit ``and``
+    and early returns the inlined row compiled 12x slower on the CPU (0.42 vs 7 ms at 1e5
+    particles), because Numba could no longer prune the reference counting of its array
+    arguments."""
+    finite = math.isfinite(rho[i]) & math.isfinite(H[i])
+    inside = True
+    s = 0.0
+    for k in range(x.shape[1]):
+        finite &= math.isfinite(x[i, k]) & math.isfinite(v[i, k])
+        inside &= (x[i, k] >= lo[k]) & (x[i, k] < hi[k])
+        s += v[i, k] * v[i, k]
+    dense = (rho0 > 0.0) & (abs(rho[i] / rho0 - 1.0) > rho_tol)
+    fast = (v_limit > 0.0) & (s > v_limit * v_limit)
+    code = 4 if fast else 0
+    code = 3 if not inside else code
+    code = 2 if dense else code
+    code = 1 if not finite else code
+    return code if kind[i] == 0 else 0
 
 
 # CPU loops
@@ -136,36 +135,60 @@ def drift(x, v, kind, dt, lo, box_len, move_walls):
         drift_row(i, x, v, kind, dt, lo, box_len, move_walls)
 
 
-@njit(cache=True)
+# Reductions over particles: split into fixed chunks run in parallel, each chunk scanned in
+# index order, so the result is the serial one (a maximum, or the first failing particle)
+# whatever the thread count.
+N_CHUNKS = 64
+
+
+@njit(cache=True, parallel=True)
 def max_displacement(x, x_ref, box_len):
     """Largest |x - x_ref| (minimum image on periodic axes)."""
-    dmax = 0.0
-    for i in range(x.shape[0]):
-        dmax = max(dmax, displacement2_row(i, x, x_ref, box_len))
-    return math.sqrt(dmax)
+    n = x.shape[0]
+    part = np.zeros(N_CHUNKS)
+    for c in prange(N_CHUNKS):
+        dmax = 0.0
+        for i in range(c * n // N_CHUNKS, (c + 1) * n // N_CHUNKS):
+            dmax = max(dmax, displacement2_row(i, x, x_ref, box_len))
+        part[c] = dmax
+    return math.sqrt(part.max())
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def fluid_extrema(v, acc, kind):
-    """(max |v|, max |a|) over fluid particles (serial: a deterministic reduction)."""
-    vmax2 = 0.0
-    amax2 = 0.0
-    for i in range(v.shape[0]):
-        s, t = speed2_accel2_row(i, v, acc, kind)
-        vmax2 = max(vmax2, s)
-        amax2 = max(amax2, t)
-    return math.sqrt(vmax2), math.sqrt(amax2)
+    """(max |v|, max |a|) over fluid particles."""
+    n = v.shape[0]
+    part = np.zeros((N_CHUNKS, 2))
+    for c in prange(N_CHUNKS):
+        vmax2 = 0.0
+        amax2 = 0.0
+        for i in range(c * n // N_CHUNKS, (c + 1) * n // N_CHUNKS):
+            s, t = speed2_accel2_row(i, v, acc, kind)
+            vmax2 = max(vmax2, s)
+            amax2 = max(amax2, t)
+        part[c, 0] = vmax2
+        part[c, 1] = amax2
+    return math.sqrt(part[:, 0].max()), math.sqrt(part[:, 1].max())
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def check_state(x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit):
     """First failure among fluid particles: (code, index); code 0 = healthy,
     1 = not finite, 2 = density beyond rho0 (1 +- rho_tol), 3 = outside the domain,
     4 = speed above v_limit (when v_limit > 0)."""
-    for i in range(x.shape[0]):
-        code = check_row(i, x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit)
-        if code != 0:
-            return code, i
+    n = x.shape[0]
+    first = np.full(N_CHUNKS, -1, dtype=np.int64)
+    codes = np.zeros(N_CHUNKS, dtype=np.int64)
+    for c in prange(N_CHUNKS):
+        for i in range(c * n // N_CHUNKS, (c + 1) * n // N_CHUNKS):
+            code = check_row(i, x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit)
+            if code != 0:
+                first[c] = i
+                codes[c] = code
+                break
+    for c in range(N_CHUNKS):
+        if first[c] >= 0:
+            return codes[c], first[c]
     return 0, -1
 
 

@@ -90,7 +90,18 @@ def _neighbour_cell(ci, off, ncell, periodic):
 
 
 @njit(cache=True, parallel=True)
-def _csr(x, lo, cell_size, ncell, box_len, r_cut, order, cell_start, cell_of, count_only, start, nbr):
+def _gather_rows(x, order):
+    out = np.empty_like(x)
+    for s in prange(x.shape[0]):
+        for k in range(x.shape[1]):
+            out[s, k] = x[order[s], k]
+    return out
+
+
+@njit(cache=True, parallel=True)
+def _csr(x, xs, ncell, box_len, r_cut, order, cell_start, cell_of, count_only, start, nbr):
+    """Count (count_only) or fill the CSR rows; ``xs = x[order]`` holds the positions in cell
+    order, so the candidates of a cell are read from contiguous memory, not gathered."""
     n, dim = x.shape
     r2cut = r_cut * r_cut
     periodic = box_len > 0.0
@@ -118,7 +129,7 @@ def _csr(x, lo, cell_size, ncell, box_len, r_cut, order, cell_start, cell_of, co
                     continue
                 r2 = 0.0
                 for k in range(dim):
-                    d = minimum_image(x[i, k] - x[j, k], box_len[k])
+                    d = minimum_image(x[i, k] - xs[s, k], box_len[k])
                     r2 += d * d
                 if r2 < r2cut:
                     if not count_only:
@@ -182,12 +193,11 @@ class NeighborGrid:
         _counting_sort(cell_of, self.n_cells, order, cell_start)
         start = np.zeros(n + 1, dtype=np.int64)
         dummy = np.empty(0, dtype=np.int32)
-        _csr(x, self.lo, self.cell_size, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of,
-             True, start, dummy)
+        xs = _gather_rows(x, order)
+        _csr(x, xs, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of, True, start, dummy)
         np.cumsum(start, out=start)
         nbr = np.empty(start[-1], dtype=np.int32)
-        _csr(x, self.lo, self.cell_size, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of,
-             False, start, nbr)
+        _csr(x, xs, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of, False, start, nbr)
         return start, nbr, order
 
 

@@ -21,7 +21,7 @@ from functools import lru_cache
 import numpy as np
 from numba import njit, prange
 
-from .kernels import cubic_dw_q, cubic_lap_q, cubic_w, wendland_dw_q, wendland_lap_q, wendland_w
+from .kernels import SUPPORT, cubic_dw_q, cubic_lap_q, cubic_w, wendland_dw_q, wendland_lap_q, wendland_w
 from .neighbors import minimum_image
 from .terms.artificial_viscosity import monaghan_coef
 from .terms.conduction import cleary_monaghan
@@ -72,6 +72,7 @@ def summation_row(i, cfg, x, m, kind, start, nbr, box_len, prm, rho):
     if kind[i] != 0:
         return
     h, nw = prm[P_H], prm[P_NW]
+    inv_h = 1.0 / h  # one division per row, a multiplication per pair
     acc = summation(m[i], nw * kernel_w(KID, 0.0))
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
@@ -79,7 +80,7 @@ def summation_row(i, cfg, x, m, kind, start, nbr, box_len, prm, rho):
         for k in range(DIM):
             d = minimum_image(x[i, k] - x[j, k], box_len[k])
             r2 += d * d
-        acc += summation(m[j], nw * kernel_w(KID, math.sqrt(r2) / h))
+        acc += summation(m[j], nw * kernel_w(KID, math.sqrt(r2) * inv_h))
     rho[i] = acc
 
 
@@ -90,6 +91,7 @@ def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
     if kind[i] == 0:
         return
     h, nw = prm[P_H], prm[P_NW]
+    inv_h = 1.0 / h  # one division per row, a multiplication per pair
     sw = 0.0
     sp = 0.0
     sg = 0.0
@@ -103,7 +105,7 @@ def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
         d0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
         d1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
         d2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-        w = nw * kernel_w(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / h)
+        w = nw * kernel_w(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) * inv_h)
         sw += w
         sp += p[j] * w
         gx = (prm[P_G0] - aw[i, 0]) * d0 + (prm[P_G1] - aw[i, 1]) * d1
@@ -135,6 +137,7 @@ def correction_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, L):
     """L_i = M_i^-1 (see :func:`make_correction_pass`); M is symmetric, inverted in closed form."""
     DIM, KID = cfg[0], cfg[1]
     h, ng = prm[P_H], prm[P_NG]
+    inv_h = 1.0 / h  # one division per row, a multiplication per pair
     m00 = 0.0
     m01 = 0.0
     m02 = 0.0
@@ -146,7 +149,7 @@ def correction_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, L):
         d0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
         d1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
         d2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-        f = ng * kernel_dw_q(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / h) * m[j] / rho[j]
+        f = ng * kernel_dw_q(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) * inv_h) * m[j] / rho[j]
         m00 -= f * d0 * d0
         m01 -= f * d0 * d1
         m11 -= f * d1 * d1
@@ -190,15 +193,20 @@ def density_rate_row(i, cfg, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
     if kind[i] != 0:
         return
     h, ng = prm[P_H], prm[P_NG]
+    inv_h = 1.0 / h  # one division per row, a multiplication per pair
     rho0, c0, gamma, delta = prm[P_RHO0], prm[P_C0], prm[P_GAMMA], prm[P_DELTA]
     g0, g1, g2 = prm[P_G0], prm[P_G1], prm[P_G2]
     dr = 0.0
+    r2max = SUPPORT * SUPPORT * h * h
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
         x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
         x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
         x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-        f = ng * kernel_dw_q(KID, math.sqrt(x0 * x0 + x1 * x1 + x2 * x2) / h)
+        r2 = x0 * x0 + x1 * x1 + x2 * x2
+        if r2 >= r2max:  # listed with the Verlet skin but outside the support: contributes 0
+            continue
+        f = ng * kernel_dw_q(KID, math.sqrt(r2) * inv_h)
         vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
         if DIM == 3:
             vx += (v[i, 2] - v[j, 2]) * x2
@@ -217,8 +225,10 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
     if kind[i] != 0:
         return
     h, ng = prm[P_H], prm[P_NG]
+    inv_h = 1.0 / h  # one division per row, a multiplication per pair
     c0 = prm[P_C0]
     alpha, mu, eta2 = prm[P_ALPHA], prm[P_MU], prm[P_ETA2]
+    r2max = SUPPORT * SUPPORT * h * h
     a0 = 0.0
     a1 = 0.0
     a2 = 0.0
@@ -235,9 +245,9 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
                 a0 += cr * x0
                 a1 += cr * x1
                 a2 += cr * x2
-        q = math.sqrt(r2) / h
-        if q >= 2.0:  # listed with the Verlet skin but outside the support
+        if r2 >= r2max:  # listed with the Verlet skin but outside the support
             continue
+        q = math.sqrt(r2) * inv_h
         f = ng * kernel_dw_q(KID, q)  # F_ij: grad_i W_ij = f * x_ij
         gw0 = f * x0
         gw1 = f * x1
@@ -300,7 +310,10 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
 
 
 # ------------------------------------------------------------------ CPU passes
-# Each builder freezes its cfg and loops the row over particles with prange.
+# Each builder freezes its cfg and loops the row with prange over ``idx``, the particles the
+# pass computes (fluid for density and forces, walls for the wall pass): a static split of a
+# list of only those particles balances the threads, where a split of 0..N would hand the
+# thread that holds the walls (stored last) less work.
 
 def summation_cfg(dim: int, kid: int) -> tuple:
     return (int(dim), int(kid))
@@ -326,10 +339,10 @@ def make_summation_pass(dim: int, kid: int):
     """Density by summation over all neighbours (walls included), fluid particles only."""
     CFG = summation_cfg(dim, kid)
 
-    @njit(cache=True, parallel=True)
-    def density_summation(x, m, kind, start, nbr, box_len, prm, rho):
-        for i in prange(x.shape[0]):
-            summation_row(i, CFG, x, m, kind, start, nbr, box_len, prm, rho)
+    @njit(cache=True, parallel=True, error_model="numpy")
+    def density_summation(idx, x, m, kind, start, nbr, box_len, prm, rho):
+        for r in prange(idx.shape[0]):
+            summation_row(idx[r], CFG, x, m, kind, start, nbr, box_len, prm, rho)
 
     return density_summation
 
@@ -348,10 +361,10 @@ def make_wall_pass(dim: int, kid: int, pressure_on: bool = True):
     """
     CFG = wall_cfg(dim, kid, pressure_on)
 
-    @njit(cache=True, parallel=True)
-    def wall_extrapolate(x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
-        for i in prange(x.shape[0]):
-            wall_row(i, CFG, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv)
+    @njit(cache=True, parallel=True, error_model="numpy")
+    def wall_extrapolate(idx, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
+        for r in prange(idx.shape[0]):
+            wall_row(idx[r], CFG, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv)
 
     return wall_extrapolate
 
@@ -367,10 +380,10 @@ def make_correction_pass(dim: int, kid: int):
     """
     CFG = summation_cfg(dim, kid)
 
-    @njit(cache=True, parallel=True)
-    def correction_matrix(x, m, rho, kind, start, nbr, box_len, prm, L):
-        for i in prange(x.shape[0]):
-            correction_row(i, CFG, x, m, rho, kind, start, nbr, box_len, prm, L)
+    @njit(cache=True, parallel=True, error_model="numpy")
+    def correction_matrix(idx, x, m, rho, kind, start, nbr, box_len, prm, L):
+        for r in prange(idx.shape[0]):
+            correction_row(idx[r], CFG, x, m, rho, kind, start, nbr, box_len, prm, L)
 
     return correction_matrix
 
@@ -384,10 +397,10 @@ def make_density_rate_pass(dim: int, kid: int, delta_on: bool):
     """
     CFG = density_rate_cfg(dim, kid, delta_on)
 
-    @njit(cache=True, parallel=True)
-    def density_rate(x, v, rho, m, kind, start, nbr, box_len, prm, drho):
-        for i in prange(x.shape[0]):
-            density_rate_row(i, CFG, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
+    @njit(cache=True, parallel=True, error_model="numpy")
+    def density_rate(idx, x, v, rho, m, kind, start, nbr, box_len, prm, drho):
+        for r in prange(idx.shape[0]):
+            density_rate_row(idx[r], CFG, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
 
     return density_rate
 
@@ -408,10 +421,10 @@ def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, vis
     CFG = force_cfg(dim, kid, pressure_on, artvisc_on, viscosity, conduction_on, correction_on,
                     gravity_on, wall_no_tension_on, wall_repulsion_on)
 
-    @njit(cache=True, parallel=True)
-    def forces(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
-        for i in prange(x.shape[0]):
-            force_row(i, CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH)
+    @njit(cache=True, parallel=True, error_model="numpy")
+    def forces(idx, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
+        for r in prange(idx.shape[0]):
+            force_row(idx[r], CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH)
 
     return forces
 

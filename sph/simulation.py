@@ -140,7 +140,7 @@ class Simulation:
 
     def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
                  moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
-                 alpha_thermal: float = 0.0, skin: float = 0.15, wall_temperature=None,
+                 alpha_thermal: float = 0.0, skin: float = 0.3, wall_temperature=None,
                  backend: str | None = None):
         # wall_temperature: optional callable(particles) -> (N,) temperatures the conduction
         # term uses (fluid entries = their own T); lets walls present an image temperature
@@ -194,6 +194,10 @@ class Simulation:
         self._density_rate = make_density_rate_pass(*sel["density_rate"]) if sel["density_rate"] else None
         self._forces = make_force_pass(*sel["forces"])
         n = particles.n
+        # the particles each pass computes (kinds never change during a run)
+        self._fluid_idx = np.flatnonzero(particles.kind == FLUID).astype(np.int64)
+        self._wall_idx = np.flatnonzero(particles.kind != FLUID).astype(np.int64)
+        self._all_idx = np.arange(n, dtype=np.int64)
         self.acc = np.zeros((n, dim))
         self.drho = np.zeros(n)
         self.dH = np.zeros(n)
@@ -251,7 +255,7 @@ class Simulation:
         pa = self.pa
         start, nbr = self.update_neighbours()
         t0 = time.perf_counter()
-        self._density_rate(pa.x, pa.v, pa.rho, pa.m, pa.kind, start, nbr, self.grid.box_len, self.prm, self.drho)
+        self._density_rate(self._fluid_idx, pa.x, pa.v, pa.rho, pa.m, pa.kind, start, nbr, self.grid.box_len, self.prm, self.drho)
         self._timed("density", t0)
 
     def evaluate(self) -> None:
@@ -260,16 +264,16 @@ class Simulation:
         start, nbr = self.update_neighbours()
         t0 = time.perf_counter()
         if self._summation is not None:
-            self._summation(pa.x, pa.m, pa.kind, start, nbr, self.grid.box_len, prm, pa.rho)
+            self._summation(self._fluid_idx, pa.x, pa.m, pa.kind, start, nbr, self.grid.box_len, prm, pa.rho)
         if ph.pressure and ph.density != "fixed":
             pressure_from_density(pa.rho, pa.kind, ph.rho0, ph.c0, ph.gamma, pa.p)
         if self._walls is not None:
-            self._walls(pa.x, pa.v, pa.rho, pa.p, pa.kind, pa.aw, start, nbr, self.grid.box_len, prm, pa.vv)
+            self._walls(self._wall_idx, pa.x, pa.v, pa.rho, pa.p, pa.kind, pa.aw, start, nbr, self.grid.box_len, prm, pa.vv)
         if self._correction is not None:
-            self._correction(pa.x, pa.m, pa.rho, pa.kind, start, nbr, self.grid.box_len, prm, self.L)
+            self._correction(self._all_idx, pa.x, pa.m, pa.rho, pa.kind, start, nbr, self.grid.box_len, prm, self.L)
         t0 = self._timed("density", t0)
         temp = pa.T if self.wall_temperature is None else self.wall_temperature(pa)
-        self._forces(pa.x, pa.v, pa.vv, pa.rho, pa.p, pa.m, pa.kind, temp, pa.k, start, nbr,
+        self._forces(self._fluid_idx, pa.x, pa.v, pa.vv, pa.rho, pa.p, pa.m, pa.kind, temp, pa.k, start, nbr,
                      self.grid.box_len, self.L, prm, self.acc, self.dH)
         for hook in self.force_hooks:
             hook(self)

@@ -14,6 +14,6 @@ def monaghan_coef(m_j, vij_dot_xij, r2, h, c_ij, rho_ij, alpha, eta2):
     """Scalar that multiplies grad_i W_ij."""
     if vij_dot_xij >= 0.0:
         return 0.0
-    mu = h * vij_dot_xij / (r2 + eta2)
-    pi_ij = -alpha * c_ij * mu / rho_ij
-    return -m_j * pi_ij
+    # -m_j Pi_ij with mu_ij and Pi_ij folded into one division (the divider is what a pair
+    # loop waits on)
+    return m_j * alpha * c_ij * h * vij_dot_xij / ((r2 + eta2) * rho_ij)

@@ -35,6 +35,6 @@ def hydrostatic_density_difference(g_dot_xji, rho0, c0, gamma):
     second order (relative error ~ eps^2 / 6, below 1e-6 of the term): a pow() per pair
     would otherwise cost more than the rest of the density pass.
     """
-    eps = g_dot_xji * gamma / (c0 * c0)
+    eps = g_dot_xji * (gamma / (c0 * c0))  # the bracket is loop-invariant: hoisted, no division per pair
     a = 1.0 / gamma
     return rho0 * (a * eps + 0.5 * a * (a - 1.0) * eps * eps)
