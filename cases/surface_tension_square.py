@@ -154,7 +154,8 @@ def shape(x, m, rho, v, p, c):
                 kinetic_energy=float(0.5 * np.sum(m * np.sum(v * v, axis=1))))
 
 
-def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+def make_simulation(cfg: Config):
+    """(sim, hook): the square, Tait + Morris viscosity + continuity, and the surface tension hook."""
     pa = build(cfg)
     h = cfg.h
     ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, density="continuity", delta=cfg.delta,
@@ -164,6 +165,12 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     dt_cap = capillary_dt(h, cfg.rho0, cfg.sigma)
     sim = _CapillarySimulation(pa, ph, (-box, -box), (box, box), force_hooks=[hook], cfl=cfg.cfl,
                                dt=cfg.dt, dt_capillary=dt_cap)
+    return sim, hook
+
+
+def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+    sim, hook = make_simulation(cfg)
+    pa, h = sim.pa, cfg.h
     output_every = cfg.output_every or cfg.t_end / 200
     hist = {k: [] for k in ("t", "radius_mean", "radius_std", "p_inside", "kinetic_energy", "radius_area",
                             "max_speed", "min_pair_distance")}
@@ -210,7 +217,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         "t_capillary": cfg.capillary_time,
         "t_end_over_t_capillary": cfg.t_end / cfg.capillary_time,
         "ohnesorge": cfg.ohnesorge,
-        "dt_capillary": dt_cap,
+        "dt_capillary": sim.dt_capillary,
         "dt_min": sim.stats.dt_min if math.isfinite(sim.stats.dt_min) else 0.0,
         "dt_max": sim.stats.dt_max,
         "n_surface_end": int(np.sum(hook.colour < SURFACE_COLOUR)),

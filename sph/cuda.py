@@ -335,17 +335,9 @@ class CudaMixin:
             self._launch(self._k["set_rows"], idx.shape[0], self.d["aw"], idx,
                          np.asarray(w.acceleration(t), dtype=float))
 
-    def stable_dt(self):
-        if self.dt_fixed > 0:
-            return self.dt_fixed, "fixed"
-        if self.ph.move:
-            r = self._reduce()
-            vmax, amax = math.sqrt(r[0]), math.sqrt(r[1])
-        else:
-            vmax = amax = 0.0
-        return _int.time_step(self.ph.h, self.ph.c0 if self.ph.move else 0.0, vmax, amax, self.cfl,
-                              nu=self.ph.nu if self.ph.viscosity != "none" else 0.0,
-                              alpha_thermal=self.alpha_thermal if self.ph.conduction else 0.0)
+    def _extrema(self):
+        r = self._reduce()
+        return math.sqrt(r[0]), math.sqrt(r[1])
 
     def step(self, dt: float) -> None:
         import time

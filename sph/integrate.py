@@ -97,7 +97,7 @@ def check_row(i, x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit):
         finite &= math.isfinite(x[i, k]) & math.isfinite(v[i, k])
         inside &= (x[i, k] >= lo[k]) & (x[i, k] < hi[k])
         s += v[i, k] * v[i, k]
-    dense = (rho0 > 0.0) & (abs(rho[i] / rho0 - 1.0) > rho_tol)
+    dense = (rho0 > 0.0) & (abs(rho[i] - rho0) > rho_tol * rho0)  # no division: rho0 = 0 turns it off
     fast = (v_limit > 0.0) & (s > v_limit * v_limit)
     code = 4 if fast else 0
     code = 3 if not inside else code

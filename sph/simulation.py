@@ -286,10 +286,14 @@ class Simulation:
         if w.acceleration is not None:
             self.pa.aw[w.mask] = np.asarray(w.acceleration(t), dtype=float)
 
+    def _extrema(self) -> tuple[float, float]:
+        """(max |v|, max |a|) over fluid particles (the CUDA backend reduces on the device)."""
+        return fluid_extrema(self.pa.v, self.acc, self.pa.kind)
+
     def stable_dt(self) -> tuple[float, str]:
         if self.dt_fixed > 0:
             return self.dt_fixed, "fixed"
-        vmax, amax = fluid_extrema(self.pa.v, self.acc, self.pa.kind) if self.ph.move else (0.0, 0.0)
+        vmax, amax = self._extrema() if self.ph.move else (0.0, 0.0)
         return time_step(self.ph.h, self.ph.c0 if self.ph.move else 0.0, vmax, amax, self.cfl,
                          nu=self.ph.nu if self.ph.viscosity != "none" else 0.0,
                          alpha_thermal=self.alpha_thermal if self.ph.conduction else 0.0)

@@ -6,7 +6,9 @@ Each scene exercises a different set of rows: the dam break (continuity + delta-
 artificial viscosity, gravity, Adami walls, wall no-tension cut), the tsunami piston (moving
 walls, wall repulsion), moving-wall Couette flow (Morris viscosity, periodic axis, no-slip
 ghost velocity), the pressure gradient (Bonet-Lok correction), and conduction (eq. 10 with
-the wall-temperature images and force hooks that run on the host).
+the wall-temperature images and force hooks that run on the host), and the square drop
+(a case's own Simulation subclass, with its capillary time-step limit, and the surface
+tension force hook).
 """
 from __future__ import annotations
 
@@ -65,6 +67,9 @@ def scenes():
     pg = get_case("pressure-gradient")
     pgc = pg.Config(dx=1.0)
     yield "pressure-gradient", (lambda: pg.make_simulation(pg.build(pgc), pgc, True)), 0
+    st = get_case("surface-tension-square")
+    stc = st.Config(dx=st.Config().side / 10)
+    yield "surface-tension-square", (lambda: st.make_simulation(stc)[0]), 4
     from cases import _conduction
     cc = get_case("conduction-2d")
     ccfg = cc.Config(dx=cc.Config().length / 10)

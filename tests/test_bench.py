@@ -14,3 +14,15 @@ def test_bench_json_fields():
         assert key in out
     assert set(out["split"]) == {"neighbours", "density", "forces", "integrate", "checks", "output"}
     assert out["particle_steps_per_s"] > 0 and 2000 < out["particles"] < 4500
+
+
+def test_bench_cuda_backend_on_the_simulator():
+    import os
+
+    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", NUMBA_NUM_THREADS="1")
+    r = subprocess.run([sys.executable, "-m", "sph", "bench", "--particles", "400", "--steps", "2", "--backend", "cuda",
+                        "--json"], capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout.strip().splitlines()[-1])
+    assert out["backend"] == "cuda" and out["cuda_simulator"] is True
+    assert out["device_bytes_per_particle"] > 0 and out["particle_steps_per_s"] > 0
