@@ -163,16 +163,16 @@ def worker(argv) -> int:
 # ----------------------------------------------------------------------------------------
 # driver: runs with any python 3
 # ----------------------------------------------------------------------------------------
-def run_ours(py, particles, steps, threads, timeout):
+def run_ours(py, particles, steps, threads, timeout, integrator="kdk"):
     cmd = [py, "-m", "sph", "bench", "--case", "dam-break-2d", "--particles", str(particles),
-           "--steps", str(steps), "--threads", str(threads), "--json"]
+           "--steps", str(steps), "--threads", str(threads), "--integrator", integrator, "--json"]
     out = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=timeout)
     if out.returncode != 0:
         raise SystemExit(f"ours failed ({out.returncode}): {' '.join(cmd)}\n{out.stderr[-3000:]}")
     r = json.loads(out.stdout.strip().splitlines()[-1])
     r["code"] = "ours"
-    r["rhs_per_step"] = 1  # one right-hand side per step, split into a density and a force pass
-    r["neighbour_passes_per_rhs"] = 2
+    r["rhs_per_step"] = 1  # one right-hand side per step: kdk splits it into a density and a force pass
+    r["neighbour_passes_per_rhs"] = r.get("neighbour_passes_per_step", 2)
     return r
 
 
@@ -215,6 +215,8 @@ def main(argv=None) -> int:
     p.add_argument("--ours-python", default=DEFAULT_OURS_PYTHON)
     p.add_argument("--skip-serial", action="store_true", help="only the T-thread runs")
     p.add_argument("--timeout", type=float, default=3600, help="seconds per run")
+    p.add_argument("--integrator", default="kdk", choices=("kdk", "pec"),
+                   help="ours' time step: kdk (2 neighbour passes, the cases' default) or pec (1, as PySPH)")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
     if a.warmup < 1:
@@ -222,11 +224,11 @@ def main(argv=None) -> int:
 
     log = (lambda *s: print(*s, file=sys.stderr, flush=True))
     log(f"ours: {a.particles} particles, {a.steps} steps, {a.threads} threads ...")
-    ours_t = run_ours(a.ours_python, a.particles, a.steps, a.threads, a.timeout)
+    ours_t = run_ours(a.ours_python, a.particles, a.steps, a.threads, a.timeout, a.integrator)
     ours_1 = ours_t
     if a.threads != 1 and not a.skip_serial:
         log("ours: 1 thread ...")
-        ours_1 = run_ours(a.ours_python, a.particles, a.steps, 1, a.timeout)
+        ours_1 = run_ours(a.ours_python, a.particles, a.steps, 1, a.timeout, a.integrator)
     hdx = a.hdx if a.hdx is not None else float(ours_t["h_factor"])
     kernel = KERNELS.get(str(ours_t.get("kernel", "")).lower(), "?")
     if kernel != "WendlandQuintic":

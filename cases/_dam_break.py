@@ -75,6 +75,9 @@ class DamBreakConfig(StepConfig):
     wall_no_tension: bool = param(True,
                                   help="fluid-wall pressure pairs never attract (sph/terms/wall_contact.py)")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    integrator: str = param("kdk", choices=("kdk", "pec"),
+                            help="kdk: staggered kick-drift-kick, 2 neighbour passes a step; pec: "
+                                 "predict-evaluate-correct (PySPH's WCSPH step), 1 pass")
     t_end: float = param(0.0, nonnegative=True, help="end time [s] (0 = until T = t sqrt(2g/a) = 3)")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = every 0.05 in T)")
 
@@ -244,7 +247,7 @@ def make_simulation(cfg: DamBreakConfig, dim: int) -> Simulation:
     margin = (wall_layers(h, cfg.dx) + 2) * cfg.dx
     lo = [-margin] * dim
     hi = [cfg.tank_length + margin] + ([tank_width + margin] if dim == 3 else []) + [3.0 * cfg.height]
-    return Simulation(pa, ph, lo, hi, cfl=cfg.cfl, dt=cfg.dt)
+    return Simulation(pa, ph, lo, hi, cfl=cfg.cfl, dt=cfg.dt, integrator=cfg.integrator)
 
 
 def estimate_particles(cfg: DamBreakConfig, dim: int) -> int:

@@ -19,7 +19,7 @@ import sys
 import time
 
 
-def _scene(case: str, n_target: int):
+def _scene(case: str, n_target: int, integrator: str = "kdk"):
     from cases import _dam_break as db
     from cases import get_case
 
@@ -27,7 +27,7 @@ def _scene(case: str, n_target: int):
     dim = 3 if case.endswith("3d") else 2
 
     def count(n_across):
-        cfg = mod.Config(n_across=n_across).resolved()
+        cfg = mod.Config(n_across=n_across, integrator=integrator).resolved()
         return cfg, db.estimate_particles(cfg, dim)
 
     lo, hi = 4, 4000
@@ -41,7 +41,7 @@ def _scene(case: str, n_target: int):
     return cfg, dim, db.make_simulation(cfg, dim)
 
 
-def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backend="cpu") -> dict:
+def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backend="cpu", integrator="kdk") -> dict:
     import numba
 
     from .simulation import set_default_backend
@@ -57,7 +57,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
     t0 = time.perf_counter()
     set_default_backend(backend)
     try:
-        cfg, dim, sim = _scene(case, particles)
+        cfg, dim, sim = _scene(case, particles, integrator)
     finally:
         set_default_backend("cpu")
     t_build = time.perf_counter() - t0
@@ -85,6 +85,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
     step_median = sorted(step_s)[len(step_s) // 2]
     n = pa.n
     nbytes = pa.nbytes() + sim.acc.nbytes + sim.drho.nbytes + sim.dH.nbytes + sim.L.nbytes
+    nbytes += sim._x0.nbytes + sim._v0.nbytes + sim._rho0.nbytes  # the PEC corrector's copy of t_n
     start, nbr = sim.neighbours
     nbytes += start.nbytes + nbr.nbytes + (sim._x_built.nbytes if sim._x_built is not None else 0)
     device_nbytes = sim.device_nbytes() if backend == "cuda" else 0
@@ -93,9 +94,10 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         sim.grid.build(pa.x)
     build_ms = 1e3 * (time.perf_counter() - t0) / 3
     split = {k: v / steps for k, v in sim.stats.split.items()}
-    passes = 2 if sim._density_rate is not None else 1
+    passes = 2 if sim._density_rate is not None else 1  # kdk: density + force pass; pec: one fused pass
     return {
         "case": case, "backend": backend, "threads": numba.get_num_threads(), "particles": n,
+        "integrator": integrator, "neighbour_passes_per_step": passes,
         "cuda_simulator": backend == "cuda" and os.environ.get("NUMBA_ENABLE_CUDASIM", "0") == "1",
         "fluid_particles": int(pa.fluid.sum()), "dx": cfg.dx, "h_factor": cfg.h_factor, "kernel": cfg.kernel,
         "steps": steps, "wall_s": wall, "step_ms": 1e3 * wall / steps,
@@ -115,7 +117,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
 
 
 def _print(r: dict) -> None:
-    print(f"{r['case']} [{r['backend']}, {r['threads']} threads]: {r['particles']} particles "
+    print(f"{r['case']} [{r['backend']}, {r['threads']} threads, {r['integrator']}]: {r['particles']} particles "
           f"({r['fluid_particles']} fluid), {r['steps']} steps")
     print(f"  {r['particle_steps_per_s'] / 1e6:.3f} M particle-steps/s   {r['step_ms']:.2f} ms/step   "
           f"{r['interactions_per_s'] / 1e6:.1f} M interactions/s   {r['neighbours_per_particle']:.1f} listed neighbours")
@@ -128,7 +130,7 @@ def _print(r: dict) -> None:
 def main(args) -> int:
     if args.scaling:
         return scaling(args)
-    r = measure(args.case, args.particles, args.steps, args.threads, args.backend)
+    r = measure(args.case, args.particles, args.steps, args.threads, args.backend, args.integrator)
     if args.json:
         print(json.dumps(r))
     else:
@@ -148,7 +150,7 @@ def scaling(args) -> int:
     for n, t in plan:
         steps = max(10, min(args.steps, int(2e7 / n)))
         cmd = [sys.executable, "-m", "sph", "bench", "--case", args.case, "--particles", str(n),
-               "--steps", str(steps), "--threads", str(t), "--json"]
+               "--steps", str(steps), "--threads", str(t), "--integrator", args.integrator, "--json"]
         out = subprocess.run(cmd, capture_output=True, text=True)
         if out.returncode != 0:
             print(out.stderr.strip().splitlines()[-1] if out.stderr else "bench failed", file=sys.stderr)

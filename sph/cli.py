@@ -133,6 +133,8 @@ def make_parser() -> argparse.ArgumentParser:
     b.add_argument("--steps", type=int, default=100)
     b.add_argument("--threads", type=int, default=0, help="Numba threads (default: all cores)")
     b.add_argument("--backend", default="cpu", choices=("cpu", "cuda"))
+    b.add_argument("--integrator", default="kdk", choices=("kdk", "pec"),
+                   help="kdk (the cases' default, 2 neighbour passes a step) or pec (1 fused pass)")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.add_argument("--scaling", action="store_true", help="also sweep N over 1e4..1e6 and threads 1..max")
     b.set_defaults(func=cmd_bench)

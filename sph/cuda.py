@@ -112,10 +112,10 @@ def force_kernel(cfg):
     row, CFG = _dev(_ps.force_row), cfg
 
     @cuda.jit
-    def k(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
+    def k(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho):
         i = cuda.grid(1)
         if i < x.shape[0]:
-            row(i, CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH)
+            row(i, CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho)
     return k
 
 
@@ -128,6 +128,19 @@ def integrator_kernels():
     adv_rho_r, adv_h_r = _dev(_int.advance_density_row), _dev(_int.advance_enthalpy_row)
     eos_r, disp_r = _dev(pressure_row), _dev(_int.displacement2_row)
     ext_r, check_r = _dev(_int.speed2_accel2_row), _dev(_int.check_row)
+    pred_r, corr_r = _dev(_int.pec_predict_row), _dev(_int.pec_correct_row)
+
+    @cuda.jit
+    def pec_predict(x, v, rho, x0, v0, rho0, kind, acc, drho, half_dt, lo, box_len, move_walls):
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            pred_r(i, x, v, rho, x0, v0, rho0, kind, acc, drho, half_dt, lo, box_len, move_walls)
+
+    @cuda.jit
+    def pec_correct(x, v, rho, x0, v0, rho0, kind, acc, drho, dt, lo, box_len, move_walls):
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            corr_r(i, x, v, rho, x0, v0, rho0, kind, acc, drho, dt, lo, box_len, move_walls)
 
     @cuda.jit
     def kick(v, kind, acc, half_dt):
@@ -182,7 +195,8 @@ def integrator_kernels():
                 cuda.atomic.min(out, 3, float(i))
 
     return dict(kick=kick, drift=drift, advance_density=advance_density, advance_enthalpy=advance_enthalpy,
-                eos=eos, set_rows=set_rows, reduce_state=reduce_state)
+                eos=eos, set_rows=set_rows, reduce_state=reduce_state, pec_predict=pec_predict,
+                pec_correct=pec_correct)
 
 
 # ---------------------------------------------------------------- device-resident stepping
@@ -207,7 +221,7 @@ class CudaMixin:
         self._k = integrator_kernels()
         self.d = {name: cuda.to_device(np.ascontiguousarray(getattr(pa, name)))
                   for name in ("x", "v", "vv", "rho", "p", "m", "kind", "T", "H", "k", "cp", "aw")}
-        for name in ("acc", "drho", "dH", "L", "prm"):
+        for name in ("acc", "drho", "dH", "L", "prm", "_x0", "_v0", "_rho0"):
             self.d[name] = cuda.to_device(getattr(self, name))
         g = self.grid
         for name in ("lo", "hi", "box_len"):
@@ -311,7 +325,7 @@ class CudaMixin:
         if self.wall_temperature is not None:
             temp = self._cu.to_device(np.ascontiguousarray(self.wall_temperature(self.pa)))
         self._launch(kern["forces"], n, d["x"], d["v"], d["vv"], d["rho"], d["p"], d["m"], d["kind"], temp,
-                     d["k"], start, nbr, d["box_len"], d["L"], d["prm"], d["acc"], d["dH"])
+                     d["k"], start, nbr, d["box_len"], d["L"], d["prm"], d["acc"], d["dH"], d["drho"])
         if self.force_hooks:  # per-particle forces computed on the host, added on the host
             d["acc"].copy_to_host(self.acc)
             for hook in self.force_hooks:
@@ -339,8 +353,36 @@ class CudaMixin:
         r = self._reduce()
         return math.sqrt(r[0]), math.sqrt(r[1])
 
+    def _step_pec(self, dt: float) -> None:
+        import time
+        d, n, ph, k = self.d, self.pa.n, self.ph, self._k
+        t0 = time.perf_counter()
+        state = (d["x"], d["v"], d["rho"], d["_x0"], d["_v0"], d["_rho0"], d["kind"], d["acc"], d["drho"])
+        self._launch(k["pec_predict"], n, *state, 0.5 * dt, d["lo"], d["box_len"], self.any_moving_walls)
+        for w in self.moving_walls:
+            self._apply_wall_motion(w, self.t + 0.5 * dt)
+        self._reduced = None
+        self._cu.synchronize()
+        t0 = self._timed("integrate", t0)
+        self.evaluate()
+        t0 = time.perf_counter()
+        self._launch(k["pec_correct"], n, *state, dt, d["lo"], d["box_len"], self.any_moving_walls)
+        if ph.conduction:
+            self._launch(k["advance_enthalpy"], n, d["H"], d["T"], d["cp"], d["kind"], d["dH"], dt)
+        self.t += dt
+        for w in self.moving_walls:
+            self._apply_wall_motion(w, self.t)
+        self.step_no += 1
+        self._reduced = None
+        self._cu.synchronize()
+        t0 = self._timed("integrate", t0)
+        self.check()
+        self._timed("checks", t0)
+
     def step(self, dt: float) -> None:
         import time
+        if self.integrator == "pec":
+            return self._step_pec(dt)
         d, n, ph, k = self.d, self.pa.n, self.ph, self._k
         t0 = time.perf_counter()
         if ph.move:

@@ -12,7 +12,21 @@ Verlet list:
     v^{n+1}    = v^{n+1/2} + dt/2 a^{n+1}
 
 Density and velocity are staggered, so the acoustic waves of weak compressibility are
-integrated like a leapfrog (stable up to the CFL limit).  Kicking rho and v together
+integrated like a leapfrog (stable up to the CFL limit).
+
+``integrator="pec"`` (the WCSPH step of PySPH, predict-evaluate-correct) needs one neighbour
+pass per step instead of two: predict the midpoint with the last rates, evaluate drho and a
+together there (one fused pass), correct the full step from t_n with those midpoint rates:
+
+    x* = x^n + dt/2 v^n,  v* = v^n + dt/2 a^{n-1/2},  rho* = rho^n + dt/2 drho^{n-1/2}
+    a^{n+1/2}, drho^{n+1/2} = rates(x*, v*, rho*)                     fused pass
+    x^{n+1} = x^n + dt v*,  v^{n+1} = v^n + dt a^{n+1/2},  rho^{n+1} = rho^n + dt drho^{n+1/2}
+
+(p and the rates held by the simulation are then those of the last midpoint.)  The price of
+the single pass is a smaller stable step: on the dam break at n_across = 15 PEC diverges from
+cfl = 0.75 while KDK still runs at 1.0 (same front to 1e-4), so at each method's largest
+stable step both cost about the same per simulated second; at the cases' cfl = 0.25 PEC is
+1.4x faster for the same front error (tests/test_dam_break.py).  Kicking rho and v together
 with one evaluation per step would be forward Euler for those waves: unconditionally
 unstable, which is what a first version of this module did (the still tank blew up
 within 0.1 s).  Heat (particles at rest) uses forward Euler under the diffusive limit.
@@ -56,6 +70,44 @@ def drift_row(i, x, v, kind, dt, lo, box_len, move_walls):
         if box_len[k] > 0.0:
             xk = lo[k] + (xk - lo[k]) % box_len[k]
         x[i, k] = xk
+
+
+@njit(cache=True, inline="always")
+def pec_predict_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, half_dt, lo, box_len, move_walls):
+    """PEC step, predictor: keep the state at t_n, move to the midpoint with the rates of the
+    last evaluation (x with v_n, v with a, rho with drho)."""
+    for k in range(x.shape[1]):
+        x0[i, k] = x[i, k]
+        v0[i, k] = v[i, k]
+    rho0[i] = rho[i]
+    fluid = kind[i] == 0
+    if fluid:
+        rho[i] += half_dt * drho[i]
+    if fluid or move_walls:
+        for k in range(x.shape[1]):
+            xk = x0[i, k] + half_dt * v0[i, k]
+            if box_len[k] > 0.0:
+                xk = lo[k] + (xk - lo[k]) % box_len[k]
+            x[i, k] = xk
+            if fluid:
+                v[i, k] += half_dt * acc[i, k]
+
+
+@njit(cache=True, inline="always")
+def pec_correct_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, dt, lo, box_len, move_walls):
+    """PEC step, corrector: the full step from t_n with the midpoint rates (x with the midpoint
+    velocity, which for a moving wall is its prescribed velocity at t_n + dt/2)."""
+    fluid = kind[i] == 0
+    if fluid:
+        rho[i] = rho0[i] + dt * drho[i]
+    if fluid or move_walls:
+        for k in range(x.shape[1]):
+            xk = x0[i, k] + dt * v[i, k]
+            if box_len[k] > 0.0:
+                xk = lo[k] + (xk - lo[k]) % box_len[k]
+            x[i, k] = xk
+            if fluid:
+                v[i, k] = v0[i, k] + dt * acc[i, k]
 
 
 @njit(cache=True, inline="always")
@@ -133,6 +185,18 @@ def drift(x, v, kind, dt, lo, box_len, move_walls):
     """x += dt v for fluid (and for walls when some move); periodic axes wrap into the box."""
     for i in prange(x.shape[0]):
         drift_row(i, x, v, kind, dt, lo, box_len, move_walls)
+
+
+@njit(cache=True, parallel=True)
+def pec_predict(x, v, rho, x0, v0, rho0, kind, acc, drho, half_dt, lo, box_len, move_walls):
+    for i in prange(x.shape[0]):
+        pec_predict_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, half_dt, lo, box_len, move_walls)
+
+
+@njit(cache=True, parallel=True)
+def pec_correct(x, v, rho, x0, v0, rho0, kind, acc, drho, dt, lo, box_len, move_walls):
+    for i in prange(x.shape[0]):
+        pec_correct_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, dt, lo, box_len, move_walls)
 
 
 # Reductions over particles: split into fixed chunks run in parallel, each chunk scanned in

@@ -187,6 +187,17 @@ def correction_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, L):
 
 
 @njit(cache=True, inline="always")
+def density_rate_pair(delta_on, vij_dot_xij, f, m_j, rho_i, rho_j, j_fluid, g_dot_xij, h, rho0, c0, gamma, delta):
+    """Neighbour j's share of drho_i/dt: continuity, plus delta-SPH between fluid pairs
+    (scalars only: shared by the density pass and the fused force pass of the PEC step)."""
+    dr = continuity(m_j, f * vij_dot_xij)
+    if delta_on and j_fluid:
+        dh_ji = hydrostatic_density_difference(-g_dot_xij, rho0, c0, gamma)
+        dr += delta_diffusion(rho_i, rho_j, dh_ji, m_j / rho_j, f, delta, h, c0)
+    return dr
+
+
+@njit(cache=True, inline="always")
 def density_rate_row(i, cfg, x, v, rho, m, kind, start, nbr, box_len, prm, drho):
     """drho_i/dt: continuity plus, when cfg[2], delta-SPH (see :func:`make_density_rate_pass`)."""
     DIM, KID, DELTA = cfg[0], cfg[1], cfg[2]
@@ -210,21 +221,22 @@ def density_rate_row(i, cfg, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
         vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
         if DIM == 3:
             vx += (v[i, 2] - v[j, 2]) * x2
-        dr += continuity(m[j], f * vx)
-        if DELTA:
-            if kind[j] == 0:
-                dh_ji = hydrostatic_density_difference(-(g0 * x0 + g1 * x1 + g2 * x2), rho0, c0, gamma)
-                dr += delta_diffusion(rho[i], rho[j], dh_ji, m[j] / rho[j], f, delta, h, c0)
+        dr += density_rate_pair(DELTA, vx, f, m[j], rho[i], rho[j], kind[j] == 0, g0 * x0 + g1 * x1 + g2 * x2,
+                                h, rho0, c0, gamma, delta)
     drho[i] = dr
 
 
 @njit(cache=True, inline="always")
-def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
-    """dv_i/dt and dH_i/dt from the terms cfg selects (see :func:`make_force_pass`)."""
-    DIM, KID, PRES, AV, VISC, COND, CORR, GRAV, WNT, REP = cfg
+def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho):
+    """dv_i/dt and dH_i/dt from the terms cfg selects (see :func:`make_force_pass`), and, when
+    cfg asks for it (the one-pass PEC step), drho_i/dt in the same loop."""
+    DIM, KID, PRES, AV, VISC, COND, CORR, GRAV, WNT, REP, DENS, DELTA = cfg
     if kind[i] != 0:
         return
     h, ng = prm[P_H], prm[P_NG]
+    rho0, gamma, delta = prm[P_RHO0], prm[P_GAMMA], prm[P_DELTA]
+    g0, g1, g2 = prm[P_G0], prm[P_G1], prm[P_G2]
+    dr = 0.0
     inv_h = 1.0 / h  # one division per row, a multiplication per pair
     c0 = prm[P_C0]
     alpha, mu, eta2 = prm[P_ALPHA], prm[P_MU], prm[P_ETA2]
@@ -272,10 +284,14 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
                 a0 += cp * gw0
                 a1 += cp * gw1
                 a2 += cp * gw2
-        if AV:
+        if AV or DENS:
             vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
             if DIM == 3:
                 vx += (v[i, 2] - v[j, 2]) * x2
+        if DENS:
+            dr += density_rate_pair(DELTA, vx, f, m[j], rho[i], rho[j], kind[j] == 0, g0 * x0 + g1 * x1 + g2 * x2,
+                                    h, rho0, c0, gamma, delta)
+        if AV:
             ca = monaghan_coef(m[j], vx, r2, h, c0, 0.5 * (rho[i] + rho[j]), alpha, eta2)
             a0 += ca * gw0
             a1 += ca * gw1
@@ -299,14 +315,16 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
         if COND:
             dh += cleary_monaghan(m[j], rho[i], rho[j], kcond[i], kcond[j], temp[i], temp[j], f)
     if GRAV:
-        a0 += gravity(prm[P_G0])
-        a1 += gravity(prm[P_G1])
-        a2 += gravity(prm[P_G2])
+        a0 += gravity(g0)
+        a1 += gravity(g1)
+        a2 += gravity(g2)
     acc[i, 0] = a0
     acc[i, 1] = a1
     if DIM == 3:
         acc[i, 2] = a2
     dH[i] = dh
+    if DENS:
+        drho[i] = dr
 
 
 # ------------------------------------------------------------------ CPU passes
@@ -329,9 +347,11 @@ def density_rate_cfg(dim: int, kid: int, delta_on: bool) -> tuple:
 
 def force_cfg(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, viscosity: int,
               conduction_on: bool, correction_on: bool, gravity_on: bool,
-              wall_no_tension_on: bool = False, wall_repulsion_on: bool = False) -> tuple:
+              wall_no_tension_on: bool = False, wall_repulsion_on: bool = False,
+              density_rate_on: bool = False, delta_on: bool = False) -> tuple:
     return tuple(int(f) for f in (dim, kid, pressure_on, artvisc_on, viscosity, conduction_on,
-                                  correction_on, gravity_on, wall_no_tension_on, wall_repulsion_on))
+                                  correction_on, gravity_on, wall_no_tension_on, wall_repulsion_on,
+                                  density_rate_on, delta_on))
 
 
 @lru_cache(maxsize=None)
@@ -408,7 +428,8 @@ def make_density_rate_pass(dim: int, kid: int, delta_on: bool):
 @lru_cache(maxsize=None)
 def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, viscosity: int,
                     conduction_on: bool, correction_on: bool, gravity_on: bool,
-                    wall_no_tension_on: bool = False, wall_repulsion_on: bool = False):
+                    wall_no_tension_on: bool = False, wall_repulsion_on: bool = False,
+                    density_rate_on: bool = False, delta_on: bool = False):
     """The fused right-hand side of momentum and energy for fluid particles: one loop over
     each i's neighbours accumulates dv_i/dt and dH_i/dt from the selected terms (sph.terms).
 
@@ -416,15 +437,17 @@ def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, vis
     prescribed velocity v_j (artificial viscosity) and their no-slip ghost velocity vv_j
     (physical viscosity).  Optional wall terms: fluid-wall pressure pairs that would attract
     are dropped (sph/terms/wall_contact.py), and Monaghan's short-range repulsion from wall
-    particles (sph/terms/wall_repulsion.py).
+    particles (sph/terms/wall_repulsion.py).  ``density_rate_on`` also accumulates drho_i/dt
+    (continuity, with delta-SPH when ``delta_on``) in the same loop, for the one-pass PEC step.
     """
     CFG = force_cfg(dim, kid, pressure_on, artvisc_on, viscosity, conduction_on, correction_on,
-                    gravity_on, wall_no_tension_on, wall_repulsion_on)
+                    gravity_on, wall_no_tension_on, wall_repulsion_on, density_rate_on, delta_on)
 
     @njit(cache=True, parallel=True, error_model="numpy")
-    def forces(idx, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH):
+    def forces(idx, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho):
         for r in prange(idx.shape[0]):
-            force_row(idx[r], CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH)
+            force_row(idx[r], CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH,
+                      drho)
 
     return forces
 

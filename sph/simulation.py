@@ -28,6 +28,8 @@ from .integrate import (
     fluid_extrema,
     kick,
     max_displacement,
+    pec_correct,
+    pec_predict,
     time_step,
 )
 from .kernels import get_kernel
@@ -47,6 +49,7 @@ from .terms.eos import pressure_from_density
 
 PHASES = ("neighbours", "density", "forces", "integrate", "checks", "output")
 BACKENDS = ("cpu", "cuda")
+INTEGRATORS = ("kdk", "pec")  # sph.integrate: staggered kick-drift-kick (2 passes) | predict-evaluate-correct (1)
 _DEFAULT_BACKEND = [None]
 
 
@@ -141,7 +144,7 @@ class Simulation:
     def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
                  moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
                  alpha_thermal: float = 0.0, skin: float = 0.3, wall_temperature=None,
-                 backend: str | None = None):
+                 backend: str | None = None, integrator: str = "kdk"):
         # wall_temperature: optional callable(particles) -> (N,) temperatures the conduction
         # term uses (fluid entries = their own T); lets walls present an image temperature
         # (a mirrored Dirichlet or insulated boundary) while their own T stays fixed, as the
@@ -150,6 +153,11 @@ class Simulation:
         backend = backend or default_backend()
         if backend not in BACKENDS:
             raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+        if integrator not in INTEGRATORS:
+            raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
+        if integrator == "pec" and not physics.move:
+            raise ValueError("integrator pec steps moving particles; a static scene (move=False) uses kdk")
+        self.integrator = integrator
         self.pa = particles
         self.ph = physics
         dim = particles.dim
@@ -188,6 +196,10 @@ class Simulation:
                        bool(physics.gravity) and bool(np.any(self.g != 0)),
                        physics.wall_no_tension and physics.pressure, bool(physics.wall_repulsion)),
         }
+        if integrator == "pec" and sel["density_rate"] is not None:
+            # one pass per step: the force pass also accumulates drho/dt (continuity + delta-SPH)
+            sel["forces"] = sel["forces"] + (True, physics.delta > 0)
+            sel["density_rate"] = None
         self._summation = make_summation_pass(*sel["summation"]) if sel["summation"] else None
         self._walls = make_wall_pass(*sel["walls"]) if sel["walls"] else None
         self._correction = make_correction_pass(*sel["correction"]) if sel["correction"] else None
@@ -202,6 +214,10 @@ class Simulation:
         self.drho = np.zeros(n)
         self.dH = np.zeros(n)
         self.L = np.zeros((n, dim, dim)) if physics.gradient_correction else np.zeros((1, dim, dim))
+        # PEC keeps the state at t_n for its corrector
+        self._x0 = np.zeros((n, dim)) if integrator == "pec" else np.zeros((1, dim))
+        self._v0 = np.zeros((n, dim)) if integrator == "pec" else np.zeros((1, dim))
+        self._rho0 = np.zeros(n) if integrator == "pec" else np.zeros(1)
         self.t = 0.0
         self.step_no = 0
         self.stats = RunStats()
@@ -274,7 +290,7 @@ class Simulation:
         t0 = self._timed("density", t0)
         temp = pa.T if self.wall_temperature is None else self.wall_temperature(pa)
         self._forces(self._fluid_idx, pa.x, pa.v, pa.vv, pa.rho, pa.p, pa.m, pa.kind, temp, pa.k, start, nbr,
-                     self.grid.box_len, self.L, prm, self.acc, self.dH)
+                     self.grid.box_len, self.L, prm, self.acc, self.dH, self.drho)
         for hook in self.force_hooks:
             hook(self)
         self._timed("forces", t0)
@@ -299,6 +315,8 @@ class Simulation:
                          alpha_thermal=self.alpha_thermal if self.ph.conduction else 0.0)
 
     def step(self, dt: float) -> None:
+        if self.integrator == "pec":
+            return self._step_pec(dt)
         pa, ph = self.pa, self.ph
         t0 = time.perf_counter()
         if ph.move:
@@ -322,6 +340,29 @@ class Simulation:
         t0 = time.perf_counter()
         if ph.move:
             kick(pa.v, pa.kind, self.acc, 0.5 * dt)
+        self.step_no += 1
+        t0 = self._timed("integrate", t0)
+        self.check()
+        self._timed("checks", t0)
+
+    def _step_pec(self, dt: float) -> None:
+        """Predict-evaluate-correct: one fused neighbour pass per step (see sph.integrate)."""
+        pa, ph = self.pa, self.ph
+        t0 = time.perf_counter()
+        lo, bl, mw = self.grid.lo, self.grid.box_len, self.any_moving_walls
+        pec_predict(pa.x, pa.v, pa.rho, self._x0, self._v0, self._rho0, pa.kind, self.acc, self.drho, 0.5 * dt,
+                    lo, bl, mw)
+        for w in self.moving_walls:
+            self._apply_wall_motion(w, self.t + 0.5 * dt)
+        t0 = self._timed("integrate", t0)
+        self.evaluate()
+        t0 = time.perf_counter()
+        pec_correct(pa.x, pa.v, pa.rho, self._x0, self._v0, self._rho0, pa.kind, self.acc, self.drho, dt, lo, bl, mw)
+        if ph.conduction:
+            advance_enthalpy(pa.H, pa.T, pa.cp, pa.kind, self.dH, dt)
+        self.t += dt
+        for w in self.moving_walls:
+            self._apply_wall_motion(w, self.t)
         self.step_no += 1
         t0 = self._timed("integrate", t0)
         self.check()

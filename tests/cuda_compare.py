@@ -3,7 +3,7 @@ end, as one JSON object per line.  Run under the CUDA simulator by tests/test_cu
 (``NUMBA_ENABLE_CUDASIM=1 python tests/cuda_compare.py``); on a GPU machine it runs as is.
 
 Each scene exercises a different set of rows: the dam break (continuity + delta-SPH, Tait,
-artificial viscosity, gravity, Adami walls, wall no-tension cut), the tsunami piston (moving
+artificial viscosity, gravity, Adami walls, wall no-tension cut; with both integrators), the tsunami piston (moving
 walls, wall repulsion), moving-wall Couette flow (Morris viscosity, periodic axis, no-slip
 ghost velocity), the pressure gradient (Bonet-Lok correction), and conduction (eq. 10 with
 the wall-temperature images and force hooks that run on the host), and the square drop
@@ -58,6 +58,8 @@ def scenes():
 
     db2 = get_case("dam-break-2d").Config(n_across=5).resolved()
     yield "dam-break-2d", (lambda: _dam_break.make_simulation(db2, 2)), 8
+    db2p = get_case("dam-break-2d").Config(n_across=5, integrator="pec").resolved()
+    yield "dam-break-2d[integrator=pec]", (lambda: _dam_break.make_simulation(db2p, 2)), 8
     db3 = get_case("dam-break-3d").Config(n_across=4).resolved()
     yield "dam-break-3d", (lambda: _dam_break.make_simulation(db3, 3)), 2
     ts = tb.Config(dx=0.1)

@@ -25,7 +25,7 @@ def compared():
     return {d["scene"]: d for d in map(json.loads, r.stdout.strip().splitlines())}
 
 
-SCENES = ("dam-break-2d", "dam-break-3d", "tsunami-bowl", "couette-moving", "pressure-gradient", "conduction-2d",
+SCENES = ("dam-break-2d", "dam-break-2d[integrator=pec]", "dam-break-3d", "tsunami-bowl", "couette-moving", "pressure-gradient", "conduction-2d",
           "surface-tension-square")
 
 

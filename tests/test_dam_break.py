@@ -8,7 +8,7 @@ import pytest
 
 from cases import dam_break_2d, dam_break_3d
 from cases._dam_break import largest_cluster, measure
-from reports.thresholds import check, failures
+from reports.thresholds import check, failures, load
 from sph.config import ConfigError, apply_overrides, validate
 
 
@@ -25,6 +25,32 @@ def quick_2d(tmp_path_factory):
     out = tmp_path_factory.mktemp("dam_break_2d")
     res = dam_break_2d.run(dam_break_2d.Config.quick(), out_dir=out, vtk=True, progress=False)
     return res, out
+
+
+def test_pec_integrator_meets_the_same_bounds_and_agrees_with_kdk(quick_2d):
+    """The one-pass PEC step (integrator=pec) is an option for speed: on the quick dam break it
+    must meet the case's own bounds and end within a fraction of its error of the default step."""
+    res_kdk, _ = quick_2d
+    cfg = dataclasses.replace(dam_break_2d.Config.quick(), integrator="pec")
+    res = dam_break_2d.run(cfg, progress=False)
+    assert res.status == "ok", res.reason
+    assert_bounds(dam_break_2d.NAME, res)
+    bound = [b for b in load()
+             if b.case == "dam-break-2d[integrator=pec]" and b.metric == "front_rel_error_ko_vs_kdk"][0]
+    diff = abs(res.metrics["front_rel_error_ko"] - res_kdk.metrics["front_rel_error_ko"])
+    assert diff <= bound.max, (res.metrics["front_rel_error_ko"], res_kdk.metrics["front_rel_error_ko"])
+
+
+@pytest.mark.parametrize("integrator, cfl, expect", [("kdk", 1.0, "ok"), ("pec", 0.5, "ok"), ("pec", 1.0, "diverged")])
+def test_where_each_time_step_fails(integrator, cfl, expect):
+    """The price of PEC's single pass: its stable step is about half of KDK's (n_across = 15:
+    PEC diverges from cfl 0.75, KDK still runs at 1.0 with the same front to 1e-4), so at each
+    method's largest stable step the two cost about the same per simulated second."""
+    cfg = dataclasses.replace(dam_break_2d.Config(), n_across=15, cfl=cfl, integrator=integrator)
+    res = dam_break_2d.run(cfg, progress=False)
+    assert res.status == expect, res.reason
+    if expect == "diverged":
+        assert "density beyond bound" in res.reason or "speed beyond bound" in res.reason
 
 
 def test_dam_break_2d_quick(quick_2d):
