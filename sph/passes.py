@@ -322,7 +322,8 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
     acc[i, 1] = a1
     if DIM == 3:
         acc[i, 2] = a2
-    dH[i] = dh
+    if COND:  # (dH stays 0 otherwise: no stream of stores a scene without conduction never reads)
+        dH[i] = dh
     if DENS:
         drho[i] = dr
 
