@@ -99,15 +99,9 @@ def worker(argv) -> int:
     dx = _pysph_dx_for(a.particles)
     stamps = []
 
-    class Bench(db.DamBreak2D):
-        def create_particles(self):
-            arrays = super().create_particles()
-            m = self.dx ** 2 * db.ro  # the 1.0b2 example uses the dx=0.03 mass here
-            for pa in arrays:
-                pa.m[:] = m
-                pa.h[:] = self.h
-            return arrays
+    from pysph_example_fix import with_consistent_mass
 
+    class Bench(with_consistent_mass(db)):
         def post_step(self, solver):
             stamps.append(time.perf_counter())
 

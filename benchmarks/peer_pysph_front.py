@@ -107,15 +107,9 @@ def worker(argv) -> int:
     times = [k * a.dT_out * t_scale for k in range(1, n_out)]  # t = 0 and tf are always written
     steps = []
 
-    class Front(db.DamBreak2D):
-        def create_particles(self):
-            arrays = super().create_particles()
-            m = self.dx ** 2 * db.ro  # the 1.0b2 example uses the dx=0.03 mass here
-            for pa in arrays:
-                pa.m[:] = m
-                pa.h[:] = self.h
-            return arrays
+    from pysph_example_fix import with_consistent_mass
 
+    class Front(with_consistent_mass(db)):
         def post_step(self, solver):
             steps.append(solver.dt)
 
