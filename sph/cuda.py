@@ -9,10 +9,11 @@ Python source, so the physics exists once.  Under the CUDA simulator
 (``NUMBA_ENABLE_CUDASIM=1``, used by CI) kernels run as Python and call the rows' Python
 source (``py_func``), which in turn calls the compiled per-pair terms.
 
-What stays on the host: the neighbour list is built by the CPU code (sph.neighbors) and
-uploaded when the Verlet skin is exceeded (rare: every 10-30 steps in the dam break),
-force hooks (per-particle forces such as surface tension) and wall-temperature callables
-run on host copies, and outputs download the state first.  Reductions (time step limits,
+What stays on the host: the cell sort of a neighbour-list rebuild (the distance tests run
+on the device, from the same ``csr_row`` as the CPU build; scenes with host force hooks
+build the whole list on the host, since the hooks read it), force hooks (per-particle forces
+such as surface tension) and wall-temperature callables (on host copies), and outputs,
+which download the state first.  Reductions (time step limits,
 the Verlet check, the divergence check) are atomics into one small device array.
 """
 from __future__ import annotations
@@ -116,6 +117,20 @@ def force_kernel(cfg):
         i = cuda.grid(1)
         if i < x.shape[0]:
             row(i, CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho)
+    return k
+
+
+@lru_cache(maxsize=None)
+def csr_kernel():
+    """Count or fill the neighbour rows (sph.neighbors.csr_row), one thread per particle."""
+    from .neighbors import csr_row
+    row = _dev(csr_row)
+
+    @cuda.jit
+    def k(x, xs, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr):
+        i = cuda.grid(1)
+        if i < x.shape[0]:
+            row(i, x, xs, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr)
     return k
 
 
@@ -266,15 +281,38 @@ class CudaMixin:
         import time
         t0 = time.perf_counter()
         d["x"].copy_to_host(self.pa.x)
-        start, nbr, _ = self.grid.build(self.pa.x)
+        if self.force_hooks:  # host-side hooks read the list: build it on the host, upload it
+            start, nbr, _ = self.grid.build(self.pa.x)
+            self._dnbrs = (self._cu.to_device(start), self._cu.to_device(nbr))
+        else:
+            start, nbr = self._build_on_device()
         self._nbrs = (start, nbr)
-        self._dnbrs = (self._cu.to_device(start), self._cu.to_device(nbr))
         d["x_ref"].copy_to_device(d["x"])
         self._reduced = None
         self.n_builds += 1
         self.stats.n_pairs_last = int(nbr.shape[0])
         self._timed("neighbours", t0)
         return self._nbrs
+
+    def _build_on_device(self):
+        """CSR list with the distance tests (the O(N x candidates) part) on the device: the
+        cell sort runs on the host (a stable counting sort keeps the neighbour order, hence
+        the summation order, identical to the CPU backend's), the count and fill rows of
+        sph.neighbors.csr_row run as kernels, the row offsets are summed on the host.
+        Returns (start on the host, nbr on the device)."""
+        cu, g, n = self._cu, self.grid, self.pa.n
+        cell_of, order, cell_start, xs = g.sort(self.pa.x)
+        args = (self.d["x"], cu.to_device(xs), cu.to_device(g.ncell), self.d["box_len"], g.r_cut * g.r_cut,
+                cu.to_device(order), cu.to_device(cell_start), cu.to_device(cell_of))
+        start_d = cu.to_device(np.zeros(n + 1, dtype=np.int64))
+        kern = csr_kernel()
+        self._launch(kern, n, *args, True, start_d, cu.device_array(1, dtype=np.int32))
+        start = np.cumsum(start_d.copy_to_host())
+        start_d = cu.to_device(start)
+        nbr_d = cu.device_array(max(int(start[-1]), 1), dtype=np.int32)
+        self._launch(kern, n, *args, False, start_d, nbr_d)
+        self._dnbrs = (start_d, nbr_d)
+        return start, nbr_d[:int(start[-1])]
 
     def _reduce(self):
         """(max |v|^2, max |a|^2, max displacement^2, first failing index) of the device state."""

@@ -72,23 +72,6 @@ def _counting_sort(cell_of, n_cells, order, cell_start):
         fill[c] += 1
 
 
-@njit(cache=True, inline="always")
-def _neighbour_cell(ci, off, ncell, periodic):
-    """Linear index of the cell at offset ``off`` from cell coords ``ci``; -1 if off-grid."""
-    c = 0
-    stride = 1
-    for k in range(ci.shape[0]):
-        ck = ci[k] + off[k]
-        if ck < 0 or ck >= ncell[k]:
-            if periodic[k]:
-                ck = ck % ncell[k]
-            else:
-                return -1
-        c += ck * stride
-        stride *= ncell[k]
-    return c
-
-
 @njit(cache=True, parallel=True)
 def _gather_rows(x, order):
     out = np.empty_like(x)
@@ -98,45 +81,67 @@ def _gather_rows(x, order):
     return out
 
 
+@njit(cache=True, inline="always")
+def _stencil_coord(c, off, n, periodic):
+    """Cell coordinate c + off on an axis of n cells; -1 when it falls off a closed axis."""
+    k = c + off
+    if k < 0 or k >= n:
+        if periodic:
+            k = k + n if k < 0 else k - n
+        else:
+            k = -1
+    return k
+
+
+@njit(cache=True, inline="always")
+def csr_row(i, x, xs, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr):
+    """Count (count_only: start[i + 1] = count) or fill the CSR row of particle i: every j != i
+    within sqrt(r2cut) in the 3^d cells around i's cell.  ``xs = x[order]`` holds the positions
+    in cell order, so the candidates of a cell are read from contiguous memory.  Scalars only
+    (no per-particle allocation): the same row runs on the CPU and as a CUDA kernel."""
+    dim = x.shape[1]
+    n0 = ncell[0]
+    n1 = ncell[1]
+    n2 = ncell[2] if dim == 3 else 1
+    c = cell_of[i]
+    c0 = c % n0
+    c1 = (c // n0) % n1
+    c2 = c // (n0 * n1) if dim == 3 else 0
+    cnt = 0
+    pos = start[i]
+    for o2 in range(3 if dim == 3 else 1):
+        k2 = _stencil_coord(c2, o2 - 1, n2, box_len[2] > 0.0) if dim == 3 else 0
+        if k2 < 0:
+            continue
+        for o1 in range(3):
+            k1 = _stencil_coord(c1, o1 - 1, n1, box_len[1] > 0.0)
+            if k1 < 0:
+                continue
+            for o0 in range(3):
+                k0 = _stencil_coord(c0, o0 - 1, n0, box_len[0] > 0.0)
+                if k0 < 0:
+                    continue
+                cn = k0 + n0 * (k1 + n1 * k2)
+                for s in range(cell_start[cn], cell_start[cn + 1]):
+                    j = order[s]
+                    if j == i:
+                        continue
+                    r2 = 0.0
+                    for k in range(dim):
+                        d = minimum_image(x[i, k] - xs[s, k], box_len[k])
+                        r2 += d * d
+                    if r2 < r2cut:
+                        if not count_only:
+                            nbr[pos + cnt] = j
+                        cnt += 1
+    if count_only:
+        start[i + 1] = cnt
+
+
 @njit(cache=True, parallel=True)
 def _csr(x, xs, ncell, box_len, r_cut, order, cell_start, cell_of, count_only, start, nbr):
-    """Count (count_only) or fill the CSR rows; ``xs = x[order]`` holds the positions in cell
-    order, so the candidates of a cell are read from contiguous memory, not gathered."""
-    n, dim = x.shape
-    r2cut = r_cut * r_cut
-    periodic = box_len > 0.0
-    n_off = 3**dim
-    for i in prange(n):
-        ci = np.empty(dim, dtype=np.int64)
-        off = np.empty(dim, dtype=np.int64)
-        c = cell_of[i]
-        for k in range(dim):
-            ci[k] = c % ncell[k]
-            c //= ncell[k]
-        cnt = 0
-        pos = start[i]
-        for o in range(n_off):
-            t = o
-            for k in range(dim):
-                off[k] = t % 3 - 1
-                t //= 3
-            cn = _neighbour_cell(ci, off, ncell, periodic)
-            if cn < 0:
-                continue
-            for s in range(cell_start[cn], cell_start[cn + 1]):
-                j = order[s]
-                if j == i:
-                    continue
-                r2 = 0.0
-                for k in range(dim):
-                    d = minimum_image(x[i, k] - xs[s, k], box_len[k])
-                    r2 += d * d
-                if r2 < r2cut:
-                    if not count_only:
-                        nbr[pos + cnt] = j
-                    cnt += 1
-        if count_only:
-            start[i + 1] = cnt
+    for i in prange(x.shape[0]):
+        csr_row(i, x, xs, ncell, box_len, r_cut * r_cut, order, cell_start, cell_of, count_only, start, nbr)
 
 
 @dataclass
@@ -181,9 +186,9 @@ class NeighborGrid:
                 f"particle {i} at {np.array2string(x[i], precision=4)} is outside the domain "
                 f"[{np.array2string(self.lo, precision=4)}, {np.array2string(self.hi, precision=4)})")
 
-    def build(self, x: np.ndarray):
-        """Return (start, nbr, order): CSR neighbours of every particle (self excluded) and
-        the cell-sorted particle order (for reordering arrays to improve locality)."""
+    def sort(self, x: np.ndarray):
+        """(cell_of, order, cell_start, xs): each particle's cell, the particles sorted by cell
+        (stable counting sort), where each cell's run starts, and the positions in that order."""
         self.check_inside(x)
         n = x.shape[0]
         cell_of = np.empty(n, dtype=np.int64)
@@ -191,9 +196,15 @@ class NeighborGrid:
         order = np.empty(n, dtype=np.int64)
         cell_start = np.empty(self.n_cells + 1, dtype=np.int64)
         _counting_sort(cell_of, self.n_cells, order, cell_start)
+        return cell_of, order, cell_start, _gather_rows(x, order)
+
+    def build(self, x: np.ndarray):
+        """Return (start, nbr, order): CSR neighbours of every particle (self excluded) and
+        the cell-sorted particle order (for reordering arrays to improve locality)."""
+        cell_of, order, cell_start, xs = self.sort(x)
+        n = x.shape[0]
         start = np.zeros(n + 1, dtype=np.int64)
         dummy = np.empty(0, dtype=np.int32)
-        xs = _gather_rows(x, order)
         _csr(x, xs, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of, True, start, dummy)
         np.cumsum(start, out=start)
         nbr = np.empty(start[-1], dtype=np.int32)
