@@ -65,10 +65,10 @@ def summation_kernel(cfg):
     row, CFG = _dev(_ps.summation_row), cfg
 
     @cuda.jit
-    def k(x, m, kind, start, nbr, box_len, prm, rho):
-        i = cuda.grid(1)
-        if i < x.shape[0]:
-            row(i, CFG, x, m, kind, start, nbr, box_len, prm, rho)
+    def k(idx, x, m, kind, start, nbr, box_len, prm, rho):
+        r = cuda.grid(1)
+        if r < idx.shape[0]:
+            row(idx[r], CFG, x, m, kind, start, nbr, box_len, prm, rho)
     return k
 
 
@@ -77,10 +77,10 @@ def wall_kernel(cfg):
     row, CFG = _dev(_ps.wall_row), cfg
 
     @cuda.jit
-    def k(x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
-        i = cuda.grid(1)
-        if i < x.shape[0]:
-            row(i, CFG, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv)
+    def k(idx, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
+        r = cuda.grid(1)
+        if r < idx.shape[0]:
+            row(idx[r], CFG, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv)
     return k
 
 
@@ -89,10 +89,10 @@ def correction_kernel(cfg):
     row, CFG = _dev(_ps.correction_row), cfg
 
     @cuda.jit
-    def k(x, m, rho, kind, start, nbr, box_len, prm, L):
-        i = cuda.grid(1)
-        if i < x.shape[0]:
-            row(i, CFG, x, m, rho, kind, start, nbr, box_len, prm, L)
+    def k(idx, x, m, rho, kind, start, nbr, box_len, prm, L):
+        r = cuda.grid(1)
+        if r < idx.shape[0]:
+            row(idx[r], CFG, x, m, rho, kind, start, nbr, box_len, prm, L)
     return k
 
 
@@ -101,10 +101,10 @@ def density_rate_kernel(cfg):
     row, CFG = _dev(_ps.density_rate_row), cfg
 
     @cuda.jit
-    def k(x, v, rho, m, kind, start, nbr, box_len, prm, drho):
-        i = cuda.grid(1)
-        if i < x.shape[0]:
-            row(i, CFG, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
+    def k(idx, x, v, rho, m, kind, start, nbr, box_len, prm, drho):
+        r = cuda.grid(1)
+        if r < idx.shape[0]:
+            row(idx[r], CFG, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
     return k
 
 
@@ -113,10 +113,10 @@ def force_kernel(cfg):
     row, CFG = _dev(_ps.force_row), cfg
 
     @cuda.jit
-    def k(x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho):
-        i = cuda.grid(1)
-        if i < x.shape[0]:
-            row(i, CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho)
+    def k(idx, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho):
+        r = cuda.grid(1)
+        if r < idx.shape[0]:
+            row(idx[r], CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho)
     return k
 
 
@@ -231,33 +231,53 @@ class CudaMixin:
         reason = unavailable_reason()
         if reason:
             raise RuntimeError(f"backend cuda: {reason}")
-        pa = self.pa
         self._cu = cuda
-        self._k = integrator_kernels()
-        self.d = {name: cuda.to_device(np.ascontiguousarray(getattr(pa, name)))
-                  for name in ("x", "v", "vv", "rho", "p", "m", "kind", "T", "H", "k", "cp", "aw")}
-        for name in ("acc", "drho", "dH", "L", "prm", "_x0", "_v0", "_rho0"):
-            self.d[name] = cuda.to_device(getattr(self, name))
-        g = self.grid
-        for name in ("lo", "hi", "box_len"):
-            self.d[name] = cuda.to_device(np.ascontiguousarray(getattr(g, name), dtype=np.float64))
-        self.d["x_ref"] = cuda.to_device(pa.x)
+        self.d = {name: cuda.to_device(np.ascontiguousarray(a)) for name, a in super()._arrays().items()}
+        self.d["hi"] = cuda.to_device(np.ascontiguousarray(self.grid.hi, dtype=np.float64))
+        self.d["x_ref"] = cuda.to_device(self.pa.x)
         self._red = cuda.to_device(np.zeros(4))
-        self._wall_idx = [cuda.to_device(np.flatnonzero(w.mask).astype(np.int64)) for w in self.moving_walls]
-        self._reduced = None  # (vmax, amax, dmax, first_bad) of the current state
-        self._cfgs()
-
-    def _cfgs(self):
-        """Kernels for the passes the CPU constructor selected (same cfg tuples)."""
+        self._wall_rows = [cuda.to_device(np.flatnonzero(w.mask).astype(np.int64)) for w in self.moving_walls]
+        self._reduced = None  # (vmax^2, amax^2, dmax^2, first_bad) of the current state
+        self._host_fresh = True
+        # the loops of sph.simulation's step, as kernels of the same rows and cfg tuples
         sel = self._selection
-        self._kern = {
+        self._k = integrator_kernels()
+        self._fn = dict(self._k)
+        self._fn.update({
             "summation": summation_kernel(_ps.summation_cfg(*sel["summation"])) if sel["summation"] else None,
             "walls": wall_kernel(_ps.wall_cfg(*sel["walls"])) if sel["walls"] else None,
             "correction": correction_kernel(_ps.summation_cfg(*sel["correction"])) if sel["correction"] else None,
             "density_rate": density_rate_kernel(_ps.density_rate_cfg(*sel["density_rate"]))
             if sel["density_rate"] else None,
             "forces": force_kernel(_ps.force_cfg(*sel["forces"])),
-        }
+        })
+
+    # ------------------------------------------------------------ the step's primitives, on the device
+    def _arrays(self) -> dict:
+        return self.d
+
+    def _call(self, name, *args):
+        self._launch(self._fn[name], args[0].shape[0], *args)
+
+    def _sync(self):
+        self._cu.synchronize()
+
+    def _pass_neighbours(self):
+        return self._dnbrs
+
+    def _temperature(self, a):
+        if self.wall_temperature is None:
+            return a["T"]
+        self._ensure_host()
+        return self._cu.to_device(np.ascontiguousarray(self.wall_temperature(self.pa)))
+
+    def _run_hooks(self):
+        """Host-side hooks (surface tension, the conduction ledger) on host copies: they add to
+        self.acc, which goes back to the device."""
+        self._ensure_host()
+        self.d["acc"].copy_to_host(self.acc)
+        super()._run_hooks()
+        self.d["acc"].copy_to_device(self.acc)
 
     # ------------------------------------------------------------ transfers
     def to_host(self) -> None:
@@ -266,9 +286,16 @@ class CudaMixin:
             self.d[name].copy_to_host(getattr(self.pa, name))
         for name in ("acc", "drho", "dH"):
             self.d[name].copy_to_host(getattr(self, name))
+        self._host_fresh = True
+
+    def _ensure_host(self):
+        if not self._host_fresh:
+            self.to_host()
 
     def _launch(self, kern, n, *args):
         kern[_grid(n)](*args)
+        self._reduced = None  # any launch may change what the reductions and the host copy saw
+        self._host_fresh = False
 
     # ------------------------------------------------------------ neighbours
     def update_neighbours(self):
@@ -327,60 +354,11 @@ class CudaMixin:
         return self._reduced
 
     # ------------------------------------------------------------ passes
-    def density_rate(self) -> None:
-        import time
-        d, n = self.d, self.pa.n
-        self.update_neighbours()
-        start, nbr = self._dnbrs
-        t0 = time.perf_counter()
-        self._launch(self._kern["density_rate"], n, d["x"], d["v"], d["rho"], d["m"], d["kind"], start, nbr,
-                     d["box_len"], d["prm"], d["drho"])
-        self._cu.synchronize()
-        self._timed("density", t0)
-
-    def evaluate(self) -> None:
-        import time
-        d, n, ph, kern = self.d, self.pa.n, self.ph, self._kern
-        self.update_neighbours()
-        start, nbr = self._dnbrs
-        t0 = time.perf_counter()
-        if kern["summation"] is not None:
-            self._launch(kern["summation"], n, d["x"], d["m"], d["kind"], start, nbr, d["box_len"], d["prm"],
-                         d["rho"])
-        if ph.pressure and ph.density != "fixed":
-            self._launch(self._k["eos"], n, d["rho"], d["kind"], ph.rho0, ph.c0, ph.gamma, d["p"])
-        if kern["walls"] is not None:
-            self._launch(kern["walls"], n, d["x"], d["v"], d["rho"], d["p"], d["kind"], d["aw"], start, nbr,
-                         d["box_len"], d["prm"], d["vv"])
-        if kern["correction"] is not None:
-            self._launch(kern["correction"], n, d["x"], d["m"], d["rho"], d["kind"], start, nbr, d["box_len"],
-                         d["prm"], d["L"])
-        self._cu.synchronize()
-        t0 = self._timed("density", t0)
-        temp = d["T"]
-        if self.wall_temperature is not None or self.force_hooks:
-            self.to_host()
-        if self.wall_temperature is not None:
-            temp = self._cu.to_device(np.ascontiguousarray(self.wall_temperature(self.pa)))
-        self._launch(kern["forces"], n, d["x"], d["v"], d["vv"], d["rho"], d["p"], d["m"], d["kind"], temp,
-                     d["k"], start, nbr, d["box_len"], d["L"], d["prm"], d["acc"], d["dH"], d["drho"])
-        if self.force_hooks:  # per-particle forces computed on the host, added on the host
-            d["acc"].copy_to_host(self.acc)
-            for hook in self.force_hooks:
-                hook(self)
-            d["acc"].copy_to_device(self.acc)
-        self._cu.synchronize()
-        self._reduced = None
-        self._timed("forces", t0)
-        self.stats.n_evaluations += 1
-
-    # ------------------------------------------------------------ stepping
     def _apply_wall_motion(self, w, t):
         super()._apply_wall_motion(w, t)
         if getattr(self, "d", None) is None:  # constructor: device arrays not yet made
             return
-        r = self.moving_walls.index(w)
-        idx = self._wall_idx[r]
+        idx = self._wall_rows[self.moving_walls.index(w)]
         self._launch(self._k["set_rows"], idx.shape[0], self.d["v"], idx,
                      np.asarray(w.velocity(t), dtype=float))
         if w.acceleration is not None:
@@ -390,72 +368,6 @@ class CudaMixin:
     def _extrema(self):
         r = self._reduce()
         return math.sqrt(r[0]), math.sqrt(r[1])
-
-    def _step_pec(self, dt: float) -> None:
-        import time
-        d, n, ph, k = self.d, self.pa.n, self.ph, self._k
-        t0 = time.perf_counter()
-        state = (d["x"], d["v"], d["rho"], d["_x0"], d["_v0"], d["_rho0"], d["kind"], d["acc"], d["drho"])
-        self._launch(k["pec_predict"], n, *state, 0.5 * dt, d["lo"], d["box_len"], self.any_moving_walls)
-        for w in self.moving_walls:
-            self._apply_wall_motion(w, self.t + 0.5 * dt)
-        self._reduced = None
-        self._cu.synchronize()
-        t0 = self._timed("integrate", t0)
-        self.evaluate()
-        t0 = time.perf_counter()
-        self._launch(k["pec_correct"], n, *state, dt, d["lo"], d["box_len"], self.any_moving_walls)
-        if ph.conduction:
-            self._launch(k["advance_enthalpy"], n, d["H"], d["T"], d["cp"], d["kind"], d["dH"], dt)
-        self.t += dt
-        for w in self.moving_walls:
-            self._apply_wall_motion(w, self.t)
-        self.step_no += 1
-        self._reduced = None
-        self._cu.synchronize()
-        t0 = self._timed("integrate", t0)
-        self.check()
-        self._timed("checks", t0)
-
-    def step(self, dt: float) -> None:
-        import time
-        if self.integrator == "pec":
-            return self._step_pec(dt)
-        d, n, ph, k = self.d, self.pa.n, self.ph, self._k
-        t0 = time.perf_counter()
-        if ph.move:
-            self._launch(k["kick"], n, d["v"], d["kind"], d["acc"], 0.5 * dt)
-            for w in self.moving_walls:
-                self._apply_wall_motion(w, self.t + 0.5 * dt)
-            self._launch(k["drift"], n, d["x"], d["v"], d["kind"], 0.5 * dt, d["lo"], d["box_len"],
-                         self.any_moving_walls)
-            self._reduced = None
-            self._cu.synchronize()
-            t0 = self._timed("integrate", t0)
-            if self._kern["density_rate"] is not None:
-                self.density_rate()
-                t0 = time.perf_counter()
-                self._launch(k["advance_density"], n, d["rho"], d["kind"], d["drho"], dt)
-            self._launch(k["drift"], n, d["x"], d["v"], d["kind"], 0.5 * dt, d["lo"], d["box_len"],
-                         self.any_moving_walls)
-        if ph.conduction:
-            self._launch(k["advance_enthalpy"], n, d["H"], d["T"], d["cp"], d["kind"], d["dH"], dt)
-        self.t += dt
-        for w in self.moving_walls:
-            self._apply_wall_motion(w, self.t)
-        self._reduced = None
-        self._cu.synchronize()
-        t0 = self._timed("integrate", t0)
-        self.evaluate()
-        t0 = time.perf_counter()
-        if ph.move:
-            self._launch(k["kick"], n, d["v"], d["kind"], d["acc"], 0.5 * dt)
-        self.step_no += 1
-        self._reduced = None
-        self._cu.synchronize()
-        t0 = self._timed("integrate", t0)
-        self.check()
-        self._timed("checks", t0)
 
     def check(self) -> None:
         if self._reduce()[3] < self.pa.n:  # a particle failed: name it with the CPU check

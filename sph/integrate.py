@@ -38,8 +38,18 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .neighbors import minimum_image
+
 
 # Per-particle rows, shared by the CPU loops below and the CUDA kernels of sph.cuda.
+
+@njit(cache=True, inline="always")
+def wrap(xk, lo_k, box_len_k):
+    """A coordinate moved back into [lo, lo + L) on a periodic axis (L > 0); unchanged otherwise."""
+    if box_len_k > 0.0:
+        xk = lo_k + (xk - lo_k) % box_len_k
+    return xk
+
 
 @njit(cache=True, inline="always")
 def kick_row(i, v, kind, acc, half_dt):
@@ -66,10 +76,7 @@ def drift_row(i, x, v, kind, dt, lo, box_len, move_walls):
     if kind[i] != 0 and not move_walls:
         return
     for k in range(x.shape[1]):
-        xk = x[i, k] + dt * v[i, k]
-        if box_len[k] > 0.0:
-            xk = lo[k] + (xk - lo[k]) % box_len[k]
-        x[i, k] = xk
+        x[i, k] = wrap(x[i, k] + dt * v[i, k], lo[k], box_len[k])
 
 
 @njit(cache=True, inline="always")
@@ -85,10 +92,7 @@ def pec_predict_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, half_dt, lo, bo
         rho[i] += half_dt * drho[i]
     if fluid or move_walls:
         for k in range(x.shape[1]):
-            xk = x0[i, k] + half_dt * v0[i, k]
-            if box_len[k] > 0.0:
-                xk = lo[k] + (xk - lo[k]) % box_len[k]
-            x[i, k] = xk
+            x[i, k] = wrap(x0[i, k] + half_dt * v0[i, k], lo[k], box_len[k])
             if fluid:
                 v[i, k] += half_dt * acc[i, k]
 
@@ -102,10 +106,7 @@ def pec_correct_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, dt, lo, box_len
         rho[i] = rho0[i] + dt * drho[i]
     if fluid or move_walls:
         for k in range(x.shape[1]):
-            xk = x0[i, k] + dt * v[i, k]
-            if box_len[k] > 0.0:
-                xk = lo[k] + (xk - lo[k]) % box_len[k]
-            x[i, k] = xk
+            x[i, k] = wrap(x0[i, k] + dt * v[i, k], lo[k], box_len[k])
             if fluid:
                 v[i, k] = v0[i, k] + dt * acc[i, k]
 
@@ -115,9 +116,7 @@ def displacement2_row(i, x, x_ref, box_len):
     """|x_i - x_ref_i|^2 (minimum image on periodic axes)."""
     s = 0.0
     for k in range(x.shape[1]):
-        d = x[i, k] - x_ref[i, k]
-        if box_len[k] > 0.0:
-            d -= box_len[k] * math.floor(d / box_len[k] + 0.5)
+        d = minimum_image(x[i, k] - x_ref[i, k], box_len[k])
         s += d * d
     return s
 

@@ -200,16 +200,21 @@ class Simulation:
             # one pass per step: the force pass also accumulates drho/dt (continuity + delta-SPH)
             sel["forces"] = sel["forces"] + (True, physics.delta > 0)
             sel["density_rate"] = None
-        self._summation = make_summation_pass(*sel["summation"]) if sel["summation"] else None
-        self._walls = make_wall_pass(*sel["walls"]) if sel["walls"] else None
-        self._correction = make_correction_pass(*sel["correction"]) if sel["correction"] else None
-        self._density_rate = make_density_rate_pass(*sel["density_rate"]) if sel["density_rate"] else None
-        self._forces = make_force_pass(*sel["forces"])
+        # what a step calls, by name: the CPU loops here; sph.cuda swaps in kernels of the same rows
+        self._fn = {
+            "summation": make_summation_pass(*sel["summation"]) if sel["summation"] else None,
+            "walls": make_wall_pass(*sel["walls"]) if sel["walls"] else None,
+            "correction": make_correction_pass(*sel["correction"]) if sel["correction"] else None,
+            "density_rate": make_density_rate_pass(*sel["density_rate"]) if sel["density_rate"] else None,
+            "forces": make_force_pass(*sel["forces"]),
+            "eos": pressure_from_density, "kick": kick, "drift": drift, "advance_density": advance_density,
+            "advance_enthalpy": advance_enthalpy, "pec_predict": pec_predict, "pec_correct": pec_correct,
+        }
         n = particles.n
         # the particles each pass computes (kinds never change during a run)
-        self._fluid_idx = np.flatnonzero(particles.kind == FLUID).astype(np.int64)
-        self._wall_idx = np.flatnonzero(particles.kind != FLUID).astype(np.int64)
-        self._all_idx = np.arange(n, dtype=np.int64)
+        self._idx = {"fluid": np.flatnonzero(particles.kind == FLUID).astype(np.int64),
+                     "wall": np.flatnonzero(particles.kind != FLUID).astype(np.int64),
+                     "all": np.arange(n, dtype=np.int64)}
         self.acc = np.zeros((n, dim))
         self.drho = np.zeros(n)
         self.dH = np.zeros(n)
@@ -238,7 +243,6 @@ class Simulation:
             return super().__new__(cuda_class(cls))
         return super().__new__(cls)
 
-    # ---------------------------------------------------------------- evaluation
     @property
     def neighbours(self):
         """(start, nbr) CSR neighbour list of the last evaluation."""
@@ -266,33 +270,73 @@ class Simulation:
         self._timed("neighbours", t0)
         return self._nbrs
 
+    # ---------------------------------------------------------------- backend primitives
+    # The step below is written once, in these terms; sph.cuda.CudaMixin overrides them to
+    # hold the arrays on the device and launch kernels of the same row functions.
+    def _arrays(self) -> dict:
+        """Every array a step touches, by name (here the host arrays themselves)."""
+        pa, g = self.pa, self.grid
+        return dict(x=pa.x, v=pa.v, vv=pa.vv, rho=pa.rho, p=pa.p, m=pa.m, kind=pa.kind, T=pa.T, H=pa.H, k=pa.k,
+                    cp=pa.cp, aw=pa.aw, acc=self.acc, drho=self.drho, dH=self.dH, L=self.L, prm=self.prm,
+                    x0=self._x0, v0=self._v0, rho0=self._rho0, lo=g.lo, box_len=g.box_len,
+                    fluid_idx=self._idx["fluid"], wall_idx=self._idx["wall"], all_idx=self._idx["all"])
+
+    def _call(self, name: str, *args) -> None:
+        """Run loop ``name`` (a pass over args[0] = its particle indices, or an update over
+        all particles)."""
+        self._fn[name](*args)
+
+    def _sync(self) -> None:
+        """Wait for the work launched so far (a no-op on the CPU)."""
+
+    def _pass_neighbours(self):
+        """(start, nbr) as the passes read them."""
+        return self._nbrs
+
+    def _temperature(self, a):
+        """The temperatures eq. (10) sees: the particles' own, or the walls' images."""
+        return a["T"] if self.wall_temperature is None else self.wall_temperature(self.pa)
+
+    def _run_hooks(self) -> None:
+        for hook in self.force_hooks:
+            hook(self)
+
+    # ---------------------------------------------------------------- evaluation
     def density_rate(self) -> None:
         """drho/dt at the current (half-step) state, into self.drho."""
-        pa = self.pa
-        start, nbr = self.update_neighbours()
+        self.update_neighbours()
+        a, (start, nbr) = self._arrays(), self._pass_neighbours()
         t0 = time.perf_counter()
-        self._density_rate(self._fluid_idx, pa.x, pa.v, pa.rho, pa.m, pa.kind, start, nbr, self.grid.box_len, self.prm, self.drho)
+        self._call("density_rate", a["fluid_idx"], a["x"], a["v"], a["rho"], a["m"], a["kind"], start, nbr,
+                   a["box_len"], a["prm"], a["drho"])
+        self._sync()
         self._timed("density", t0)
 
     def evaluate(self) -> None:
-        """Forces (acc) and heating (dH) at the current state."""
-        pa, ph, prm = self.pa, self.ph, self.prm
-        start, nbr = self.update_neighbours()
+        """Forces (acc) and heating (dH) at the current state (and drho/dt with PEC)."""
+        ph, fn = self.ph, self._fn
+        self.update_neighbours()
+        a, (start, nbr) = self._arrays(), self._pass_neighbours()
         t0 = time.perf_counter()
-        if self._summation is not None:
-            self._summation(self._fluid_idx, pa.x, pa.m, pa.kind, start, nbr, self.grid.box_len, prm, pa.rho)
+        if fn["summation"] is not None:
+            self._call("summation", a["fluid_idx"], a["x"], a["m"], a["kind"], start, nbr, a["box_len"], a["prm"],
+                       a["rho"])
         if ph.pressure and ph.density != "fixed":
-            pressure_from_density(pa.rho, pa.kind, ph.rho0, ph.c0, ph.gamma, pa.p)
-        if self._walls is not None:
-            self._walls(self._wall_idx, pa.x, pa.v, pa.rho, pa.p, pa.kind, pa.aw, start, nbr, self.grid.box_len, prm, pa.vv)
-        if self._correction is not None:
-            self._correction(self._all_idx, pa.x, pa.m, pa.rho, pa.kind, start, nbr, self.grid.box_len, prm, self.L)
+            self._call("eos", a["rho"], a["kind"], ph.rho0, ph.c0, ph.gamma, a["p"])
+        if fn["walls"] is not None:
+            self._call("walls", a["wall_idx"], a["x"], a["v"], a["rho"], a["p"], a["kind"], a["aw"], start, nbr,
+                       a["box_len"], a["prm"], a["vv"])
+        if fn["correction"] is not None:
+            self._call("correction", a["all_idx"], a["x"], a["m"], a["rho"], a["kind"], start, nbr, a["box_len"],
+                       a["prm"], a["L"])
+        self._sync()
         t0 = self._timed("density", t0)
-        temp = pa.T if self.wall_temperature is None else self.wall_temperature(pa)
-        self._forces(self._fluid_idx, pa.x, pa.v, pa.vv, pa.rho, pa.p, pa.m, pa.kind, temp, pa.k, start, nbr,
-                     self.grid.box_len, self.L, prm, self.acc, self.dH, self.drho)
-        for hook in self.force_hooks:
-            hook(self)
+        self._call("forces", a["fluid_idx"], a["x"], a["v"], a["vv"], a["rho"], a["p"], a["m"], a["kind"],
+                   self._temperature(a), a["k"], start, nbr, a["box_len"], a["L"], a["prm"], a["acc"], a["dH"],
+                   a["drho"])
+        if self.force_hooks:
+            self._run_hooks()
+        self._sync()
         self._timed("forces", t0)
         self.stats.n_evaluations += 1
 
@@ -317,54 +361,57 @@ class Simulation:
     def step(self, dt: float) -> None:
         if self.integrator == "pec":
             return self._step_pec(dt)
-        pa, ph = self.pa, self.ph
+        ph, a = self.ph, self._arrays()
+        mw = self.any_moving_walls
         t0 = time.perf_counter()
         if ph.move:
-            kick(pa.v, pa.kind, self.acc, 0.5 * dt)
+            self._call("kick", a["v"], a["kind"], a["acc"], 0.5 * dt)
             for w in self.moving_walls:
                 self._apply_wall_motion(w, self.t + 0.5 * dt)
-            drift(pa.x, pa.v, pa.kind, 0.5 * dt, self.grid.lo, self.grid.box_len, self.any_moving_walls)
+            self._call("drift", a["x"], a["v"], a["kind"], 0.5 * dt, a["lo"], a["box_len"], mw)
+            self._sync()
             t0 = self._timed("integrate", t0)
-            if self._density_rate is not None:
+            if self._fn["density_rate"] is not None:
                 self.density_rate()
                 t0 = time.perf_counter()
-                advance_density(pa.rho, pa.kind, self.drho, dt)
-            drift(pa.x, pa.v, pa.kind, 0.5 * dt, self.grid.lo, self.grid.box_len, self.any_moving_walls)
-        if ph.conduction:
-            advance_enthalpy(pa.H, pa.T, pa.cp, pa.kind, self.dH, dt)
-        self.t += dt
-        for w in self.moving_walls:
-            self._apply_wall_motion(w, self.t)
-        t0 = self._timed("integrate", t0)
-        self.evaluate()
-        t0 = time.perf_counter()
-        if ph.move:
-            kick(pa.v, pa.kind, self.acc, 0.5 * dt)
-        self.step_no += 1
-        t0 = self._timed("integrate", t0)
-        self.check()
-        self._timed("checks", t0)
+                self._call("advance_density", a["rho"], a["kind"], a["drho"], dt)
+            self._call("drift", a["x"], a["v"], a["kind"], 0.5 * dt, a["lo"], a["box_len"], mw)
+        self._finish_step(dt, t0, kick=ph.move)
 
     def _step_pec(self, dt: float) -> None:
         """Predict-evaluate-correct: one fused neighbour pass per step (see sph.integrate)."""
-        pa, ph = self.pa, self.ph
+        a, mw = self._arrays(), self.any_moving_walls
+        state = (a["x"], a["v"], a["rho"], a["x0"], a["v0"], a["rho0"], a["kind"], a["acc"], a["drho"])
         t0 = time.perf_counter()
-        lo, bl, mw = self.grid.lo, self.grid.box_len, self.any_moving_walls
-        pec_predict(pa.x, pa.v, pa.rho, self._x0, self._v0, self._rho0, pa.kind, self.acc, self.drho, 0.5 * dt,
-                    lo, bl, mw)
+        self._call("pec_predict", *state, 0.5 * dt, a["lo"], a["box_len"], mw)
         for w in self.moving_walls:
             self._apply_wall_motion(w, self.t + 0.5 * dt)
+        self._sync()
         t0 = self._timed("integrate", t0)
         self.evaluate()
         t0 = time.perf_counter()
-        pec_correct(pa.x, pa.v, pa.rho, self._x0, self._v0, self._rho0, pa.kind, self.acc, self.drho, dt, lo, bl, mw)
+        self._call("pec_correct", *state, dt, a["lo"], a["box_len"], mw)
+        self._finish_step(dt, t0, kick=False, evaluate=False)
+
+    def _finish_step(self, dt, t0, kick: bool, evaluate: bool = True) -> None:
+        """Enthalpy update, the clock and the walls at t + dt, then (KDK) the force evaluation
+        and the closing half kick, and the divergence checks."""
+        ph, a = self.ph, self._arrays()
         if ph.conduction:
-            advance_enthalpy(pa.H, pa.T, pa.cp, pa.kind, self.dH, dt)
+            self._call("advance_enthalpy", a["H"], a["T"], a["cp"], a["kind"], a["dH"], dt)
         self.t += dt
         for w in self.moving_walls:
             self._apply_wall_motion(w, self.t)
-        self.step_no += 1
+        self._sync()
         t0 = self._timed("integrate", t0)
+        if evaluate:
+            self.evaluate()
+            t0 = time.perf_counter()
+            if kick:
+                self._call("kick", a["v"], a["kind"], a["acc"], 0.5 * dt)
+            self._sync()
+            t0 = self._timed("integrate", t0)
+        self.step_no += 1
         self.check()
         self._timed("checks", t0)
 
