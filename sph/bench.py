@@ -94,7 +94,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         sim.grid.build(pa.x)
     build_ms = 1e3 * (time.perf_counter() - t0) / 3
     split = {k: v / steps for k, v in sim.stats.split.items()}
-    passes = 2 if sim._fn["density_rate"] is not None else 1  # kdk: density + force pass; pec: one fused pass
+    passes = 2 if sim.plan.density_rate is not None else 1  # kdk: density + force pass; pec: one fused pass
     return {
         "case": case, "backend": backend, "threads": numba.get_num_threads(), "particles": n,
         "integrator": integrator, "neighbour_passes_per_step": passes,

@@ -1,4 +1,7 @@
-"""Run diagnostics shared by cases and the report (no physics of their own)."""
+"""Run diagnostics shared by cases and the report (no physics of their own).
+
+They read host copies (``sim.to_host`` first, ``sim.neighbours`` is a host list on every
+backend), so they run the same after a CPU or a CUDA step."""
 from __future__ import annotations
 
 import math
@@ -6,8 +9,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .passes import P_H, P_NW, kernel_w
-from .neighbors import minimum_image
+from .passes import P_H, P_NW, kernel_w, pair_geometry
 
 
 @njit(cache=True, parallel=True)
@@ -25,10 +27,7 @@ def _shepard_pressure(x, p, m, rho, kind, start, nbr, box_len, prm, kid, out):
             j = nbr[s]
             if kind[j] != 0:
                 continue
-            r2 = 0.0
-            for k in range(dim):
-                d = minimum_image(x[i, k] - x[j, k], box_len[k])
-                r2 += d * d
+            r2 = pair_geometry(i, j, x, box_len, dim)[3]
             w = nw * kernel_w(kid, math.sqrt(r2) / h) * m[j] / rho[j]
             sw += w
             sp += w * p[j]
@@ -42,7 +41,9 @@ def pressure_noise(sim, p_scale: float) -> float:
     from .passes import KERNEL_ID
 
     pa = sim.pa
-    start, nbr = sim.update_neighbours()
+    sim.update_neighbours()
+    sim.to_host(("x", "p", "m", "rho"))  # a diagnostic of host copies, whatever the backend
+    start, nbr = sim.neighbours
     smooth = np.empty(pa.n)
     _shepard_pressure(pa.x, pa.p, pa.m, pa.rho, pa.kind, start, nbr, sim.grid.box_len, sim.prm,
                       KERNEL_ID[sim.ph.kernel], smooth)

@@ -39,9 +39,11 @@ import numpy as np
 from numba import njit, prange
 
 from .neighbors import minimum_image
+from .passes import F_MOVEW, P_C0, P_GAMMA, P_RHO0, Pass
+from .terms.eos import pressure_row
 
 
-# Per-particle rows, shared by the CPU loops below and the CUDA kernels of sph.cuda.
+# Per-particle rows, shared by both backends (declared as passes at the end of this block).
 
 @njit(cache=True, inline="always")
 def wrap(xk, lo_k, box_len_k):
@@ -52,63 +54,94 @@ def wrap(xk, lo_k, box_len_k):
 
 
 @njit(cache=True, inline="always")
-def kick_row(i, v, kind, acc, half_dt):
+def kick_row(i, cfg, v, kind, acc, dt):
+    """v += dt a for a fluid particle; walls keep their prescribed velocity."""
     if kind[i] == 0:
         for k in range(v.shape[1]):
-            v[i, k] += half_dt * acc[i, k]
+            v[i, k] += dt * acc[i, k]
 
 
 @njit(cache=True, inline="always")
-def advance_density_row(i, rho, kind, drho, dt):
+def advance_density_row(i, cfg, rho, kind, drho, dt):
     if kind[i] == 0:
         rho[i] += dt * drho[i]
 
 
 @njit(cache=True, inline="always")
-def advance_enthalpy_row(i, H, T, cp, kind, dH, dt):
+def advance_enthalpy_row(i, cfg, H, cp, kind, dH, dt, T):
+    """H += dt dH/dt and T = H / cp for a fluid (conducting) particle; walls hold their T."""
     if kind[i] == 0:
         H[i] += dt * dH[i]
         T[i] = H[i] / cp[i]
 
 
 @njit(cache=True, inline="always")
-def drift_row(i, x, v, kind, dt, lo, box_len, move_walls):
-    if kind[i] != 0 and not move_walls:
+def eos_row(i, cfg, rho, kind, prm, p):
+    """p_i = Tait(rho_i) for a fluid particle; wall pressures come from the wall pass."""
+    pressure_row(i, rho, kind, prm[P_RHO0], prm[P_C0], prm[P_GAMMA], p)
+
+
+@njit(cache=True, inline="always")
+def drift_row(i, cfg, x, v, kind, dt, lo, box_len):
+    """x += dt v for fluid (and for walls when cfg[F_MOVEW]); periodic axes wrap into the box."""
+    if kind[i] != 0 and not cfg[F_MOVEW]:
         return
     for k in range(x.shape[1]):
         x[i, k] = wrap(x[i, k] + dt * v[i, k], lo[k], box_len[k])
 
 
 @njit(cache=True, inline="always")
-def pec_predict_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, half_dt, lo, box_len, move_walls):
+def pec_predict_row(i, cfg, x, v, rho, kind, acc, drho, dt, lo, box_len, x_n, v_n, rho_n):
     """PEC step, predictor: keep the state at t_n, move to the midpoint with the rates of the
     last evaluation (x with v_n, v with a, rho with drho)."""
     for k in range(x.shape[1]):
-        x0[i, k] = x[i, k]
-        v0[i, k] = v[i, k]
-    rho0[i] = rho[i]
+        x_n[i, k] = x[i, k]
+        v_n[i, k] = v[i, k]
+    rho_n[i] = rho[i]
     fluid = kind[i] == 0
     if fluid:
-        rho[i] += half_dt * drho[i]
-    if fluid or move_walls:
+        rho[i] += dt * drho[i]
+    if fluid or cfg[F_MOVEW]:
         for k in range(x.shape[1]):
-            x[i, k] = wrap(x0[i, k] + half_dt * v0[i, k], lo[k], box_len[k])
+            x[i, k] = wrap(x_n[i, k] + dt * v_n[i, k], lo[k], box_len[k])
             if fluid:
-                v[i, k] += half_dt * acc[i, k]
+                v[i, k] += dt * acc[i, k]
 
 
 @njit(cache=True, inline="always")
-def pec_correct_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, dt, lo, box_len, move_walls):
+def pec_correct_row(i, cfg, x, v, rho, x_n, v_n, rho_n, kind, acc, drho, dt, lo, box_len):
     """PEC step, corrector: the full step from t_n with the midpoint rates (x with the midpoint
     velocity, which for a moving wall is its prescribed velocity at t_n + dt/2)."""
     fluid = kind[i] == 0
     if fluid:
-        rho[i] = rho0[i] + dt * drho[i]
-    if fluid or move_walls:
+        rho[i] = rho_n[i] + dt * drho[i]
+    if fluid or cfg[F_MOVEW]:
         for k in range(x.shape[1]):
-            x[i, k] = wrap(x0[i, k] + dt * v[i, k], lo[k], box_len[k])
+            x[i, k] = wrap(x_n[i, k] + dt * v[i, k], lo[k], box_len[k])
             if fluid:
-                v[i, k] = v0[i, k] + dt * acc[i, k]
+                v[i, k] = v_n[i, k] + dt * acc[i, k]
+
+
+@njit(cache=True, inline="always")
+def set_rows_row(i, cfg, value, out):
+    """out[i, :] = value: a moving wall's prescribed velocity or acceleration at time t."""
+    for k in range(out.shape[1]):
+        out[i, k] = value[k]
+
+
+_STATE = ("x", "v", "rho", "kind", "acc", "drho", "dt", "lo", "box_len")
+KICK = Pass("kick", kick_row, reads=("v", "kind", "acc", "dt"), writes=("v",), flags=())
+DRIFT = Pass("drift", drift_row, reads=("x", "v", "kind", "dt", "lo", "box_len"), writes=("x",), flags=(F_MOVEW,))
+ADVANCE_DENSITY = Pass("advance_density", advance_density_row, reads=("rho", "kind", "drho", "dt"), writes=("rho",),
+                       flags=())
+ADVANCE_ENTHALPY = Pass("advance_enthalpy", advance_enthalpy_row, reads=("H", "cp", "kind", "dH", "dt"),
+                        writes=("H", "T"), flags=())
+EOS = Pass("eos", eos_row, reads=("rho", "kind", "prm"), writes=("p",), flags=())
+PEC_PREDICT = Pass("pec_predict", pec_predict_row, reads=_STATE, writes=("x", "v", "rho", "x_n", "v_n", "rho_n"),
+                   flags=(F_MOVEW,))
+PEC_CORRECT = Pass("pec_correct", pec_correct_row, reads=("x", "v", "rho", "x_n", "v_n", "rho_n") + _STATE[3:],
+                   writes=("x", "v", "rho"), flags=(F_MOVEW,))
+SET_ROWS = Pass("set_rows", set_rows_row, reads=("value",), writes=("out",), over="given", flags=())
 
 
 @njit(cache=True, inline="always")
@@ -155,47 +188,6 @@ def check_row(i, x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit):
     code = 2 if dense else code
     code = 1 if not finite else code
     return code if kind[i] == 0 else 0
-
-
-# CPU loops
-
-@njit(cache=True, parallel=True)
-def kick(v, kind, acc, half_dt):
-    """v += dt/2 a for fluid particles; walls keep their prescribed velocity."""
-    for i in prange(v.shape[0]):
-        kick_row(i, v, kind, acc, half_dt)
-
-
-@njit(cache=True, parallel=True)
-def advance_density(rho, kind, drho, dt):
-    for i in prange(rho.shape[0]):
-        advance_density_row(i, rho, kind, drho, dt)
-
-
-@njit(cache=True, parallel=True)
-def advance_enthalpy(H, T, cp, kind, dH, dt):
-    """H += dt dH/dt and T = H / cp for fluid (conducting) particles; walls hold their T."""
-    for i in prange(H.shape[0]):
-        advance_enthalpy_row(i, H, T, cp, kind, dH, dt)
-
-
-@njit(cache=True, parallel=True)
-def drift(x, v, kind, dt, lo, box_len, move_walls):
-    """x += dt v for fluid (and for walls when some move); periodic axes wrap into the box."""
-    for i in prange(x.shape[0]):
-        drift_row(i, x, v, kind, dt, lo, box_len, move_walls)
-
-
-@njit(cache=True, parallel=True)
-def pec_predict(x, v, rho, x0, v0, rho0, kind, acc, drho, half_dt, lo, box_len, move_walls):
-    for i in prange(x.shape[0]):
-        pec_predict_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, half_dt, lo, box_len, move_walls)
-
-
-@njit(cache=True, parallel=True)
-def pec_correct(x, v, rho, x0, v0, rho0, kind, acc, drho, dt, lo, box_len, move_walls):
-    for i in prange(x.shape[0]):
-        pec_correct_row(i, x, v, rho, x0, v0, rho0, kind, acc, drho, dt, lo, box_len, move_walls)
 
 
 # Reductions over particles: split into fixed chunks run in parallel, each chunk scanned in

@@ -1,25 +1,31 @@
-"""Neighbour passes: the loops that fuse the per-pair terms a scene selects.
+"""Neighbour passes: the per-particle rows that fuse the per-pair terms a scene selects,
+and their declarations.
 
-The body of each pass is a per-particle *row* function (module level, inlined) that
-takes the scene's selection as a tuple of ints ``cfg`` (dimension, kernel id, which
-terms).  Each builder freezes its cfg into a closure over plain ints only and loops the
-row under ``prange``; the same rows become CUDA device functions in :mod:`sph.cuda`.
-After inlining, cfg is a constant, so LLVM folds the branches of unselected terms away
-and Numba compiles only what a scene uses; the compiled pass is cached on disk (a
-closure over dispatcher objects would not cache at all, which is why the rows are
-module-level functions and not closures).  Each particle i writes only its own
+A *row* is everything one pass computes for particle i: ``row(i, cfg, ...)``, where ``cfg``
+is the scene's selection (a tuple of ints read through the named slots ``F_*`` below,
+built by :func:`make_cfg`) and then the arrays and scalars its :class:`Pass`
+declaration names, in that order (``reads``, then the ``writes`` not read; the declaration
+refuses a row whose parameters differ).  A backend (:mod:`sph.backend`, :mod:`sph.cuda`)
+builds the argument list from the declaration and runs the row over the declared index
+set: the CPU under ``prange``, CUDA one thread per particle.
+
+cfg is frozen into the compiled loop, so after inlining every ``if cfg[F_PRES]:`` is a
+constant and LLVM drops the unselected terms: Numba compiles only what a scene uses.  Each
+pass keeps only the flags it reads (``Pass.flags``; the others are zeroed), so one compiled
+loop serves every scene that differs only in flags that pass ignores.  Rows use scalars
+only (no allocation), which is what a GPU thread can do, and each i writes only its own
 outputs: no races, and results identical run to run.
 
 Runtime numbers (h, normalisations, rho0, c0, ...) travel in one float64 array ``prm``
-indexed by the constants below, instead of a 15-argument signature.
+indexed by the ``P_*`` slots, built by :func:`make_params`.
 """
 from __future__ import annotations
 
 import math
-from functools import lru_cache
+from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .kernels import SUPPORT, cubic_dw_q, cubic_lap_q, cubic_w, wendland_dw_q, wendland_lap_q, wendland_w
 from .neighbors import minimum_image
@@ -35,12 +41,60 @@ from .terms.wall_repulsion import lennard_jones_coef
 
 # slots of the runtime parameter array
 (P_H, P_NW, P_NG, P_RHO0, P_C0, P_GAMMA, P_ALPHA, P_DELTA, P_MU, P_ETA2, P_G0, P_G1, P_G2,
- P_LJ_R0, P_LJ_D) = range(15)
-N_PRM = 15
+ P_LJ_R0, P_LJ_D, P_SIGMA, P_NMIN, P_CJUMP) = range(18)
+N_PRM = 18
+
+# slots of the selection tuple cfg (ints; see make_cfg for their meaning)
+FLAG_NAMES = ("dim", "kernel", "pressure", "artvisc", "viscosity", "conduction", "correction", "gravity",
+              "wall_no_tension", "wall_repulsion", "density_rate", "delta", "move_walls", "wall_pressure", "curvature")
+(F_DIM, F_KID, F_PRES, F_AV, F_VISC, F_COND, F_CORR, F_GRAV, F_WNT, F_REP, F_DENS, F_DELTA, F_MOVEW,
+ F_WALLP, F_CURV) = range(len(FLAG_NAMES))
 
 KERNEL_ID = {"wendland": 0, "cubic": 1}
 VISC_NONE, VISC_MORRIS, VISC_LAPLACIAN = 0, 1, 2
 VISCOSITY_ID = {"none": VISC_NONE, "morris": VISC_MORRIS, "laplacian": VISC_LAPLACIAN}
+
+
+def make_cfg(dim: int, kernel: int = 0, **flags) -> tuple:
+    """The selection tuple from keywords named as in FLAG_NAMES (unnamed flags are 0):
+    ``make_cfg(2, KERNEL_ID["wendland"], pressure=True, viscosity=VISC_MORRIS)``."""
+    unknown = set(flags) - set(FLAG_NAMES)
+    if unknown:
+        raise TypeError(f"make_cfg: unknown flags {sorted(unknown)}; known: {FLAG_NAMES}")
+    cfg = [0] * len(FLAG_NAMES)
+    cfg[F_DIM], cfg[F_KID] = int(dim), int(kernel)
+    for name, value in flags.items():
+        cfg[FLAG_NAMES.index(name)] = int(value)
+    return tuple(cfg)
+
+
+@dataclass(frozen=True)
+class Pass:
+    """One loop of a step, declared once: its row, the arrays (or scalars) it reads and writes
+    by name, the particles it runs over (``over``: "fluid", "wall" or "all"), and the cfg
+    slots its row reads.  The row takes ``(i, cfg, *args)``: the reads, then the writes not read."""
+
+    name: str
+    row: object
+    reads: tuple
+    writes: tuple
+    over: str = "all"
+    flags: tuple = (F_DIM, F_KID)
+
+    def __post_init__(self):
+        import inspect
+        names = tuple(inspect.signature(self.row.py_func).parameters)[2:]
+        if names != self.args:
+            raise TypeError(f"pass {self.name}: row {self.row.py_func.__name__} takes {names}, "
+                            f"the declaration gives {self.args}")
+
+    @property
+    def args(self) -> tuple:
+        return self.reads + tuple(w for w in self.writes if w not in self.reads)
+
+    def cfg(self, full: tuple) -> tuple:
+        """``full`` with the slots this pass does not read set to 0 (fewer compiled variants)."""
+        return tuple(v if k in self.flags else 0 for k, v in enumerate(full))
 
 
 @njit(cache=True, inline="always")
@@ -58,17 +112,31 @@ def kernel_lap_q(kid, q, dim):
     return wendland_lap_q(q, dim) if kid == 0 else cubic_lap_q(q, dim)
 
 
+@njit(cache=True, inline="always")
+def pair_geometry(i, j, x, box_len, dim):
+    """(x_ij, y_ij, z_ij, r_ij^2) with the minimum image on periodic axes (z_ij = 0 in 2D):
+    the one place every pair loop gets its geometry from."""
+    x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+    x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+    x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if dim == 3 else 0.0
+    return x0, x1, x2, x0 * x0 + x1 * x1 + x2 * x2
+
+
+@njit(cache=True, inline="always")
+def rel_velocity_dot(i, j, v, x0, x1, x2, dim):
+    """v_ij . x_ij."""
+    vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
+    if dim == 3:
+        vx += (v[i, 2] - v[j, 2]) * x2
+    return vx
+
+
 # ------------------------------------------------------------------ per-particle rows
-# One row = everything a pass computes for particle i over its neighbours.  ``cfg`` is a
-# tuple of ints frozen by the builder (dimension, kernel id, which terms); the row is
-# inlined into the CPU prange loop below and compiled as a CUDA device function by
-# sph.cuda, so the CPU and GPU backends run the same physics source.  Rows use scalars
-# only (no array allocation), which is what a GPU thread can do.
 
 @njit(cache=True, inline="always")
 def summation_row(i, cfg, x, m, kind, start, nbr, box_len, prm, rho):
     """rho_i = m_i W(0) + sum_j m_j W_ij over all neighbours (walls included), fluid i only."""
-    DIM, KID = cfg[0], cfg[1]
+    DIM, KID = cfg[F_DIM], cfg[F_KID]
     if kind[i] != 0:
         return
     h, nw = prm[P_H], prm[P_NW]
@@ -76,18 +144,15 @@ def summation_row(i, cfg, x, m, kind, start, nbr, box_len, prm, rho):
     acc = summation(m[i], nw * kernel_w(KID, 0.0))
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
-        r2 = 0.0
-        for k in range(DIM):
-            d = minimum_image(x[i, k] - x[j, k], box_len[k])
-            r2 += d * d
+        r2 = pair_geometry(i, j, x, box_len, DIM)[3]
         acc += summation(m[j], nw * kernel_w(KID, math.sqrt(r2) * inv_h))
     rho[i] = acc
 
 
 @njit(cache=True, inline="always")
 def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
-    """Dummy-wall extrapolation for wall particle i (see :func:`make_wall_pass`)."""
-    DIM, KID, PRES = cfg[0], cfg[1], cfg[2]
+    """Dummy-wall extrapolation for wall particle i (see :data:`WALLS`)."""
+    DIM, KID, PRES = cfg[F_DIM], cfg[F_KID], cfg[F_WALLP]
     if kind[i] == 0:
         return
     h, nw = prm[P_H], prm[P_NW]
@@ -102,10 +167,8 @@ def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
         j = nbr[s]
         if kind[j] != 0:
             continue
-        d0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
-        d1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
-        d2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-        w = nw * kernel_w(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) * inv_h)
+        d0, d1, d2, r2 = pair_geometry(i, j, x, box_len, DIM)
+        w = nw * kernel_w(KID, math.sqrt(r2) * inv_h)
         sw += w
         sp += p[j] * w
         gx = (prm[P_G0] - aw[i, 0]) * d0 + (prm[P_G1] - aw[i, 1]) * d1
@@ -133,9 +196,29 @@ def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
 
 
 @njit(cache=True, inline="always")
+def inverse_sym(m00, m01, m02, m11, m12, m22, dim, eps):
+    """Inverse of the symmetric matrix [[m00 m01 m02] [m01 m11 m12] [m02 m12 m22]] (its upper
+    2 x 2 block when dim = 2) in closed form, as (ok, i00, i01, i02, i11, i12, i22); ok = False
+    (and the identity) when |det| <= eps.  Scalars only, so a row can invert per particle."""
+    if dim == 2:
+        det = m00 * m11 - m01 * m01
+        if abs(det) > eps:
+            return True, m11 / det, -m01 / det, 0.0, m00 / det, 0.0, 0.0
+    else:
+        c00 = m11 * m22 - m12 * m12
+        c01 = m02 * m12 - m01 * m22
+        c02 = m01 * m12 - m02 * m11
+        det = m00 * c00 + m01 * c01 + m02 * c02
+        if abs(det) > eps:
+            return (True, c00 / det, c01 / det, c02 / det, (m00 * m22 - m02 * m02) / det,
+                    (m01 * m02 - m00 * m12) / det, (m00 * m11 - m01 * m01) / det)
+    return False, 1.0, 0.0, 0.0, 1.0, 0.0, 1.0
+
+
+@njit(cache=True, inline="always")
 def correction_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, L):
-    """L_i = M_i^-1 (see :func:`make_correction_pass`); M is symmetric, inverted in closed form."""
-    DIM, KID = cfg[0], cfg[1]
+    """L_i = M_i^-1 (see :data:`CORRECTION`); M is symmetric, inverted in closed form."""
+    DIM, KID = cfg[F_DIM], cfg[F_KID]
     h, ng = prm[P_H], prm[P_NG]
     inv_h = 1.0 / h  # one division per row, a multiplication per pair
     m00 = 0.0
@@ -146,10 +229,8 @@ def correction_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, L):
     m22 = 0.0
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
-        d0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
-        d1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
-        d2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-        f = ng * kernel_dw_q(KID, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) * inv_h) * m[j] / rho[j]
+        d0, d1, d2, r2 = pair_geometry(i, j, x, box_len, DIM)
+        f = ng * kernel_dw_q(KID, math.sqrt(r2) * inv_h) * m[j] / rho[j]
         m00 -= f * d0 * d0
         m01 -= f * d0 * d1
         m11 -= f * d1 * d1
@@ -157,33 +238,18 @@ def correction_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, L):
             m02 -= f * d0 * d2
             m12 -= f * d1 * d2
             m22 -= f * d2 * d2
-    if DIM == 2:
-        det = m00 * m11 - m01 * m01
-        if abs(det) > 1e-12:
-            L[i, 0, 0] = m11 / det
-            L[i, 0, 1] = -m01 / det
-            L[i, 1, 0] = -m01 / det
-            L[i, 1, 1] = m00 / det
-            return
-    else:
-        c00 = m11 * m22 - m12 * m12
-        c01 = m02 * m12 - m01 * m22
-        c02 = m01 * m12 - m02 * m11
-        det = m00 * c00 + m01 * c01 + m02 * c02
-        if abs(det) > 1e-12:
-            L[i, 0, 0] = c00 / det
-            L[i, 0, 1] = c01 / det
-            L[i, 0, 2] = c02 / det
-            L[i, 1, 0] = c01 / det
-            L[i, 1, 1] = (m00 * m22 - m02 * m02) / det
-            L[i, 1, 2] = (m01 * m02 - m00 * m12) / det
-            L[i, 2, 0] = c02 / det
-            L[i, 2, 1] = L[i, 1, 2]
-            L[i, 2, 2] = (m00 * m11 - m01 * m01) / det
-            return
-    for a in range(DIM):  # singular (too few neighbours): no correction
-        for b in range(DIM):
-            L[i, a, b] = 1.0 if a == b else 0.0
+    ok, l00, l01, l02, l11, l12, l22 = inverse_sym(m00, m01, m02, m11, m12, m22, DIM, 1e-12)
+    # singular (too few neighbours): no correction, L = I (what inverse_sym returns then)
+    L[i, 0, 0] = l00
+    L[i, 0, 1] = l01
+    L[i, 1, 0] = l01
+    L[i, 1, 1] = l11
+    if DIM == 3:
+        L[i, 0, 2] = l02
+        L[i, 1, 2] = l12
+        L[i, 2, 0] = l02
+        L[i, 2, 1] = l12
+        L[i, 2, 2] = l22
 
 
 @njit(cache=True, inline="always")
@@ -199,8 +265,8 @@ def density_rate_pair(delta_on, vij_dot_xij, f, m_j, rho_i, rho_j, j_fluid, g_do
 
 @njit(cache=True, inline="always")
 def density_rate_row(i, cfg, x, v, rho, m, kind, start, nbr, box_len, prm, drho):
-    """drho_i/dt: continuity plus, when cfg[2], delta-SPH (see :func:`make_density_rate_pass`)."""
-    DIM, KID, DELTA = cfg[0], cfg[1], cfg[2]
+    """drho_i/dt: continuity plus, when cfg[F_DELTA], delta-SPH (see :data:`DENSITY_RATE`)."""
+    DIM, KID, DELTA = cfg[F_DIM], cfg[F_KID], cfg[F_DELTA]
     if kind[i] != 0:
         return
     h, ng = prm[P_H], prm[P_NG]
@@ -211,26 +277,23 @@ def density_rate_row(i, cfg, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
     r2max = SUPPORT * SUPPORT * h * h
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
-        x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
-        x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
-        x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-        r2 = x0 * x0 + x1 * x1 + x2 * x2
+        x0, x1, x2, r2 = pair_geometry(i, j, x, box_len, DIM)
         if r2 >= r2max:  # listed with the Verlet skin but outside the support: contributes 0
             continue
         f = ng * kernel_dw_q(KID, math.sqrt(r2) * inv_h)
-        vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
-        if DIM == 3:
-            vx += (v[i, 2] - v[j, 2]) * x2
+        vx = rel_velocity_dot(i, j, v, x0, x1, x2, DIM)
         dr += density_rate_pair(DELTA, vx, f, m[j], rho[i], rho[j], kind[j] == 0, g0 * x0 + g1 * x1 + g2 * x2,
                                 h, rho0, c0, gamma, delta)
     drho[i] = dr
 
 
 @njit(cache=True, inline="always")
-def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho):
-    """dv_i/dt and dH_i/dt from the terms cfg selects (see :func:`make_force_pass`), and, when
-    cfg asks for it (the one-pass PEC step), drho_i/dt in the same loop."""
-    DIM, KID, PRES, AV, VISC, COND, CORR, GRAV, WNT, REP, DENS, DELTA = cfg
+def force_row(i, cfg, x, v, vv, rho, p, m, kind, Tc, k, start, nbr, box_len, L, prm, acc, dH, drho):
+    """dv_i/dt and dH_i/dt from the terms cfg selects (see :data:`FORCES`), and, when
+    cfg[F_DENS] (the one-pass PEC step), drho_i/dt in the same loop."""
+    DIM, KID, PRES, AV, VISC = cfg[F_DIM], cfg[F_KID], cfg[F_PRES], cfg[F_AV], cfg[F_VISC]
+    COND, CORR, GRAV, WNT, REP = cfg[F_COND], cfg[F_CORR], cfg[F_GRAV], cfg[F_WNT], cfg[F_REP]
+    DENS, DELTA = cfg[F_DENS], cfg[F_DELTA]
     if kind[i] != 0:
         return
     h, ng = prm[P_H], prm[P_NG]
@@ -247,10 +310,7 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
     dh = 0.0
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
-        x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
-        x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
-        x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-        r2 = x0 * x0 + x1 * x1 + x2 * x2
+        x0, x1, x2, r2 = pair_geometry(i, j, x, box_len, DIM)
         if REP:
             if kind[j] != 0:
                 cr = lennard_jones_coef(r2, prm[P_LJ_R0], prm[P_LJ_D])
@@ -285,9 +345,7 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
                 a1 += cp * gw1
                 a2 += cp * gw2
         if AV or DENS:
-            vx = (v[i, 0] - v[j, 0]) * x0 + (v[i, 1] - v[j, 1]) * x1
-            if DIM == 3:
-                vx += (v[i, 2] - v[j, 2]) * x2
+            vx = rel_velocity_dot(i, j, v, x0, x1, x2, DIM)
         if DENS:
             dr += density_rate_pair(DELTA, vx, f, m[j], rho[i], rho[j], kind[j] == 0, g0 * x0 + g1 * x1 + g2 * x2,
                                     h, rho0, c0, gamma, delta)
@@ -313,7 +371,7 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
             a1 += cv * u1
             a2 += cv * u2
         if COND:
-            dh += cleary_monaghan(m[j], rho[i], rho[j], kcond[i], kcond[j], temp[i], temp[j], f)
+            dh += cleary_monaghan(m[j], rho[i], rho[j], k[i], k[j], Tc[i], Tc[j], f)
     if GRAV:
         a0 += gravity(g0)
         a1 += gravity(g1)
@@ -328,133 +386,59 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_le
         drho[i] = dr
 
 
-# ------------------------------------------------------------------ CPU passes
-# Each builder freezes its cfg and loops the row with prange over ``idx``, the particles the
-# pass computes (fluid for density and forces, walls for the wall pass): a static split of a
-# list of only those particles balances the threads, where a split of 0..N would hand the
-# thread that holds the walls (stored last) less work.
+# ------------------------------------------------------------------ declarations
+NEIGHBOURS = ("start", "nbr", "box_len", "prm")
 
-def summation_cfg(dim: int, kid: int) -> tuple:
-    return (int(dim), int(kid))
+SUMMATION = Pass("summation", summation_row, reads=("x", "m", "kind") + NEIGHBOURS, writes=("rho",),
+                 over="fluid")
+"""Density by summation over all neighbours (walls included), fluid particles only."""
 
+WALLS = Pass("walls", wall_row, reads=("x", "v", "rho", "p", "kind", "aw") + NEIGHBOURS,
+             writes=("rho", "p", "vv"), over="wall", flags=(F_DIM, F_KID, F_WALLP))
+"""Dummy-wall extrapolation (Adami, Hu & Adams 2012, eqs. 22-23):
 
-def wall_cfg(dim: int, kid: int, pressure_on: bool = True) -> tuple:
-    return (int(dim), int(kid), int(pressure_on))
+    p_w   = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf
+    rho_w = Tait^-1(p_w)
+    v~_w  = 2 v_wall - sum_f v_f W_wf / sum_f W_wf      (no-slip ghost velocity, viscous terms)
 
+over fluid neighbours f; a wall particle that sees no fluid gets p = 0, rho = rho0.
+Without cfg[F_WALLP] (scenes without pressure, e.g. Couette flow with c0 = 0, where the
+Tait inverse is undefined) only the ghost velocity is extrapolated; walls keep their p, rho."""
 
-def density_rate_cfg(dim: int, kid: int, delta_on: bool) -> tuple:
-    return (int(dim), int(kid), int(delta_on))
+CORRECTION = Pass("correction", correction_row, reads=("x", "m", "rho", "kind") + NEIGHBOURS, writes=("L",),
+                  over="all")
+"""Kernel-gradient correction matrix (Bonet & Lok 1999): L_i = M_i^-1 with
 
+    M_i = sum_j V_j grad_i W_ij (x) (x_j - x_i) = -sum_j V_j F_ij x_ij (x) x_ij,
 
-def force_cfg(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, viscosity: int,
-              conduction_on: bool, correction_on: bool, gravity_on: bool,
-              wall_no_tension_on: bool = False, wall_repulsion_on: bool = False,
-              density_rate_on: bool = False, delta_on: bool = False) -> tuple:
-    return tuple(int(f) for f in (dim, kid, pressure_on, artvisc_on, viscosity, conduction_on,
-                                  correction_on, gravity_on, wall_no_tension_on, wall_repulsion_on,
-                                  density_rate_on, delta_on))
+so that sum_j V_j (f_j - f_i) L_i grad_i W_ij is exact for every linear f.
+Particles whose M is singular (too few neighbours) keep L = I."""
 
+DENSITY_RATE = Pass("density_rate", density_rate_row, reads=("x", "v", "rho", "m", "kind") + NEIGHBOURS,
+                    writes=("drho",), over="fluid", flags=(F_DIM, F_KID, F_DELTA))
+"""drho_i/dt for fluid particles: continuity plus, optionally, delta-SPH diffusion.
+Walls enter the continuity sum with their prescribed velocity; the diffusion acts
+between fluid pairs only (Fourtakas et al. 2019)."""
 
-@lru_cache(maxsize=None)
-def make_summation_pass(dim: int, kid: int):
-    """Density by summation over all neighbours (walls included), fluid particles only."""
-    CFG = summation_cfg(dim, kid)
+FORCES = Pass("forces", force_row,
+              reads=("x", "v", "vv", "rho", "p", "m", "kind", "Tc", "k", "start", "nbr", "box_len", "L", "prm"),
+              writes=("acc", "dH", "drho"), over="fluid",
+              flags=(F_DIM, F_KID, F_PRES, F_AV, F_VISC, F_COND, F_CORR, F_GRAV, F_WNT, F_REP, F_DENS, F_DELTA))
+"""The fused right-hand side of momentum and energy for fluid particles: one loop over
+each i's neighbours accumulates dv_i/dt and dH_i/dt from the selected terms (sph.terms).
 
-    @njit(cache=True, parallel=True, error_model="numpy")
-    def density_summation(idx, x, m, kind, start, nbr, box_len, prm, rho):
-        for r in prange(idx.shape[0]):
-            summation_row(idx[r], CFG, x, m, kind, start, nbr, box_len, prm, rho)
-
-    return density_summation
-
-
-@lru_cache(maxsize=None)
-def make_wall_pass(dim: int, kid: int, pressure_on: bool = True):
-    """Dummy-wall extrapolation (Adami, Hu & Adams 2012, eqs. 22-23):
-
-        p_w   = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf
-        rho_w = Tait^-1(p_w)
-        v~_w  = 2 v_wall - sum_f v_f W_wf / sum_f W_wf      (no-slip ghost velocity, viscous terms)
-
-    over fluid neighbours f; a wall particle that sees no fluid gets p = 0, rho = rho0.
-    ``pressure_on=False`` (scenes without pressure, e.g. Couette flow with c0 = 0, where the
-    Tait inverse is undefined) extrapolates only the ghost velocity; walls keep their p, rho.
-    """
-    CFG = wall_cfg(dim, kid, pressure_on)
-
-    @njit(cache=True, parallel=True, error_model="numpy")
-    def wall_extrapolate(idx, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
-        for r in prange(idx.shape[0]):
-            wall_row(idx[r], CFG, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv)
-
-    return wall_extrapolate
-
-
-@lru_cache(maxsize=None)
-def make_correction_pass(dim: int, kid: int):
-    """Kernel-gradient correction matrix (Bonet & Lok 1999): L_i = M_i^-1 with
-
-        M_i = sum_j V_j grad_i W_ij (x) (x_j - x_i) = -sum_j V_j F_ij x_ij (x) x_ij,
-
-    so that sum_j V_j (f_j - f_i) L_i grad_i W_ij is exact for every linear f.
-    Particles whose M is singular (too few neighbours) keep L = I.
-    """
-    CFG = summation_cfg(dim, kid)
-
-    @njit(cache=True, parallel=True, error_model="numpy")
-    def correction_matrix(idx, x, m, rho, kind, start, nbr, box_len, prm, L):
-        for r in prange(idx.shape[0]):
-            correction_row(idx[r], CFG, x, m, rho, kind, start, nbr, box_len, prm, L)
-
-    return correction_matrix
-
-
-@lru_cache(maxsize=None)
-def make_density_rate_pass(dim: int, kid: int, delta_on: bool):
-    """drho_i/dt for fluid particles: continuity plus, optionally, delta-SPH diffusion.
-
-    Walls enter the continuity sum with their prescribed velocity; the diffusion acts
-    between fluid pairs only (Fourtakas et al. 2019).
-    """
-    CFG = density_rate_cfg(dim, kid, delta_on)
-
-    @njit(cache=True, parallel=True, error_model="numpy")
-    def density_rate(idx, x, v, rho, m, kind, start, nbr, box_len, prm, drho):
-        for r in prange(idx.shape[0]):
-            density_rate_row(idx[r], CFG, x, v, rho, m, kind, start, nbr, box_len, prm, drho)
-
-    return density_rate
-
-
-@lru_cache(maxsize=None)
-def make_force_pass(dim: int, kid: int, pressure_on: bool, artvisc_on: bool, viscosity: int,
-                    conduction_on: bool, correction_on: bool, gravity_on: bool,
-                    wall_no_tension_on: bool = False, wall_repulsion_on: bool = False,
-                    density_rate_on: bool = False, delta_on: bool = False):
-    """The fused right-hand side of momentum and energy for fluid particles: one loop over
-    each i's neighbours accumulates dv_i/dt and dH_i/dt from the selected terms (sph.terms).
-
-    Walls enter as neighbours j with their extrapolated p, rho (wall pass), their
-    prescribed velocity v_j (artificial viscosity) and their no-slip ghost velocity vv_j
-    (physical viscosity).  Optional wall terms: fluid-wall pressure pairs that would attract
-    are dropped (sph/terms/wall_contact.py), and Monaghan's short-range repulsion from wall
-    particles (sph/terms/wall_repulsion.py).  ``density_rate_on`` also accumulates drho_i/dt
-    (continuity, with delta-SPH when ``delta_on``) in the same loop, for the one-pass PEC step.
-    """
-    CFG = force_cfg(dim, kid, pressure_on, artvisc_on, viscosity, conduction_on, correction_on,
-                    gravity_on, wall_no_tension_on, wall_repulsion_on, density_rate_on, delta_on)
-
-    @njit(cache=True, parallel=True, error_model="numpy")
-    def forces(idx, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH, drho):
-        for r in prange(idx.shape[0]):
-            force_row(idx[r], CFG, x, v, vv, rho, p, m, kind, temp, kcond, start, nbr, box_len, L, prm, acc, dH,
-                      drho)
-
-    return forces
+Walls enter as neighbours j with their extrapolated p, rho (wall pass), their
+prescribed velocity v_j (artificial viscosity) and their no-slip ghost velocity vv_j
+(physical viscosity).  Optional wall terms: fluid-wall pressure pairs that would attract
+are dropped (sph/terms/wall_contact.py), and Monaghan's short-range repulsion from wall
+particles (sph/terms/wall_repulsion.py).  cfg[F_DENS] also accumulates drho_i/dt
+(continuity, with delta-SPH when cfg[F_DELTA]) in the same loop, for the one-pass PEC step.
+``Tc`` is the temperature eq. (10) sees: the particles' own, or the walls' images."""
 
 
 def make_params(h, norm_w, norm_grad, rho0=1000.0, c0=1.0, gamma=7.0, alpha=0.0, delta=0.0, mu=0.0,
-                g=(0.0, 0.0, 0.0), eta2=0.01, lj_r0=0.0, lj_d=0.0) -> np.ndarray:
+                g=(0.0, 0.0, 0.0), eta2=0.01, lj_r0=0.0, lj_d=0.0, sigma=0.0, n_min=0.0,
+                colour_jump=1.0) -> np.ndarray:
     prm = np.zeros(N_PRM)
     prm[P_H], prm[P_NW], prm[P_NG] = h, norm_w, norm_grad
     prm[P_RHO0], prm[P_C0], prm[P_GAMMA] = rho0, c0, gamma
@@ -462,4 +446,5 @@ def make_params(h, norm_w, norm_grad, rho0=1000.0, c0=1.0, gamma=7.0, alpha=0.0,
     g = tuple(g) + (0.0,) * (3 - len(g))
     prm[P_G0], prm[P_G1], prm[P_G2] = g[:3]
     prm[P_LJ_R0], prm[P_LJ_D] = lj_r0, lj_d
+    prm[P_SIGMA], prm[P_NMIN], prm[P_CJUMP] = sigma, n_min, colour_jump
     return prm

@@ -18,34 +18,16 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+from numba import njit
 
-from .integrate import (
-    CHECK_REASONS,
-    advance_density,
-    advance_enthalpy,
-    check_state,
-    drift,
-    fluid_extrema,
-    kick,
-    max_displacement,
-    pec_correct,
-    pec_predict,
-    time_step,
-)
+from . import integrate as _int
+from .backend import CpuBackend
+from .integrate import CHECK_REASONS, time_step
 from .kernels import get_kernel
 from .neighbors import NeighborGrid, ParticleOutsideGrid
 from .particles import FLUID, Particles
-from .passes import (
-    KERNEL_ID,
-    VISCOSITY_ID,
-    make_correction_pass,
-    make_density_rate_pass,
-    make_force_pass,
-    make_params,
-    make_summation_pass,
-    make_wall_pass,
-)
-from .terms.eos import pressure_from_density
+from .passes import VISCOSITY_ID, Pass, make_params
+from .plan import make_plan
 
 PHASES = ("neighbours", "density", "forces", "integrate", "checks", "output")
 BACKENDS = ("cpu", "cuda")
@@ -133,22 +115,48 @@ class RunStats:
     n_pairs_last: int = 0
 
 
+@njit(cache=True, inline="always")
+def _own_temperature_row(i, cfg, T, Tc):
+    Tc[i] = T[i]
+
+
+@njit(cache=True, inline="always")
+def _image_temperature_row(r, cfg, img_index, img_source, img_offset, img_sign, T, Tc):
+    """Image particle index[r] shows offset[r] + sign[r] T[source[r]] to eq. (10) (a mirrored
+    Dirichlet or insulated boundary); r runs over the images, not over the particles."""
+    Tc[img_index[r]] = img_offset[r] + img_sign[r] * T[img_source[r]]
+
+
+OWN_TEMPERATURE = Pass("own_temperature", _own_temperature_row, reads=("T",), writes=("Tc",), flags=())
+IMAGE_TEMPERATURE = Pass("image_temperature", _image_temperature_row,
+                         reads=("img_index", "img_source", "img_offset", "img_sign", "T"), writes=("Tc",),
+                         over="images", flags=())
+
+
+def _is_image_set(f) -> bool:
+    """A wall-temperature object given as arrays (index, source, offset, sign), which runs as a pass
+    on either backend, rather than as an opaque host callable."""
+    return all(hasattr(f, k) for k in ("index", "source", "offset", "sign"))
+
+
 class Simulation:
     """A particle set, its physics and its domain; :meth:`run` steps it to t_end.
 
-    ``backend="cuda"`` (or ``sph run --backend cuda``) runs every pass and update as CUDA
-    kernels built from the same row functions (:mod:`sph.cuda`)."""
-
-    backend = "cpu"
+    The step is written once over a :class:`sph.backend.Backend` held in ``self.engine``:
+    ``backend="cpu"`` (prange loops) or ``"cuda"`` (kernels of the same rows, state on the
+    device, :mod:`sph.cuda`).  What runs is ``self.plan`` (:func:`sph.plan.make_plan`).
+    ``self.backend`` is the backend's name."""
 
     def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
                  moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
                  alpha_thermal: float = 0.0, skin: float = 0.3, wall_temperature=None,
                  backend: str | None = None, integrator: str = "kdk"):
-        # wall_temperature: optional callable(particles) -> (N,) temperatures the conduction
-        # term uses (fluid entries = their own T); lets walls present an image temperature
-        # (a mirrored Dirichlet or insulated boundary) while their own T stays fixed, as the
-        # wall pass does for the no-slip ghost velocity.  None: every particle's own T.
+        # wall_temperature: optional temperatures the conduction term uses for walls (fluid
+        # entries = their own T), letting walls present an image temperature (a mirrored
+        # Dirichlet or insulated boundary) while their own T stays fixed, as the wall pass does
+        # for the no-slip ghost velocity: an object with arrays index, source, offset, sign
+        # (image index[r] shows offset[r] + sign[r] T[source[r]]; runs as a pass on either
+        # backend), or any callable(particles) -> (N,) (run on the host).  None: own T.
         self.wall_temperature = wall_temperature
         backend = backend or default_backend()
         if backend not in BACKENDS:
@@ -157,6 +165,7 @@ class Simulation:
             raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
         if integrator == "pec" and not physics.move:
             raise ValueError("integrator pec steps moving particles; a static scene (move=False) uses kdk")
+        self.backend = backend
         self.integrator = integrator
         self.pa = particles
         self.ph = physics
@@ -180,73 +189,75 @@ class Simulation:
                                delta=physics.delta, mu=physics.nu * physics.rho0, g=g, eta2=physics.eta2,
                                lj_r0=physics.wall_repulsion[0] if physics.wall_repulsion else 0.0,
                                lj_d=physics.wall_repulsion[1] if physics.wall_repulsion else 0.0)
-        kid = KERNEL_ID[physics.kernel]
-        has_walls = bool(np.any(particles.kind != FLUID))
-        moves = physics.move
-        needs_walls = has_walls and (physics.pressure or physics.viscosity != "none" or physics.alpha > 0)
-        # the passes this scene needs, as the arguments of their builders (None = not used);
-        # without pressure or artificial viscosity the walls need only their ghost velocity
-        self._selection = sel = {
-            "summation": (dim, kid) if physics.density == "summation" else None,
-            "walls": (dim, kid, physics.pressure or physics.alpha > 0) if needs_walls else None,
-            "correction": (dim, kid) if physics.gradient_correction else None,
-            "density_rate": (dim, kid, physics.delta > 0) if moves and physics.density == "continuity" else None,
-            "forces": (dim, kid, physics.pressure, physics.alpha > 0, VISCOSITY_ID[physics.viscosity],
-                       physics.conduction, physics.gradient_correction,
-                       bool(physics.gravity) and bool(np.any(self.g != 0)),
-                       physics.wall_no_tension and physics.pressure, bool(physics.wall_repulsion)),
-        }
-        if integrator == "pec" and sel["density_rate"] is not None:
-            # one pass per step: the force pass also accumulates drho/dt (continuity + delta-SPH)
-            sel["forces"] = sel["forces"] + (True, physics.delta > 0)
-            sel["density_rate"] = None
-        # what a step calls, by name: the CPU loops here; sph.cuda swaps in kernels of the same rows
-        self._fn = {
-            "summation": make_summation_pass(*sel["summation"]) if sel["summation"] else None,
-            "walls": make_wall_pass(*sel["walls"]) if sel["walls"] else None,
-            "correction": make_correction_pass(*sel["correction"]) if sel["correction"] else None,
-            "density_rate": make_density_rate_pass(*sel["density_rate"]) if sel["density_rate"] else None,
-            "forces": make_force_pass(*sel["forces"]),
-            "eos": pressure_from_density, "kick": kick, "drift": drift, "advance_density": advance_density,
-            "advance_enthalpy": advance_enthalpy, "pec_predict": pec_predict, "pec_correct": pec_correct,
-        }
+        self.any_moving_walls = bool(self.moving_walls)
+        self.plan = make_plan(physics, dim, bool(np.any(particles.kind != FLUID)), integrator,
+                              gravity_on=bool(physics.gravity) and bool(np.any(self.g != 0)),
+                              moving_walls=self.any_moving_walls, host_hooks=self.force_hooks,
+                              alpha_thermal=alpha_thermal)
+        self.cfg = self.plan.cfg
         n = particles.n
         # the particles each pass computes (kinds never change during a run)
-        self._idx = {"fluid": np.flatnonzero(particles.kind == FLUID).astype(np.int64),
-                     "wall": np.flatnonzero(particles.kind != FLUID).astype(np.int64),
-                     "all": np.arange(n, dtype=np.int64)}
+        self.index = {"fluid": np.flatnonzero(particles.kind == FLUID).astype(np.int64),
+                      "wall": np.flatnonzero(particles.kind != FLUID).astype(np.int64),
+                      "all": np.arange(n, dtype=np.int64)}
+        for k, w in enumerate(self.moving_walls):
+            self.index[f"moving_wall_{k}"] = np.flatnonzero(w.mask).astype(np.int64)
+        if _is_image_set(wall_temperature):
+            self.index["images"] = np.arange(np.size(wall_temperature.index), dtype=np.int64)
         self.acc = np.zeros((n, dim))
         self.drho = np.zeros(n)
         self.dH = np.zeros(n)
         self.L = np.zeros((n, dim, dim)) if physics.gradient_correction else np.zeros((1, dim, dim))
         # PEC keeps the state at t_n for its corrector
-        self._x0 = np.zeros((n, dim)) if integrator == "pec" else np.zeros((1, dim))
-        self._v0 = np.zeros((n, dim)) if integrator == "pec" else np.zeros((1, dim))
-        self._rho0 = np.zeros(n) if integrator == "pec" else np.zeros(1)
+        pec = integrator == "pec"
+        self._x0 = np.zeros((n, dim)) if pec else np.zeros((1, dim))
+        self._v0 = np.zeros((n, dim)) if pec else np.zeros((1, dim))
+        self._rho0 = np.zeros(n) if pec else np.zeros(1)
+        self._Tc = np.zeros(n) if wall_temperature is not None else None
         self.t = 0.0
         self.step_no = 0
         self.stats = RunStats()
         self._nbrs = None
         self._x_built = None
         self.n_builds = 0
-        self.any_moving_walls = bool(self.moving_walls)
+        if backend == "cuda":
+            from .cuda import CudaBackend
+            self.engine = CudaBackend(self)
+        else:
+            self.engine = CpuBackend(self)
         for w in self.moving_walls:
             self._apply_wall_motion(w, 0.0)
-        if self.backend == "cuda":
-            self._setup_device()
 
-    def __new__(cls, *args, backend: str | None = None, **kw):
-        # Simulation(..., backend="cuda") is the same class with sph.cuda's device stepping
-        # in front; a case's own subclass keeps its overrides either way.
-        if (backend or default_backend()) == "cuda" and getattr(cls, "backend", "cpu") != "cuda":
-            from .cuda import cuda_class
-            return super().__new__(cuda_class(cls))
-        return super().__new__(cls)
+    def host_arrays(self) -> dict:
+        """Every array a pass may name, as host arrays (what a backend starts from)."""
+        pa, g = self.pa, self.grid
+        a = dict(x=pa.x, v=pa.v, vv=pa.vv, rho=pa.rho, p=pa.p, m=pa.m, kind=pa.kind, T=pa.T, H=pa.H, k=pa.k,
+                 cp=pa.cp, aw=pa.aw, acc=self.acc, drho=self.drho, dH=self.dH, L=self.L, prm=self.prm,
+                 x_n=self._x0, v_n=self._v0, rho_n=self._rho0, lo=g.lo, box_len=g.box_len,
+                 Tc=pa.T if self._Tc is None else self._Tc,
+                 start=np.zeros(2, dtype=np.int64), nbr=np.zeros(1, dtype=np.int32))
+        wt = self.wall_temperature
+        if _is_image_set(wt):
+            a.update(img_index=np.asarray(wt.index, dtype=np.int64), img_source=np.asarray(wt.source, dtype=np.int64),
+                     img_offset=np.asarray(wt.offset, dtype=float), img_sign=np.asarray(wt.sign, dtype=float))
+        return a
 
+    # ---------------------------------------------------------------- host views
     @property
     def neighbours(self):
-        """(start, nbr) CSR neighbour list of the last evaluation."""
-        return self._nbrs
+        """(start, nbr) CSR neighbour list of the last evaluation, as host arrays."""
+        if self._nbrs is None or self.backend == "cpu":
+            return self._nbrs
+        return self.engine.neighbours_on_host()
+
+    def to_host(self, names=None) -> None:
+        """Make the host arrays (sim.pa.*, sim.acc, sim.drho, sim.dH) current; ``names`` limits the
+        copy to those arrays (a no-op on the CPU backend)."""
+        self.engine.to_host(names)
+
+    def device_nbytes(self) -> int:
+        """Bytes the backend holds apart from the host arrays (0 on the CPU)."""
+        return self.engine.nbytes()
 
     def _timed(self, phase, t0):
         t1 = time.perf_counter()
@@ -255,105 +266,81 @@ class Simulation:
 
     def update_neighbours(self):
         """Rebuild the Verlet list if any particle moved more than half the skin since the last build."""
-        pa = self.pa
         if self._nbrs is not None:
             if not self.ph.move and not self.any_moving_walls:
                 return self._nbrs
-            if max_displacement(pa.x, self._x_built, self.grid.box_len) < 0.5 * self.skin:
+            if self.engine.displacement() < 0.5 * self.skin:
                 return self._nbrs
         t0 = time.perf_counter()
-        start, nbr, _ = self.grid.build(pa.x)
+        start, nbr = self.engine.rebuild()
         self._nbrs = (start, nbr)
-        self._x_built = pa.x.copy()
         self.n_builds += 1
         self.stats.n_pairs_last = int(nbr.shape[0])
         self._timed("neighbours", t0)
         return self._nbrs
 
-    # ---------------------------------------------------------------- backend primitives
-    # The step below is written once, in these terms; sph.cuda.CudaMixin overrides them to
-    # hold the arrays on the device and launch kernels of the same row functions.
-    def _arrays(self) -> dict:
-        """Every array a step touches, by name (here the host arrays themselves)."""
-        pa, g = self.pa, self.grid
-        return dict(x=pa.x, v=pa.v, vv=pa.vv, rho=pa.rho, p=pa.p, m=pa.m, kind=pa.kind, T=pa.T, H=pa.H, k=pa.k,
-                    cp=pa.cp, aw=pa.aw, acc=self.acc, drho=self.drho, dH=self.dH, L=self.L, prm=self.prm,
-                    x0=self._x0, v0=self._v0, rho0=self._rho0, lo=g.lo, box_len=g.box_len,
-                    fluid_idx=self._idx["fluid"], wall_idx=self._idx["wall"], all_idx=self._idx["all"])
-
-    def _call(self, name: str, *args) -> None:
-        """Run loop ``name`` (a pass over args[0] = its particle indices, or an update over
-        all particles)."""
-        self._fn[name](*args)
-
-    def _sync(self) -> None:
-        """Wait for the work launched so far (a no-op on the CPU)."""
-
-    def _pass_neighbours(self):
-        """(start, nbr) as the passes read them."""
-        return self._nbrs
-
-    def _temperature(self, a):
-        """The temperatures eq. (10) sees: the particles' own, or the walls' images."""
-        return a["T"] if self.wall_temperature is None else self.wall_temperature(self.pa)
-
-    def _run_hooks(self) -> None:
-        for hook in self.force_hooks:
-            hook(self)
-
     # ---------------------------------------------------------------- evaluation
     def density_rate(self) -> None:
         """drho/dt at the current (half-step) state, into self.drho."""
         self.update_neighbours()
-        a, (start, nbr) = self._arrays(), self._pass_neighbours()
         t0 = time.perf_counter()
-        self._call("density_rate", a["fluid_idx"], a["x"], a["v"], a["rho"], a["m"], a["kind"], start, nbr,
-                   a["box_len"], a["prm"], a["drho"])
-        self._sync()
+        self.engine.launch(self.plan.density_rate)
+        self.engine.sync()
         self._timed("density", t0)
+
+    def _conduction_temperatures(self) -> None:
+        """Tc, the temperatures eq. (10) sees: own T, with the walls' images when given."""
+        wt, eng = self.wall_temperature, self.engine
+        if wt is None or not self.ph.conduction:
+            return
+        if _is_image_set(wt):
+            eng.launch(OWN_TEMPERATURE)
+            eng.launch(IMAGE_TEMPERATURE)
+        else:  # an opaque callable: on the host
+            eng.to_host(("T",))
+            self._Tc[:] = wt(self.pa)
+            eng.to_device(("Tc",))
+
+    def _run_hooks(self) -> None:
+        """Host hooks on host copies: each reads what it declares in ``reads`` (default: the whole
+        state) and adds to sim.acc, which goes back to the backend."""
+        eng = self.engine
+        for hook in self.force_hooks:
+            eng.to_host(getattr(hook, "reads", None))
+            hook(self)
+            eng.to_device(getattr(hook, "writes", ("acc",)))
 
     def evaluate(self) -> None:
         """Forces (acc) and heating (dH) at the current state (and drho/dt with PEC)."""
-        ph, fn = self.ph, self._fn
         self.update_neighbours()
-        a, (start, nbr) = self._arrays(), self._pass_neighbours()
+        eng = self.engine
         t0 = time.perf_counter()
-        if fn["summation"] is not None:
-            self._call("summation", a["fluid_idx"], a["x"], a["m"], a["kind"], start, nbr, a["box_len"], a["prm"],
-                       a["rho"])
-        if ph.pressure and ph.density != "fixed":
-            self._call("eos", a["rho"], a["kind"], ph.rho0, ph.c0, ph.gamma, a["p"])
-        if fn["walls"] is not None:
-            self._call("walls", a["wall_idx"], a["x"], a["v"], a["rho"], a["p"], a["kind"], a["aw"], start, nbr,
-                       a["box_len"], a["prm"], a["vv"])
-        if fn["correction"] is not None:
-            self._call("correction", a["all_idx"], a["x"], a["m"], a["rho"], a["kind"], start, nbr, a["box_len"],
-                       a["prm"], a["L"])
-        self._sync()
+        for p in self.plan.evaluate[:-1]:
+            eng.launch(p)
+        eng.sync()
         t0 = self._timed("density", t0)
-        self._call("forces", a["fluid_idx"], a["x"], a["v"], a["vv"], a["rho"], a["p"], a["m"], a["kind"],
-                   self._temperature(a), a["k"], start, nbr, a["box_len"], a["L"], a["prm"], a["acc"], a["dH"],
-                   a["drho"])
+        self._conduction_temperatures()
+        eng.launch(self.plan.evaluate[-1])
         if self.force_hooks:
             self._run_hooks()
-        self._sync()
+        eng.sync()
         self._timed("forces", t0)
         self.stats.n_evaluations += 1
 
     # ---------------------------------------------------------------- stepping
     def _apply_wall_motion(self, w: MovingWall, t: float):
-        self.pa.v[w.mask] = np.asarray(w.velocity(t), dtype=float)
+        """The prescribed velocity (and acceleration) of wall w at time t, written by a pass."""
+        eng, k = self.engine, self.moving_walls.index(w)
+        a = eng.arrays()
+        eng.launch(_int.SET_ROWS, f"moving_wall_{k}", value=np.asarray(w.velocity(t), dtype=float), out=a["v"])
         if w.acceleration is not None:
-            self.pa.aw[w.mask] = np.asarray(w.acceleration(t), dtype=float)
-
-    def _extrema(self) -> tuple[float, float]:
-        """(max |v|, max |a|) over fluid particles (the CUDA backend reduces on the device)."""
-        return fluid_extrema(self.pa.v, self.acc, self.pa.kind)
+            eng.launch(_int.SET_ROWS, f"moving_wall_{k}", value=np.asarray(w.acceleration(t), dtype=float),
+                       out=a["aw"])
 
     def stable_dt(self) -> tuple[float, str]:
         if self.dt_fixed > 0:
             return self.dt_fixed, "fixed"
-        vmax, amax = self._extrema() if self.ph.move else (0.0, 0.0)
+        vmax, amax = self.engine.extrema() if self.ph.move else (0.0, 0.0)
         return time_step(self.ph.h, self.ph.c0 if self.ph.move else 0.0, vmax, amax, self.cfl,
                          nu=self.ph.nu if self.ph.viscosity != "none" else 0.0,
                          alpha_thermal=self.alpha_thermal if self.ph.conduction else 0.0)
@@ -361,69 +348,69 @@ class Simulation:
     def step(self, dt: float) -> None:
         if self.integrator == "pec":
             return self._step_pec(dt)
-        ph, a = self.ph, self._arrays()
-        mw = self.any_moving_walls
+        ph, eng = self.ph, self.engine
         t0 = time.perf_counter()
         if ph.move:
-            self._call("kick", a["v"], a["kind"], a["acc"], 0.5 * dt)
+            eng.launch(_int.KICK, dt=0.5 * dt)
             for w in self.moving_walls:
                 self._apply_wall_motion(w, self.t + 0.5 * dt)
-            self._call("drift", a["x"], a["v"], a["kind"], 0.5 * dt, a["lo"], a["box_len"], mw)
-            self._sync()
+            eng.launch(_int.DRIFT, dt=0.5 * dt)
+            eng.sync()
             t0 = self._timed("integrate", t0)
-            if self._fn["density_rate"] is not None:
+            if self.plan.density_rate is not None:
                 self.density_rate()
                 t0 = time.perf_counter()
-                self._call("advance_density", a["rho"], a["kind"], a["drho"], dt)
-            self._call("drift", a["x"], a["v"], a["kind"], 0.5 * dt, a["lo"], a["box_len"], mw)
+                eng.launch(_int.ADVANCE_DENSITY, dt=dt)
+            eng.launch(_int.DRIFT, dt=0.5 * dt)
         self._finish_step(dt, t0, kick=ph.move)
 
     def _step_pec(self, dt: float) -> None:
         """Predict-evaluate-correct: one fused neighbour pass per step (see sph.integrate)."""
-        a, mw = self._arrays(), self.any_moving_walls
-        state = (a["x"], a["v"], a["rho"], a["x0"], a["v0"], a["rho0"], a["kind"], a["acc"], a["drho"])
+        eng = self.engine
         t0 = time.perf_counter()
-        self._call("pec_predict", *state, 0.5 * dt, a["lo"], a["box_len"], mw)
+        eng.launch(_int.PEC_PREDICT, dt=0.5 * dt)
         for w in self.moving_walls:
             self._apply_wall_motion(w, self.t + 0.5 * dt)
-        self._sync()
+        eng.sync()
         t0 = self._timed("integrate", t0)
         self.evaluate()
         t0 = time.perf_counter()
-        self._call("pec_correct", *state, dt, a["lo"], a["box_len"], mw)
+        eng.launch(_int.PEC_CORRECT, dt=dt)
         self._finish_step(dt, t0, kick=False, evaluate=False)
 
     def _finish_step(self, dt, t0, kick: bool, evaluate: bool = True) -> None:
         """Enthalpy update, the clock and the walls at t + dt, then (KDK) the force evaluation
         and the closing half kick, and the divergence checks."""
-        ph, a = self.ph, self._arrays()
-        if ph.conduction:
-            self._call("advance_enthalpy", a["H"], a["T"], a["cp"], a["kind"], a["dH"], dt)
+        eng = self.engine
+        if self.ph.conduction:
+            eng.launch(_int.ADVANCE_ENTHALPY, dt=dt)
         self.t += dt
         for w in self.moving_walls:
             self._apply_wall_motion(w, self.t)
-        self._sync()
+        eng.sync()
         t0 = self._timed("integrate", t0)
         if evaluate:
             self.evaluate()
             t0 = time.perf_counter()
             if kick:
-                self._call("kick", a["v"], a["kind"], a["acc"], 0.5 * dt)
-            self._sync()
+                eng.launch(_int.KICK, dt=0.5 * dt)
+            eng.sync()
             t0 = self._timed("integrate", t0)
         self.step_no += 1
         self.check()
         self._timed("checks", t0)
 
     def check(self) -> None:
+        if self.engine.first_failure() < 0:
+            return
+        self.to_host()  # name the failure from the host copy
         pa, ph = self.pa, self.ph
-        code, i = check_state(pa.x, pa.v, pa.rho, pa.H, pa.kind, self.grid.lo, self.grid.hi,
-                              ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol, ph.v_limit)
-        if code:
-            detail = {1: "", 2: f" (rho = {pa.rho[i]:.6g}, rho0 = {ph.rho0:g}, bound {ph.rho_tol:g})",
-                      3: f" (x = {np.array2string(pa.x[i], precision=4)})",
-                      4: f" (|v| = {np.linalg.norm(pa.v[i]):.4g} m/s, limit {ph.v_limit:g})"}[code]
-            raise SimulationDiverged(self.step_no, self.t, f"{CHECK_REASONS[code]} at particle {i}{detail}")
+        code, i = _int.check_state(pa.x, pa.v, pa.rho, pa.H, pa.kind, self.grid.lo, self.grid.hi,
+                                   ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol, ph.v_limit)
+        detail = {1: "", 2: f" (rho = {pa.rho[i]:.6g}, rho0 = {ph.rho0:g}, bound {ph.rho_tol:g})",
+                  3: f" (x = {np.array2string(pa.x[i], precision=4)})",
+                  4: f" (|v| = {np.linalg.norm(pa.v[i]):.4g} m/s, limit {ph.v_limit:g})"}[code]
+        raise SimulationDiverged(self.step_no, self.t, f"{CHECK_REASONS[code]} at particle {i}{detail}")
 
     def run(self, t_end: float, output_every: float = 0.0, on_output=None, progress: bool = True,
             max_steps: int = 10**9, desc: str = "sph") -> RunStats:
@@ -431,6 +418,13 @@ class Simulation:
         (hit exactly) and at t_end.  Raises :class:`SimulationDiverged` on failure, after
         the outputs written so far."""
         from tqdm import tqdm
+
+        if on_output is not None and self.backend != "cpu":
+            user_output = on_output
+
+            def on_output(sim):  # outputs read host arrays: bring the state back first
+                sim.to_host()
+                user_output(sim)
 
         t_wall = time.perf_counter()
         try:
@@ -479,6 +473,7 @@ class Simulation:
                     bar.set_postfix_str(f"step {self.step_no}, dt {dt:.2e}", refresh=False)
         finally:
             bar.close()
+            self.to_host()
             self.stats.n_steps = self.step_no
             self.stats.t = self.t
             self.stats.wall_time_s += time.perf_counter() - t_wall

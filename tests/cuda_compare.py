@@ -43,7 +43,7 @@ def compare(name: str, make, steps: int) -> dict:
             sim.to_host()
         sims[backend] = sim
     a, b = sims["cpu"], sims["cuda"]
-    out = {"scene": name, "particles": a.pa.n, "steps": steps, "cuda_class": type(b).__name__,
+    out = {"scene": name, "particles": a.pa.n, "steps": steps, "backend": b.engine.name,
            "t_rel": abs(a.t - b.t) / a.t if a.t else abs(a.t - b.t)}
     for field in ("x", "v", "rho", "p", "T"):
         out[field] = _rel(getattr(a.pa, field), getattr(b.pa, field))

@@ -32,7 +32,7 @@ SCENES = ("dam-break-2d", "dam-break-2d[integrator=pec]", "dam-break-3d", "tsuna
 @pytest.mark.parametrize("scene", SCENES)
 def test_cuda_matches_cpu(compared, scene):
     d = compared[scene]
-    assert d["cuda_class"].startswith("Cuda")  # the device stepping really ran
+    assert d["backend"] == "cuda"  # the device stepping really ran
     bounds = [b for b in load() if b.case == f"{scene}/cuda" and b.metric == "max_rel_difference"]
     assert len(bounds) == 1, f"no bound {scene}/cuda max_rel_difference in thresholds.toml"
     worst = max(d[f] for f in FIELDS)
