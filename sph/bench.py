@@ -79,15 +79,14 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         t1 = time.perf_counter()
         sim.step(sim.stable_dt()[0])
         step_s.append(time.perf_counter() - t1)
-        start, nbr = sim.neighbours
-        pairs += nbr.shape[0]
+        pairs += sim.stats.n_pairs_last  # listed pairs (no copy of a device list)
     wall = time.perf_counter() - t0
     step_median = sorted(step_s)[len(step_s) // 2]
     n = pa.n
     nbytes = pa.nbytes() + sim.acc.nbytes + sim.drho.nbytes + sim.dH.nbytes + sim.L.nbytes
     nbytes += sim._x0.nbytes + sim._v0.nbytes + sim._rho0.nbytes  # the PEC corrector's copy of t_n
-    start, nbr = sim.neighbours
-    nbytes += start.nbytes + nbr.nbytes + (sim._x_built.nbytes if sim._x_built is not None else 0)
+    n_listed = sim.stats.n_pairs_last
+    nbytes += 8 * (n + 1) + 4 * n_listed + (sim._x_built.nbytes if sim._x_built is not None else 0)
     device_nbytes = sim.device_nbytes() if backend == "cuda" else 0
     t0 = time.perf_counter()
     for _ in range(3):  # one full rebuild, timed apart: the skin makes rebuilds rare early in the run
@@ -104,7 +103,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         "particle_steps_per_s": n * steps / wall,
         "particle_steps_per_s_median_step": n / step_median,  # robust to a shared machine's hiccups
         "interactions_per_s": passes * pairs / wall,
-        "neighbours_per_particle": nbr.shape[0] / n,
+        "neighbours_per_particle": n_listed / n,
         "neighbour_rebuilds": sim.n_builds - builds0,
         "neighbour_build_ms": build_ms,
         "compile_s": compile_s, "scene_build_s": t_build,

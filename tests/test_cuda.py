@@ -15,23 +15,26 @@ ROOT = Path(__file__).resolve().parents[1]
 FIELDS = ("x", "v", "rho", "p", "T", "acc", "dH", "t_rel")
 
 
-@pytest.fixture(scope="module")
-def compared():
+def compared(scene: str) -> dict:
     pytest.importorskip("numba_cuda")
     env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", NUMBA_NUM_THREADS="1")
-    r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_compare.py")], capture_output=True, text=True,
-                       env=env, cwd=ROOT, timeout=1200)
+    r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_compare.py"), scene], capture_output=True,
+                       text=True, env=env, cwd=ROOT, timeout=1200)
     assert r.returncode == 0, r.stderr[-2000:]
-    return {d["scene"]: d for d in map(json.loads, r.stdout.strip().splitlines())}
+    return json.loads(r.stdout.strip().splitlines()[-1])
 
 
-SCENES = ("dam-break-2d", "dam-break-2d[integrator=pec]", "dam-break-3d", "tsunami-bowl", "couette-moving", "pressure-gradient", "conduction-2d",
-          "surface-tension-square")
+SCENES = ("dam-break-2d", "dam-break-2d[integrator=pec]", "dam-break-3d", "tsunami-bowl", "couette-moving",
+          "pressure-gradient", "conduction-2d", "surface-tension-square")
+# Every case also runs end to end through the CLI on the simulator (tests/test_cuda_cases.py, which
+# compares metrics); the whole-state comparison here stays in the quick suite only for what no
+# case's quick configuration steps: the PEC integrator.
+QUICK = ("dam-break-2d[integrator=pec]",)
 
 
-@pytest.mark.parametrize("scene", SCENES)
-def test_cuda_matches_cpu(compared, scene):
-    d = compared[scene]
+@pytest.mark.parametrize("scene", [pytest.param(s, marks=() if s in QUICK else pytest.mark.slow) for s in SCENES])
+def test_cuda_matches_cpu(scene):
+    d = compared(scene)
     assert d["backend"] == "cuda"  # the device stepping really ran
     bounds = [b for b in load() if b.case == f"{scene}/cuda" and b.metric == "max_rel_difference"]
     assert len(bounds) == 1, f"no bound {scene}/cuda max_rel_difference in thresholds.toml"

@@ -1,0 +1,47 @@
+"""Every case of the registry through `sph run CASE --quick --backend cuda` on Numba's CUDA simulator,
+against the CPU run of the same configuration (tests/cuda_cases.py: shortened t_end per case, the
+simulator being ~10^4 x slower than a device).  The arithmetic is the same on both backends, so
+every metric must agree to REL_TOL; a dropped term (the mutation test) must not."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cases import case_names
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+from cuda_cases import REL_TOL  # noqa: E402
+
+
+def _run(*args) -> dict:
+    pytest.importorskip("numba_cuda")
+    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", NUMBA_NUM_THREADS="1", PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_cases.py"), *args], capture_output=True,
+                       text=True, env=env, cwd=ROOT, timeout=1800)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return {d["case"]: d for d in map(json.loads, r.stdout.strip().splitlines())}
+
+
+@pytest.fixture(scope="module")
+def compared():
+    return _run()
+
+
+@pytest.mark.parametrize("case", case_names())
+def test_case_on_cuda_matches_cpu(compared, case):
+    d = compared[case]
+    assert d["backend"] == "cuda"  # the device path really ran
+    assert d["status"] == ["ok", "ok"] and d["exit_code"] == [0, 0]
+    assert d["n_steps"][0] == d["n_steps"][1] and (d["t_end"] is None or d["n_steps"][0] >= 1)
+    bad = {k: v for k, v in d["rel_diff"].items() if not v <= REL_TOL}
+    assert not bad, bad
+
+
+def test_comparison_catches_a_dropped_term():
+    """Gravity dropped from the CUDA force pass only: the dam break's metrics must then differ."""
+    d = _run("--mutate", "gravity", "dam-break-2d")["dam-break-2d"]
+    assert d["mutate"] == "gravity" and d["worst"] > 1e3 * REL_TOL, d["rel_diff"]
