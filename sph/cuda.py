@@ -207,7 +207,7 @@ class CudaBackend:
     def to_host(self, names=None) -> None:
         """Copy the named device arrays (default: the evolving state and the last rates) into the
         host arrays the simulation shows (sim.pa.x, sim.acc, ...), those a launch wrote only."""
-        for name in dict.fromkeys(names or self.HOST_FIELDS):
+        for name in dict.fromkeys(names or self.HOST_FIELDS + self.sim.extra_fields):
             if name in self._stale:
                 self.d[name].copy_to_host(self._host[name])
                 self._stale.discard(name)

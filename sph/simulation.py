@@ -194,7 +194,19 @@ class Simulation:
                               gravity_on=bool(physics.gravity) and bool(np.any(self.g != 0)),
                               moving_walls=self.any_moving_walls, host_hooks=self.force_hooks,
                               alpha_thermal=alpha_thermal)
-        self.cfg = self.plan.cfg
+        cfg = list(self.plan.cfg)
+        # terms that run on the backend (force hooks with passes, e.g. surface tension): their
+        # arrays, prm slots and cfg flags join the simulation's
+        self._term_arrays = {}
+        for hook in self.force_hooks:
+            if hasattr(hook, "passes"):
+                self._term_arrays.update(hook.arrays)
+                for slot, value in hook.params.items():
+                    self.prm[slot] = value
+                for slot, value in hook.flags.items():
+                    cfg[slot] = int(value)
+        self.cfg = tuple(cfg)
+        self.extra_fields = tuple(self._term_arrays)  # host copies refreshed with the state
         n = particles.n
         # the particles each pass computes (kinds never change during a run)
         self.index = {"fluid": np.flatnonzero(particles.kind == FLUID).astype(np.int64),
@@ -236,6 +248,7 @@ class Simulation:
                  x_n=self._x0, v_n=self._v0, rho_n=self._rho0, lo=g.lo, box_len=g.box_len,
                  Tc=pa.T if self._Tc is None else self._Tc,
                  start=np.zeros(2, dtype=np.int64), nbr=np.zeros(1, dtype=np.int32))
+        a.update(self._term_arrays)
         wt = self.wall_temperature
         if _is_image_set(wt):
             a.update(img_index=np.asarray(wt.index, dtype=np.int64), img_source=np.asarray(wt.source, dtype=np.int64),
@@ -306,6 +319,9 @@ class Simulation:
         state) and adds to sim.acc, which goes back to the backend."""
         eng = self.engine
         for hook in self.force_hooks:
+            if hasattr(hook, "passes"):  # a term on the backend: no copies
+                hook(self)
+                continue
             eng.to_host(getattr(hook, "reads", None))
             hook(self)
             eng.to_device(getattr(hook, "writes", ("acc",)))

@@ -25,18 +25,22 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 # simulated seconds per case under the simulator: a few steps of the quick configuration (the
 # quick runs' mean dt in the comment, measured 2026-12-15)
 SIM_T_END = {
-    "conduction-2d": 0.05,            # dt 0.014 s
-    "conduction-bimaterial": 0.08,    # dt 0.021 s
-    "couette-fixed": 0.005,           # dt 1.25e-3 s; the case refuses outputs before 0.005 gap^2/nu
-    "couette-moving": 0.005,
+    "conduction-2d": 1.75,            # dt 0.014 s; outputs before 0.02 L^2/alpha (1.72 s) are refused
+    "conduction-bimaterial": 15.5,    # dt 0.021 s; the same rule: 15.39 s
+    "couette-fixed": 0.005,           # dt 1.25e-3 s; the case refuses outputs before 0.005 gap^2/nu,
+    "couette-moving": 0.005,          #   so its one output is at t_end
     "dam-break-2d": 1e-4,             # dt 7.6e-5 s
     "dam-break-3d": 2.5e-4,           # dt 2.5e-4 s (6264 particles: one step is what the simulator affords)
-    "hydrostatic-bowl": 1e-3,
-    "surface-tension-square": 2e-4,
-    "tsunami-bowl": 2e-3,
+    "hydrostatic-bowl": 1e-3,         # dt 4.1e-4 s
+    "surface-tension-square": 3e-5,   # dt 7.0e-6 s (capillary/acoustic)
+    "tsunami-bowl": 7e-4,             # dt 3.3e-4 s
     "solitary-beach": 2e-3,           # cases of issue 14, when merged
     "composite-beach": 2e-3,
 }
+# output at t_end only (these cases refuse earlier outputs, where their references are not accurate)
+ONE_OUTPUT = {"conduction-2d", "conduction-bimaterial", "couette-fixed", "couette-moving"}
+# more than a few minutes on the simulator even so (125 and 730 steps): in the slow suite only
+SLOW_ON_SIMULATOR = {"conduction-2d", "conduction-bimaterial"}
 DEFAULT_FRACTION = 1e-3
 REL_TOL = 1e-9  # the arithmetic is the same on both backends: metrics agree to round-off of printing
 SKIP = {"wall_time_s", "backend", "params", "case", "status", "reason"}
@@ -66,7 +70,7 @@ def run(name: str, backend: str, out: Path, t_end) -> dict:
     if t_end is not None:
         args += ["--set", f"t_end={t_end!r}"]
         if "output_every" in get_case(name).Config.__dataclass_fields__:
-            args += ["--set", f"output_every={t_end / 2!r}"]
+            args += ["--set", f"output_every={t_end if name in ONE_OUTPUT else t_end / 2!r}"]
     with contextlib.redirect_stdout(io.StringIO()):
         try:
             rc = cli.main(args)

@@ -14,7 +14,7 @@ from cases import case_names
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
-from cuda_cases import REL_TOL  # noqa: E402
+from cuda_cases import REL_TOL, SLOW_ON_SIMULATOR  # noqa: E402
 
 
 def _run(*args) -> dict:
@@ -28,12 +28,13 @@ def _run(*args) -> dict:
 
 @pytest.fixture(scope="module")
 def compared():
-    return _run()
+    return _run(*[c for c in case_names() if c not in SLOW_ON_SIMULATOR])
 
 
-@pytest.mark.parametrize("case", case_names())
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow if c in SLOW_ON_SIMULATOR else ())
+                                  for c in case_names()])
 def test_case_on_cuda_matches_cpu(compared, case):
-    d = compared[case]
+    d = compared[case] if case in compared else _run(case)[case]
     assert d["backend"] == "cuda"  # the device path really ran
     assert d["status"] == ["ok", "ok"] and d["exit_code"] == [0, 0]
     assert d["n_steps"][0] == d["n_steps"][1] and (d["t_end"] is None or d["n_steps"][0] >= 1)

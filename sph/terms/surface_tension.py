@@ -53,13 +53,26 @@ surface lap c does not integrate to the curvature term (its d2c/ds2 part integra
 from __future__ import annotations
 
 import math
-from functools import lru_cache
-
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from ..neighbors import minimum_image
-from ..passes import KERNEL_ID, P_H, P_NG, P_NW, kernel_dw_q, kernel_lap_q, kernel_w
+from ..passes import (
+    F_CURV,
+    F_DIM,
+    F_KID,
+    P_CJUMP,
+    P_H,
+    P_NG,
+    P_NMIN,
+    P_NW,
+    P_SIGMA,
+    Pass,
+    inverse_sym,
+    kernel_dw_q,
+    kernel_lap_q,
+    kernel_w,
+    pair_geometry,
+)
 
 CURVATURE_ID = {"laplacian": 0, "divergence": 1}
 C_INTERFACE = 0.5  # smoothed colour on a free surface: the half-space integral of W
@@ -111,125 +124,144 @@ def surface_acceleration(sigma, rho_i, g_i, n_k, omega_i):
     return omega_i * sigma * g_i * n_k / rho_i
 
 
-# ---------------------------------------------------------------- passes
-@lru_cache(maxsize=None)
-def make_colour_pass(dim: int, kid: int):
+# ---------------------------------------------------------------- rows and their passes
+# Rows like those of sph.passes (scalars only, no allocation), so they run on either backend.
+
+@njit(cache=True, inline="always")
+def colour_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, st_colour, st_normal, st_lap):
     """c_i, n_i = grad c_i and lap c_i for fluid i, summed over fluid neighbours (one loop)."""
-    DIM, KID = dim, kid
-
-    @njit(cache=True, parallel=True)
-    def colour_pass(x, m, rho, kind, start, nbr, box_len, prm, c, n, lap_c):
-        h, nw, ng = prm[P_H], prm[P_NW], prm[P_NG]
-        w0 = nw * kernel_w(KID, 0.0)
-        for i in prange(x.shape[0]):
-            if kind[i] != 0:
-                continue
-            ci = colour(m[i] / rho[i], w0)
-            n0 = 0.0
-            n1 = 0.0
-            n2 = 0.0
-            lc = colour_laplacian(m[i] / rho[i], ng * kernel_lap_q(KID, 0.0, DIM))
-            for s in range(start[i], start[i + 1]):
-                j = nbr[s]
-                if kind[j] != 0:
-                    continue
-                x0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
-                x1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
-                x2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if DIM == 3 else 0.0
-                q = math.sqrt(x0 * x0 + x1 * x1 + x2 * x2) / h
-                if q >= 2.0:  # listed with the Verlet skin but outside the support
-                    continue
-                v_j = m[j] / rho[j]
-                ci += colour(v_j, nw * kernel_w(KID, q))
-                g = colour_gradient_coef(v_j, ng * kernel_dw_q(KID, q))
-                n0 += g * x0
-                n1 += g * x1
-                n2 += g * x2
-                lc += colour_laplacian(v_j, ng * kernel_lap_q(KID, q, DIM))
-            c[i] = ci
-            n[i, 0] = n0
-            n[i, 1] = n1
-            if DIM == 3:
-                n[i, 2] = n2
-            lap_c[i] = lc
-
-    return colour_pass
-
-
-@lru_cache(maxsize=None)
-def make_divergence_curvature_pass(dim: int, kid: int):
-    """kappa_i = -div(n / |n|)_i over neighbours with a normal, weighted by omega_j, with the
-    Bonet & Lok correction matrix of that weighted neighbour set; kappa = 0 where |n_i| <= n_min
-    or the set is degenerate (det of the moment matrix below 1e-6: collinear neighbours)."""
-    DIM, KID = dim, kid
-
-    @njit(cache=True, parallel=True)
-    def divergence_curvature(x, m, rho, kind, start, nbr, box_len, prm, n, n_min, kappa):
-        h, ng = prm[P_H], prm[P_NG]
-        for i in prange(x.shape[0]):
-            kappa[i] = 0.0
-            if kind[i] != 0:
-                continue
-            ni = 0.0
-            for k in range(DIM):
-                ni += n[i, k] * n[i, k]
-            ni = math.sqrt(ni)
-            if ni <= n_min:
-                continue
-            mat = np.zeros((DIM, DIM))   # L_i^-1 = -sum_j V_j F_ij x_ij (x) x_ij
-            grad = np.zeros((DIM, DIM))  # sum_j V_j grad_i W_ij (x) (nhat_j - nhat_i)
-            d = np.zeros(DIM)
-            for s in range(start[i], start[i + 1]):
-                j = nbr[s]
-                if kind[j] != 0:
-                    continue
-                nj = 0.0
-                for k in range(DIM):
-                    nj += n[j, k] * n[j, k]
-                nj = math.sqrt(nj)
-                if nj <= n_min:
-                    continue
-                r2 = 0.0
-                for k in range(DIM):
-                    d[k] = minimum_image(x[i, k] - x[j, k], box_len[k])
-                    r2 += d[k] * d[k]
-                q = math.sqrt(r2) / h
-                if q >= 2.0:
-                    continue
-                f = ng * kernel_dw_q(KID, q) * m[j] / rho[j] * band_weight(nj, n_min)
-                for a in range(DIM):
-                    for b in range(DIM):
-                        mat[a, b] -= f * d[a] * d[b]
-                        grad[a, b] += f * d[a] * (n[j, b] / nj - n[i, b] / ni)
-            if abs(np.linalg.det(mat)) <= 1e-6:
-                continue
-            lm = np.linalg.inv(mat)
-            div = 0.0
-            for a in range(DIM):
-                for b in range(DIM):
-                    div += lm[a, b] * grad[b, a]
-            kappa[i] = -div
-
-    return divergence_curvature
-
-
-@njit(cache=True)  # O(N), no neighbours: a parallel region would cost more than it saves
-def add_surface_force(acc, kind, rho, n, curv, sigma, n_min, laplacian, colour_jump):
-    """acc_i += omega_i sigma g_i n_i / rho_i for fluid i with |n_i| > n_min, g from eq. (8)
-    (``laplacian``: curv = lap c) or from the CSF curvature (curv = kappa)."""
-    dim = acc.shape[1]
-    for i in range(acc.shape[0]):
-        if kind[i] != 0:
+    DIM, KID = cfg[F_DIM], cfg[F_KID]
+    h, nw, ng = prm[P_H], prm[P_NW], prm[P_NG]
+    w0 = nw * kernel_w(KID, 0.0)
+    ci = colour(m[i] / rho[i], w0)
+    n0 = 0.0
+    n1 = 0.0
+    n2 = 0.0
+    lc = colour_laplacian(m[i] / rho[i], ng * kernel_lap_q(KID, 0.0, DIM))
+    for s in range(start[i], start[i + 1]):
+        j = nbr[s]
+        if kind[j] != 0:
             continue
-        nn = 0.0
+        x0, x1, x2, r2 = pair_geometry(i, j, x, box_len, DIM)
+        q = math.sqrt(r2) / h
+        if q >= 2.0:  # listed with the Verlet skin but outside the support
+            continue
+        v_j = m[j] / rho[j]
+        ci += colour(v_j, nw * kernel_w(KID, q))
+        g = colour_gradient_coef(v_j, ng * kernel_dw_q(KID, q))
+        n0 += g * x0
+        n1 += g * x1
+        n2 += g * x2
+        lc += colour_laplacian(v_j, ng * kernel_lap_q(KID, q, DIM))
+    st_colour[i] = ci
+    st_normal[i, 0] = n0
+    st_normal[i, 1] = n1
+    if DIM == 3:
+        st_normal[i, 2] = n2
+    st_lap[i] = lc
+
+
+@njit(cache=True, inline="always")
+def _norm(n, i, dim):
+    s = 0.0
+    for k in range(dim):
+        s += n[i, k] * n[i, k]
+    return math.sqrt(s)
+
+
+@njit(cache=True, inline="always")
+def curvature_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, st_normal, st_kappa):
+    """kappa_i = -div(n / |n|)_i over neighbours with a normal, weighted by omega_j, with the
+    Bonet & Lok correction matrix of that weighted neighbour set (inverted in closed form);
+    kappa = 0 where |n_i| <= n_min or the set is degenerate (|det| of the moment matrix at most
+    1e-6: collinear neighbours)."""
+    DIM, KID = cfg[F_DIM], cfg[F_KID]
+    h, ng, n_min = prm[P_H], prm[P_NG], prm[P_NMIN]
+    st_kappa[i] = 0.0
+    ni = _norm(st_normal, i, DIM)
+    if ni <= n_min:
+        return
+    # L_i^-1 = -sum_j w_j F_ij x_ij (x) x_ij (symmetric) and G_ab = sum_j w_j F_ij x_ij,a (nhat_j - nhat_i)_b
+    m00 = 0.0
+    m01 = 0.0
+    m02 = 0.0
+    m11 = 0.0
+    m12 = 0.0
+    m22 = 0.0
+    g00 = 0.0
+    g01 = 0.0
+    g02 = 0.0
+    g10 = 0.0
+    g11 = 0.0
+    g12 = 0.0
+    g20 = 0.0
+    g21 = 0.0
+    g22 = 0.0
+    for s in range(start[i], start[i + 1]):
+        j = nbr[s]
+        if kind[j] != 0:
+            continue
+        nj = _norm(st_normal, j, DIM)
+        if nj <= n_min:
+            continue
+        d0, d1, d2, r2 = pair_geometry(i, j, x, box_len, DIM)
+        q = math.sqrt(r2) / h
+        if q >= 2.0:
+            continue
+        f = ng * kernel_dw_q(KID, q) * m[j] / rho[j] * band_weight(nj, n_min)
+        e0 = st_normal[j, 0] / nj - st_normal[i, 0] / ni
+        e1 = st_normal[j, 1] / nj - st_normal[i, 1] / ni
+        m00 -= f * d0 * d0
+        m01 -= f * d0 * d1
+        m11 -= f * d1 * d1
+        g00 += f * d0 * e0
+        g01 += f * d0 * e1
+        g10 += f * d1 * e0
+        g11 += f * d1 * e1
+        if DIM == 3:
+            e2 = st_normal[j, 2] / nj - st_normal[i, 2] / ni
+            m02 -= f * d0 * d2
+            m12 -= f * d1 * d2
+            m22 -= f * d2 * d2
+            g02 += f * d0 * e2
+            g12 += f * d1 * e2
+            g20 += f * d2 * e0
+            g21 += f * d2 * e1
+            g22 += f * d2 * e2
+    ok, l00, l01, l02, l11, l12, l22 = inverse_sym(m00, m01, m02, m11, m12, m22, DIM, 1e-6)
+    if not ok:
+        return
+    div = l00 * g00 + l01 * g10 + l01 * g01 + l11 * g11  # sum_ab L_ab G_ba
+    if DIM == 3:
+        div += l02 * g20 + l02 * g02 + l12 * g21 + l12 * g12 + l22 * g22
+    st_kappa[i] = -div
+
+
+@njit(cache=True, inline="always")
+def surface_force_row(i, cfg, kind, rho, st_normal, st_lap, st_kappa, prm, acc):
+    """acc_i += omega_i sigma g_i n_i / rho_i for fluid i with |n_i| > n_min, g from eq. (8)
+    (cfg[F_CURV] = 0: curv = lap c) or from the CSF curvature (1: kappa, over colour_jump)."""
+    dim = acc.shape[1]
+    sigma, n_min = prm[P_SIGMA], prm[P_NMIN]
+    nn = _norm(st_normal, i, dim)
+    if nn > n_min:
+        om = band_weight(nn, n_min)
+        if cfg[F_CURV] == 0:
+            g = laplacian_strength(st_lap[i], nn)
+        else:
+            g = csf_strength(st_kappa[i], prm[P_CJUMP])
         for k in range(dim):
-            nn += n[i, k] * n[i, k]
-        nn = math.sqrt(nn)
-        if nn > n_min:
-            om = band_weight(nn, n_min)
-            g = laplacian_strength(curv[i], nn) if laplacian else csf_strength(curv[i], colour_jump)
-            for k in range(dim):
-                acc[i, k] += surface_acceleration(sigma, rho[i], g, n[i, k], om)
+            acc[i, k] += surface_acceleration(sigma, rho[i], g, st_normal[i, k], om)
+
+
+_NEIGHBOURS = ("start", "nbr", "box_len", "prm")
+COLOUR = Pass("colour", colour_row, reads=("x", "m", "rho", "kind") + _NEIGHBOURS,
+              writes=("st_colour", "st_normal", "st_lap"), over="fluid")
+CURVATURE = Pass("curvature", curvature_row, reads=("x", "m", "rho", "kind") + _NEIGHBOURS + ("st_normal",),
+                 writes=("st_kappa",), over="fluid")
+SURFACE_FORCE = Pass("surface_force", surface_force_row,
+                     reads=("kind", "rho", "st_normal", "st_lap", "st_kappa", "prm", "acc"), writes=("acc",),
+                     over="fluid", flags=(F_CURV,))
 
 
 # ---------------------------------------------------------------- the force hook
@@ -241,11 +273,13 @@ def capillary_dt(h: float, rho: float, sigma: float) -> float:
 
 
 class SurfaceTensionHook:
-    """``hook(sim)`` adds the surface-tension acceleration to ``sim.acc`` (run by
-    Simulation.evaluate after the fused force pass, on the same neighbour list).
+    """A term on the backend: ``hook(sim)`` runs the colour, [curvature] and surface-force passes
+    (adding the surface-tension acceleration to ``sim.acc``) wherever the simulation steps, CPU or
+    CUDA, after the fused force pass on the same neighbour list.  The Simulation adds ``arrays``,
+    ``params`` (prm slots) and ``flags`` (cfg slots) to its own when it is built.
 
-    After each call it holds the fields of the last evaluation: ``colour`` (N,),
-    ``normal`` (N, d) = grad c, ``lap_colour`` (N,), ``curvature`` (N,) (kappa of the
+    Fields of the last evaluation (host arrays, current after ``sim.to_host()``): ``colour``
+    (N,), ``normal`` (N, d) = grad c, ``lap_colour`` (N,), ``curvature`` (N,) (kappa of the
     divergence option; :meth:`implied_curvature` gives it for both options), and ``surface``
     (N,) bool, the particles with |n| above the threshold.
     """
@@ -261,33 +295,25 @@ class SurfaceTensionHook:
         self.normal = np.zeros((n_particles, dim))
         self.lap_colour = np.zeros(n_particles)
         self.curvature = np.zeros(n_particles)
-        self._colour_pass = make_colour_pass(dim, KERNEL_ID[kernel])
-        self._kappa_pass = (make_divergence_curvature_pass(dim, KERNEL_ID[kernel])
-                            if curvature == "divergence" else None)
+        divergence = curvature == "divergence"
+        self.arrays = {"st_colour": self.colour, "st_normal": self.normal, "st_lap": self.lap_colour,
+                       "st_kappa": self.curvature}
+        self.params = {P_SIGMA: self.sigma, P_NMIN: self.n_min, P_CJUMP: 1.0 - C_INTERFACE if divergence else 1.0}
+        self.flags = {F_CURV: CURVATURE_ID[curvature]}
+        self.passes = (COLOUR, CURVATURE, SURFACE_FORCE) if divergence else (COLOUR, SURFACE_FORCE)
 
     @property
     def surface(self) -> np.ndarray:
         return np.linalg.norm(self.normal, axis=1) > self.n_min
 
     def __call__(self, sim) -> None:
-        pa = sim.pa
-        start, nbr = sim.neighbours
-        box_len = sim.grid.box_len
-        self._colour_pass(pa.x, pa.m, pa.rho, pa.kind, start, nbr, box_len, sim.prm,
-                          self.colour, self.normal, self.lap_colour)
-        if self._kappa_pass is None:
-            add_surface_force(sim.acc, pa.kind, pa.rho, self.normal, self.lap_colour, self.sigma, self.n_min,
-                              True, 1.0)
-        else:
-            self._kappa_pass(pa.x, pa.m, pa.rho, pa.kind, start, nbr, box_len, sim.prm, self.normal,
-                             self.n_min, self.curvature)
-            add_surface_force(sim.acc, pa.kind, pa.rho, self.normal, self.curvature, self.sigma, self.n_min,
-                              False, 1.0 - C_INTERFACE)
+        for p in self.passes:
+            sim.engine.launch(p)
 
     def implied_curvature(self) -> np.ndarray:
         """kappa of the last evaluation: -div(n/|n|) (divergence) or -lap c / |n| (laplacian,
         the curvature eq. 8 stands for); 0 off the surface band."""
-        if self._kappa_pass is not None:
+        if self.curvature_option == "divergence":
             return self.curvature.copy()
         nn = np.linalg.norm(self.normal, axis=1)
         out = np.zeros_like(nn)
