@@ -1,37 +1,100 @@
-"""Helpers shared by the case scripts: run a Simulation with outputs, VTK and divergence handling."""
+"""Helpers shared by the case scripts: run a Simulation with outputs, VTK, divergence handling,
+checkpoints and restarts.
+
+The measurement history API (issue 17).  A case measures in its ``on_output(sim)`` callback
+and *returns* the row it measured, a dict of numbers (or None to record nothing)::
+
+    def record(s):
+        return {"t": s.t, "x_front": ..., "kinetic_energy": s.kinetic_energy()}
+
+    out = run_simulation(sim, cfg.t_end, cfg.output_every, record, out_dir, vtk, progress)
+    front = pd.DataFrame(out.rows, columns=[...])
+
+``run_simulation`` collects the rows in output order (``outcome.rows``), saves them with each
+checkpoint and restores them on ``sph run --restart``, so a restarted run ends with the rows of
+the uninterrupted run.  A measurement that carries state from one output to the next beyond its
+rows (a mask of particles that ever crossed a line, the best state so far) hands it over as
+``keep={"name": obj}``: numpy arrays and dicts, saved likewise and restored *in place* (the
+array's contents copied back, the dict updated), so the callback's closure sees them.
+"""
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+import numpy as np
+
+from sph import checkpoint
 from sph.io import VtkSeries
 from sph.simulation import SimulationDiverged
 
 
 @dataclass
 class RunOutcome:
-    status: str
+    status: str                      # "ok" | "diverged" | "interrupted"
     reason: str | None
     n_steps: int
     wall_time_s: float
     stats: object
+    rows: list = field(default_factory=list)   # what on_output returned, one dict per output
+
+
+def _restore_in_place(keep: dict, saved: dict) -> None:
+    for name, obj in keep.items():
+        if name not in saved:
+            raise ValueError(f"checkpoint lacks the measurement state {name!r}")
+        if isinstance(obj, np.ndarray):
+            obj[...] = saved[name]
+        elif isinstance(obj, dict):
+            obj.clear()
+            obj.update(saved[name])
+        else:
+            raise TypeError(f"keep[{name!r}] must be a numpy array or a dict, got {type(obj).__name__}")
 
 
 def run_simulation(sim, t_end: float, output_every: float, on_output=None, out_dir=None, vtk: bool = False,
-                   progress: bool = True, desc: str = "sph", vtk_extra=None) -> RunOutcome:
-    """Run ``sim`` to t_end; on divergence keep what was recorded and return status 'diverged'."""
+                   progress: bool = True, desc: str = "sph", vtk_extra=None, keep=None) -> RunOutcome:
+    """Run ``sim`` to t_end; on divergence keep what was recorded and return status 'diverged'.
+
+    ``on_output(sim)`` is called at every output time; a dict it returns is one row of
+    ``outcome.rows``.  Under ``sph run`` (a :func:`sph.checkpoint.control` is active) the run
+    checkpoints every ``--checkpoint-every`` seconds of wall time, continues from DIR's checkpoint
+    with ``--restart``, and on SIGINT/SIGTERM stops at the end of the current step with a
+    checkpoint and status 'interrupted'."""
     series = VtkSeries(out_dir) if (vtk and out_dir is not None) else None
+    keep = keep or {}
+    rows: list = []
+    ctl = checkpoint.active() if out_dir is not None else None
 
     def output(s):
         if on_output is not None:
-            on_output(s)
+            row = on_output(s)
+            if row is not None:
+                rows.append(row)
         if series is not None:
             series.write(s.pa, s.t, vtk_extra(s) if vtk_extra else None)
+
+    def write_checkpoint(s):
+        checkpoint.save(out_dir, {"sim": s.state(), "rows": rows, "keep": keep,
+                                  "vtk_frames": list(series.frames) if series is not None else []})
+        ctl.n_written += 1
+
+    if ctl is not None and ctl.restart:
+        saved = checkpoint.load(out_dir)
+        sim.load_state(saved["sim"])
+        rows.extend(saved["rows"])
+        _restore_in_place(keep, saved["keep"])
+        if series is not None:
+            series.frames = list(saved["vtk_frames"])
+    after_step = checkpoint.StepWatch(ctl, write_checkpoint) if ctl is not None else None
 
     t0 = time.perf_counter()
     status, reason = "ok", None
     try:
-        sim.run(t_end, output_every, on_output=output, progress=progress, desc=desc)
+        sim.run(t_end, output_every, on_output=output, progress=progress, desc=desc, after_step=after_step)
+        if ctl is not None and ctl.stop_signal is not None:
+            status, reason = "interrupted", (f"stopped by signal {ctl.stop_signal} at step {sim.step_no}, "
+                                             f"t = {sim.t:.6g} s; continue with sph run --restart {out_dir}")
     except SimulationDiverged as e:
         status, reason = "diverged", str(e)
         if series is not None:  # the last state, to see what blew up
@@ -39,4 +102,4 @@ def run_simulation(sim, t_end: float, output_every: float, on_output=None, out_d
                 series.write(sim.pa, sim.t)
             except Exception:  # noqa: BLE001 - a broken state must not hide the divergence
                 pass
-    return RunOutcome(status, reason, sim.step_no, time.perf_counter() - t0, sim.stats)
+    return RunOutcome(status, reason, sim.step_no, time.perf_counter() - t0, sim.stats, rows)

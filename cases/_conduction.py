@@ -419,22 +419,18 @@ def run_conduction(cfg: ConductionConfig, name: str, out_dir=None, vtk: bool = F
     walls = pa.kind == WALL
     T_walls0 = pa.T[walls].copy()
     E0 = float(np.dot(pa.m[:nf], pa.H[:nf]))
-    rec = {"t": [], "T": [], "spread": [], "dE": [], "heat": [], "wall_change": []}
-
-    def record(s):
+    def record(s):  # one row, collected (and checkpointed) by run_simulation as out.rows
         T = s.pa.T[:nf].reshape(n, rows)   # lattice order: column by column
-        rec["t"].append(s.t)
-        rec["T"].append(T.mean(axis=1))
-        rec["spread"].append(float(np.max(T.max(axis=1) - T.min(axis=1))))
-        rec["dE"].append(float(np.dot(s.pa.m[:nf], s.pa.H[:nf])) - E0)
-        rec["heat"].append(ledger.heat)
-        rec["wall_change"].append(float(np.max(np.abs(s.pa.T[walls] - T_walls0))))
+        return {"t": s.t, "T": T.mean(axis=1), "spread": float(np.max(T.max(axis=1) - T.min(axis=1))),
+                "dE": float(np.dot(s.pa.m[:nf], s.pa.H[:nf])) - E0, "heat": ledger.heat,
+                "wall_change": float(np.max(np.abs(s.pa.T[walls] - T_walls0)))}
 
     def temperature_seen(s):  # the image temperatures eq. (10) used, for ParaView
         return {"temperature_seen": scene.images(s.pa).copy()}
 
     out = run_simulation(sim, cfg.end_time, cfg.output_interval, record, out_dir, vtk, progress, desc=name,
                          vtk_extra=temperature_seen if scene.images is not None else None)
+    rec = {k: [r[k] for r in out.rows] for k in ("t", "T", "spread", "dE", "heat", "wall_change")}
 
     dx = cfg.spacing
     x = (np.arange(n) + 0.5) * dx

@@ -272,7 +272,6 @@ def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: b
     fluid = pa.kind == FLUID
     m0 = sim.fluid_mass()
     wall_top = WALL_HEIGHT * cfg.height
-    rows = []
 
     def record(s):
         x = s.pa.x[fluid]
@@ -281,12 +280,12 @@ def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: b
                "kinetic_energy": s.kinetic_energy(),
                "max_speed": float(np.linalg.norm(s.pa.v[fluid], axis=1).max()),
                "pressure_noise": pressure_noise(s, cfg.rho0 * cfg.g * cfg.height)}
-        rows.append(row)
+        return row  # collected (and checkpointed) by run_simulation as out.rows
 
     out = run_simulation(sim, cfg.t_end, cfg.output_every, record, out_dir, vtk, progress, desc=name)
     columns = ["t", "x_front", "h_left", "x_front_max", "penetration", "kinetic_energy", "max_speed",
                "pressure_noise"]
-    front = pd.DataFrame(rows, columns=columns)
+    front = pd.DataFrame(out.rows, columns=columns)
     # the front reaches the far wall: later points measure the wall, not the surge
     hit = front.x_front.to_numpy() >= cfg.tank_length - cfg.dx
     T_wall = (float(front.t[hit].iloc[0]) * math.sqrt(2.0 * cfg.g / cfg.a)) if hit.any() else math.inf

@@ -283,35 +283,34 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     ge = Geometry.of(cfg)
     x_face, x_back = ge.x_face, ge.x_back
     cols = [f"eta_gauge_{k + 1}" for k in range(len(gauges))]
-    hist = {"t": [], **{c: [] for c in cols}, "overtopped_volume": [], "landed_volume": [], "runup": [],
-            "piston_x": [], "max_speed": [], "penetration": [], "kinetic_energy": []}
+    columns = ["t", *cols, "overtopped_volume", "landed_volume", "runup", "piston_x", "max_speed", "penetration",
+               "kinetic_energy"]
     crossed = np.zeros(n_fluid, dtype=bool)  # fluid that has ever been landward of the barrier's seaward face
     best = {"runup": -math.inf, "t": 0.0, "state": None}
 
     def top_elevation(x, sel):
         return float(x[sel, 1].max()) + 0.5 * dx - ge.level if sel.any() else math.nan
 
-    def record(s):
+    def record(s):  # one row, collected (and checkpointed) by run_simulation as out.rows
         x = s.pa.x[fluid]
         face = float(s.pa.x[piston, 0].max()) + 0.5 * dx
-        hist["t"].append(s.t)
+        row = {"t": s.t}
         for c, xg in zip(cols, gauges):
-            hist[c].append(top_elevation(x, np.abs(x[:, 0] - xg) <= dx))
+            row[c] = top_elevation(x, np.abs(x[:, 0] - xg) <= dx)
         crossed[x[:, 0] > x_face] = True
-        hist["overtopped_volume"].append(float(np.count_nonzero(crossed)) * dx**2)
-        hist["landed_volume"].append(float(np.count_nonzero(x[:, 0] > x_back)) * dx**2)
+        row["overtopped_volume"] = float(np.count_nonzero(crossed)) * dx**2
+        row["landed_volume"] = float(np.count_nonzero(x[:, 0] > x_back)) * dx**2
         runup = top_elevation(x, (x[:, 0] >= x_face - 2.0 * h) & (x[:, 0] <= x_back))
-        hist["runup"].append(runup)
-        hist["piston_x"].append(face)
-        hist["max_speed"].append(float(np.linalg.norm(s.pa.v[fluid], axis=1).max()))
-        hist["penetration"].append(penetration(x, s.pa.x[~fluid], dx))
-        hist["kinetic_energy"].append(s.kinetic_energy())
+        row.update(runup=runup, piston_x=face, max_speed=float(np.linalg.norm(s.pa.v[fluid], axis=1).max()),
+                   penetration=penetration(x, s.pa.x[~fluid], dx), kinetic_energy=s.kinetic_energy())
         if runup > best["runup"]:  # keep the state at the highest run-up for the picture
             state = Particles(**{k: a.copy() for k, a in s.pa.arrays().items()})
             best.update(runup=runup, t=s.t, state=state)
+        return row
 
-    out = run_simulation(sim, cfg.t_end, cfg.output_every or 0.02, record, out_dir, vtk, progress, desc=NAME)
-    g = pd.DataFrame(hist)
+    out = run_simulation(sim, cfg.t_end, cfg.output_every or 0.02, record, out_dir, vtk, progress, desc=NAME,
+                         keep={"crossed": crossed, "best": best})
+    g = pd.DataFrame(out.rows, columns=columns)
     metrics = {"overtopped_volume": float(g.overtopped_volume.iloc[-1]),
                "landed_volume": float(g.landed_volume.iloc[-1]),
                "max_runup": float(np.nanmax(g.runup)) if g.runup.notna().any() else math.nan,

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .io import write_json
+from .io import write_csv, write_json
 
 
 @dataclass
@@ -47,7 +47,7 @@ class CaseResult:
         out.mkdir(parents=True, exist_ok=True)
         for name, df in self.series.items():
             if isinstance(df, pd.DataFrame):
-                df.to_csv(out / name, index=False, float_format="%.10g")
+                write_csv(out / name, df)
         write_json(out / "metrics.json", self.metrics_json())
         return out
 

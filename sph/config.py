@@ -19,10 +19,21 @@ class ConfigError(ValueError):
     """Bad input: one line naming the parameter and the rule it breaks."""
 
 
+# Magnitudes a number of the physical world in SI units takes (issue 17): a non-zero float
+# parameter outside 1e-12..1e12, or an integer above 1e6 without a declared max, is a typo or a
+# probe for overflow (rho = 1e-300 made p / rho^2 overflow and the metrics NaN; t_end = 1e308
+# overflowed the output count); param(..., magnitude=(lo, hi)) widens it for a parameter.
+MAGNITUDE = (1e-12, 1e12)
+INT_MAX = 10**6
+# A run whose step count would exceed this is refused before it starts (a lower bound on the
+# count, from the case's own dt limits; 1e8 steps of the smallest scene take about a day).
+MAX_STEPS = 10**8
+
+
 def param(default, *, help: str = "", positive: bool = False, min=None, max=None, choices=None,
-          nonnegative: bool = False):
+          nonnegative: bool = False, magnitude=MAGNITUDE):
     return field(default=default, metadata=dict(help=help, positive=positive, min=min, max=max,
-                                                choices=choices, nonnegative=nonnegative))
+                                                choices=choices, nonnegative=nonnegative, magnitude=magnitude))
 
 
 @dataclass(frozen=True)
@@ -119,11 +130,71 @@ def validate(cfg) -> None:
                 raise ConfigError(f"parameter '{f.name}' must be >= {md['min']:g}, got {v:g}")
             if md.get("max") is not None and v > md["max"]:
                 raise ConfigError(f"parameter '{f.name}' must be <= {md['max']:g}, got {v:g}")
-        elif t in (float, int):
+            lo, hi = md.get("magnitude") or MAGNITUDE
+            if t is float and v != 0 and not lo <= abs(v) <= hi:
+                raise ConfigError(f"parameter '{f.name}' must lie within {lo:g}..{hi:g} in magnitude "
+                                  f"(SI units), got {v:g}")
+            if t is int and md.get("max") is None and abs(v) > INT_MAX:
+                raise ConfigError(f"parameter '{f.name}' must be at most {INT_MAX:g}, got {v:g}")
+        elif t in (float, int) or (t is bool and not isinstance(v, bool)):
             raise ConfigError(f"parameter '{f.name}' must be {_type_name(t)}, got {v!r}")
+        elif t is str and not isinstance(v, str):
+            raise ConfigError(f"parameter '{f.name}' must be a string, got {v!r}")
+        if t is int and isinstance(v, float) and v != int(v):
+            raise ConfigError(f"parameter '{f.name}' must be an integer, got {v!r}")
         if md.get("choices") is not None and v not in md["choices"]:
             raise ConfigError(f"parameter '{f.name}' must be one of {'|'.join(md['choices'])}, got {v!r}")
     cfg.check()
+    if isinstance(cfg, StepConfig):
+        check_steps(cfg)
+
+
+def _resolved(cfg):
+    return cfg.resolved() if hasattr(cfg, "resolved") else cfg
+
+
+def steps_estimate(cfg) -> tuple[float, str]:
+    """A lower bound on a time-stepping run's step count, and the parameter that sets it.
+
+    The step is at most each limit the configuration alone fixes (sph.integrate.time_step:
+    acoustic cfl h / c0, viscous 0.125 h^2 / nu, diffusive 0.1 h^2 / alpha; a fixed ``dt``
+    is the step), and every output time is hit by a step, so the run takes at least
+    t_end / min(limits) and t_end / output_every steps.  Duck-typed over what a Config
+    exposes (``resolved()``, ``end_time``, ``output_interval``, ``c0``, ``nu``,
+    ``diffusivities()``), so a new case is covered without code here."""
+    r = _resolved(cfg)
+    t_end = float(getattr(r, "end_time", r.t_end))
+    out = float(getattr(r, "output_interval", r.output_every) or 0.0)
+    h = float(r.h)
+    if r.dt > 0:
+        steps, name = t_end / r.dt, "dt"
+    else:
+        limits = {}
+        c0 = float(getattr(r, "c0", 0.0) or 0.0)
+        if c0 > 0:
+            limits["cfl"] = r.cfl * h / c0
+        nu = getattr(r, "nu", 0.0)
+        if isinstance(nu, (int, float)) and nu > 0:
+            limits["nu"] = 0.125 * h * h / nu
+        if hasattr(r, "diffusivities"):
+            limits["dx"] = 0.1 * h * h / max(r.diffusivities())
+        if not limits:
+            return (t_end / out if out > 0 else 0.0), "output_every"
+        name = min(limits, key=limits.get)
+        steps = t_end / limits[name]
+        # a tiny cfl names cfl; otherwise the run is long because t_end is
+        name = "cfl" if name == "cfl" and r.cfl < 0.01 else "t_end"
+    if out > 0 and t_end / out > steps:
+        return t_end / out, "output_every"
+    return steps, name
+
+
+def check_steps(cfg) -> None:
+    """Refuse a run whose step count would be absurd, before any computing (like check_memory)."""
+    steps, name = steps_estimate(cfg)
+    if not steps <= MAX_STEPS:  # also catches inf and nan
+        raise ConfigError(f"parameter '{name}' ({getattr(_resolved(cfg), name):g}) makes the run take at least "
+                          f"{steps:.3g} steps, more than {MAX_STEPS:.0e}: raise cfl or dt, or shorten t_end")
 
 
 def check_memory(n_particles: float, dim: int, what: str = "dx") -> None:

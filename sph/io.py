@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import tempfile
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
@@ -26,10 +28,50 @@ def _jsonable(v):
     return v
 
 
-def write_json(path: Path, obj: dict) -> None:
+def atomic_write(path, data) -> Path:
+    """Write ``data`` (str or bytes) to ``path`` so that a reader, or a run killed at any instant,
+    sees the old file or the new one, never part of one: a temporary file in the same folder,
+    flushed and fsynced, then renamed over ``path`` (rename is atomic within a file system),
+    then the folder fsynced so the rename itself survives a power cut."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(_jsonable(obj), indent=2, sort_keys=False) + "\n")
+    raw = data.encode() if isinstance(data, str) else data
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(raw)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    try:
+        dfd = os.open(path.parent, os.O_RDONLY)
+    except OSError:  # some systems cannot open a folder; the rename stands anyway
+        return path
+    try:
+        os.fsync(dfd)
+    except OSError:
+        pass
+    finally:
+        os.close(dfd)
+    return path
+
+
+def write_json(path: Path, obj: dict) -> None:
+    atomic_write(path, json.dumps(_jsonable(obj), indent=2, sort_keys=False) + "\n")
+
+
+def write_csv(path: Path, df) -> None:
+    """A DataFrame as CSV (header row, 10 significant digits), written atomically."""
+    atomic_write(path, df.to_csv(index=False, float_format="%.10g"))
+
+
+def _fsync_rename(tmp: Path, path: Path) -> None:
+    with open(tmp, "rb+") as f:
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
 
 
 class VtkSeries:
@@ -61,7 +103,10 @@ class VtkSeries:
         for k, a in (extra or {}).items():
             cloud.point_data[k] = a
         fname = f"{self.name}_{len(self.frames):05d}.vtp"
-        cloud.save(self.dir / fname, binary=True)
+        # complete or absent: VTK writes to a hidden temporary name, fsync + rename makes it the frame
+        tmp = self.dir / f".{fname}.tmp.vtp"
+        cloud.save(tmp, binary=True)
+        _fsync_rename(tmp, self.dir / fname)
         self.frames.append((t, fname))
         self._write_pvd()
         return self.dir / fname
@@ -71,4 +116,4 @@ class VtkSeries:
             f'    <DataSet timestep="{t:.9g}" group="" part="0" file={quoteattr(f)}/>' for t, f in self.frames)
         xml = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
                f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
-        (self.dir / f"{self.name}.pvd").write_text(xml)
+        atomic_write(self.dir / f"{self.name}.pvd", xml)

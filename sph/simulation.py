@@ -426,10 +426,12 @@ class Simulation:
             raise SimulationDiverged(self.step_no, self.t, f"{CHECK_REASONS[code]} at particle {i}{detail}")
 
     def run(self, t_end: float, output_every: float = 0.0, on_output=None, progress: bool = True,
-            max_steps: int = 10**9, desc: str = "sph") -> RunStats:
+            max_steps: int = 10**9, desc: str = "sph", after_step=None) -> RunStats:
         """Step to t_end, calling ``on_output(sim)`` at t = 0, every ``output_every`` seconds
         (hit exactly) and at t_end.  Raises :class:`SimulationDiverged` on failure, after
-        the outputs written so far."""
+        the outputs written so far.  ``after_step(sim)`` runs after each step and its outputs;
+        True stops the run there (sph.checkpoint: checkpoints, SIGINT/SIGTERM).  A simulation
+        restored by :meth:`load_state` continues with the first output after its t."""
         from tqdm import tqdm
 
         t_wall = time.perf_counter()
@@ -441,11 +443,11 @@ class Simulation:
             raise SimulationDiverged(self.step_no, self.t, str(e)) from None
         outs = [] if output_every <= 0 else list(np.arange(1, int(t_end / output_every + 1e-9) + 1) * output_every)
         outs = [t for t in outs if t < t_end * (1 - 1e-12)] + [t_end]
-        if on_output is not None:
+        if on_output is not None and self.step_no == 0:
             t0 = time.perf_counter()
             on_output(self)
             self._timed("output", t0)
-        k_out = 0
+        k_out = int(np.searchsorted(outs, self.t, side="right"))  # 0 unless restored mid-run
         bar = tqdm(total=t_end, unit="s", desc=desc, delay=2.0, disable=not progress, leave=False,
                    bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.4g}/{total:.4g} s [{elapsed}<{remaining}]{postfix}")
         try:
@@ -477,6 +479,8 @@ class Simulation:
                 bar.update(dt)
                 if self.step_no % 200 == 0:
                     bar.set_postfix_str(f"step {self.step_no}, dt {dt:.2e}", refresh=False)
+                if after_step is not None and after_step(self):  # checkpoint / stop request
+                    break
         finally:
             bar.close()
             self.stats.n_steps = self.step_no
@@ -491,3 +495,54 @@ class Simulation:
 
     def fluid_mass(self) -> float:
         return float(np.sum(self.pa.m[self.pa.fluid]))
+
+    # ---------------------------------------------------------------- checkpoint state (issue 17)
+    def state(self) -> dict:
+        """Everything the next step reads, as host copies: ``load_state`` of it on a Simulation
+        built the same way continues bit for bit.  Particle arrays (and their extra arrays),
+        acc/drho/dH/L, PEC's x0/v0/rho0, t, step_no, the Verlet list with the positions it was
+        built at (rebuilding it would order the pairs, hence the sums, the same way, but storing
+        it costs little and needs no argument), the statistics, and the running numbers (int/float
+        attributes) of the force hooks, e.g. a heat ledger's accumulated heat."""
+        if self.backend == "cuda":
+            self.to_host()
+        cp = np.copy
+        return {"n": self.pa.n, "integrator": self.integrator, "t": self.t, "step_no": self.step_no,
+                "pa": {k: cp(a) for k, a in self.pa.arrays().items()},
+                "pa_extra": {k: cp(a) for k, a in self.pa.extra.items() if isinstance(a, np.ndarray)},
+                "acc": cp(self.acc), "drho": cp(self.drho), "dH": cp(self.dH), "L": cp(self.L),
+                "x0": cp(self._x0), "v0": cp(self._v0), "rho0": cp(self._rho0),
+                "nbrs": None if self._nbrs is None else tuple(cp(a) for a in self._nbrs),
+                "x_built": None if self._x_built is None else cp(self._x_built), "n_builds": self.n_builds,
+                "stats": {k: (dict(v) if isinstance(v, dict) else v) for k, v in vars(self.stats).items()},
+                "hooks": [{k: v for k, v in vars(h).items() if type(v) in (int, float, bool)}
+                          if hasattr(h, "__dict__") else {} for h in self.force_hooks]}
+
+    def load_state(self, d: dict) -> None:
+        """Restore :meth:`state` into this Simulation (same scene, physics and integrator)."""
+        if d["n"] != self.pa.n or d["integrator"] != self.integrator or len(d["hooks"]) != len(self.force_hooks):
+            raise ValueError(f"checkpoint of {d['n']} particles ({d['integrator']}) does not fit this "
+                             f"simulation of {self.pa.n} ({self.integrator})")
+        if self.backend == "cuda":
+            raise ValueError("restart on the cuda backend is not supported; restart with --backend cpu")
+        # in place: whoever holds a particle array (a case's closure, a hook) sees the restored values
+        def put(get, set_, k, src):
+            dst = get(k)
+            if isinstance(dst, np.ndarray) and dst.shape == src.shape and dst.dtype == src.dtype:
+                dst[...] = src
+            else:
+                set_(k, np.array(src))
+
+        for k, a in d["pa"].items():
+            put(lambda k: getattr(self.pa, k), lambda k, a: setattr(self.pa, k, a), k, a)
+        for k, a in d["pa_extra"].items():
+            put(self.pa.extra.get, self.pa.extra.__setitem__, k, a)
+        for k in ("acc", "drho", "dH", "L", "x0", "v0", "rho0"):
+            name = k if k in ("acc", "drho", "dH", "L") else f"_{k}"
+            put(lambda n: getattr(self, n), lambda n, a: setattr(self, n, a), name, d[k])
+        self.t, self.step_no, self.n_builds = d["t"], d["step_no"], d["n_builds"]
+        self._nbrs = None if d["nbrs"] is None else tuple(np.array(a) for a in d["nbrs"])
+        self._x_built = None if d["x_built"] is None else np.array(d["x_built"])
+        self.stats = RunStats(**d["stats"])
+        for h, numbers in zip(self.force_hooks, d["hooks"]):
+            vars(h).update(numbers)

@@ -1,0 +1,126 @@
+"""Checkpoints, restarts and clean stops of ``sph run``.
+
+A run's control (:func:`control`, installed by the CLI around ``case.run``) says where the run
+writes, how often it checkpoints (seconds of wall time) and whether it restarts; it also turns
+SIGINT and SIGTERM into a *stop request* that the step loop honours at the end of the current
+step (``Simulation.run(after_step=...)``), so a stopped run leaves a consistent state behind.
+
+``cases._common.run_simulation`` writes the checkpoint: ``DIR/checkpoint/state.pkl`` holds
+``Simulation.state()`` (particles, forces, integrator stage, clock, Verlet list, statistics),
+the case's measurement rows and the arrays it keeps between outputs, and the VTK frames written
+so far; ``DIR/checkpoint/run.json`` the case name and its configuration, so ``sph run --restart
+DIR`` needs nothing else.  Every file is written to a temporary name, fsynced and renamed
+(:func:`sph.io.atomic_write`), so a run killed at any instant (even by SIGKILL) leaves either
+the previous checkpoint or the new one, never half of one.
+
+A checkpoint is a pickle: restart only from folders you trust, as you would run their code.
+"""
+from __future__ import annotations
+
+import json
+import pickle
+import signal
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .io import atomic_write
+
+DEFAULT_EVERY_S = 600.0          # issue 17: a checkpoint every 10 minutes of wall time by default
+EXIT_SIGNAL = {signal.SIGINT: 130, signal.SIGTERM: 143}   # 128 + signal number, the shell convention
+STATE_FILE, RUN_FILE = "state.pkl", "run.json"
+
+
+@dataclass
+class Control:
+    """What ``sph run`` asked of the run now in progress."""
+
+    out_dir: Path
+    every_s: float = DEFAULT_EVERY_S
+    restart: bool = False
+    stop_signal: int | None = None        # the signal that asked the run to stop, if any
+    n_written: int = 0                    # checkpoints written by this process
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def dir(self) -> Path:
+        return Path(self.out_dir) / "checkpoint"
+
+    def exit_code(self) -> int:
+        return EXIT_SIGNAL.get(self.stop_signal, 130)
+
+
+_ACTIVE: list[Control | None] = [None]
+
+
+def active() -> Control | None:
+    """The control of the run in progress (None outside ``sph run``: no checkpoints, no signals)."""
+    return _ACTIVE[0]
+
+
+@contextmanager
+def control(out_dir, every_s: float = DEFAULT_EVERY_S, restart: bool = False):
+    """Install a run control and the SIGINT/SIGTERM stop handlers for the duration of a run."""
+    ctl = Control(Path(out_dir), every_s, restart)
+
+    def request_stop(signum, frame):
+        if ctl.stop_signal is not None:   # a second signal: stop now, the checkpoint may be older
+            raise KeyboardInterrupt
+        ctl.stop_signal = signum
+
+    old = {s: signal.signal(s, request_stop) for s in EXIT_SIGNAL}
+    _ACTIVE[0] = ctl
+    try:
+        yield ctl
+    finally:
+        _ACTIVE[0] = None
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def write_run_info(out_dir, case: str, config: dict, vtk: bool) -> None:
+    """DIR/checkpoint/run.json: what ``--restart DIR`` rebuilds the run from."""
+    d = Path(out_dir) / "checkpoint"
+    d.mkdir(parents=True, exist_ok=True)
+    atomic_write(d / RUN_FILE, json.dumps({"case": case, "config": config, "vtk": bool(vtk)}, indent=2) + "\n")
+
+
+def read_run_info(out_dir) -> dict:
+    """The case, configuration and options of the run checkpointed in DIR (raises FileNotFoundError,
+    ValueError on a malformed file)."""
+    info = json.loads((Path(out_dir) / "checkpoint" / RUN_FILE).read_text())
+    if not isinstance(info, dict) or not isinstance(info.get("case"), str) or not isinstance(info.get("config"), dict):
+        raise ValueError("run.json must hold an object with 'case' and 'config'")
+    return info
+
+
+def save(out_dir, payload: dict) -> Path:
+    """Write DIR/checkpoint/state.pkl atomically."""
+    d = Path(out_dir) / "checkpoint"
+    d.mkdir(parents=True, exist_ok=True)
+    return atomic_write(d / STATE_FILE, pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
+
+
+def load(out_dir) -> dict:
+    return pickle.loads((Path(out_dir) / "checkpoint" / STATE_FILE).read_bytes())
+
+
+class StepWatch:
+    """The ``after_step`` of one run: checkpoint every ``every_s`` seconds of wall time, and on a
+    stop request checkpoint and tell the step loop to stop (returns True)."""
+
+    def __init__(self, ctl: Control, write):
+        self.ctl, self.write = ctl, write
+        self.last = time.perf_counter()
+
+    def __call__(self, sim) -> bool:
+        ctl = self.ctl
+        if ctl.stop_signal is not None:
+            self.write(sim)
+            return True
+        now = time.perf_counter()
+        if now - self.last >= ctl.every_s:
+            self.write(sim)
+            self.last = now
+        return False
