@@ -74,13 +74,16 @@ def run_simulation(sim, t_end: float, output_every: float, on_output=None, out_d
         if series is not None:
             series.write(s.pa, s.t, vtk_extra(s) if vtk_extra else None)
 
-    def write_checkpoint(s):
-        checkpoint.save(out_dir, {"sim": s.state(), "rows": rows, "keep": keep,
-                                  "vtk_frames": list(series.frames) if series is not None else []})
-        ctl.n_written += 1
+    k_run = 0
+    if ctl is not None:
+        k_run, ctl.n_runs = ctl.n_runs, ctl.n_runs + 1
 
-    if ctl is not None and ctl.restart:
-        saved = checkpoint.load(out_dir)
+    def write_checkpoint(s):
+        checkpoint.save(ctl, k_run, {"sim": s.state(), "rows": rows, "keep": keep,
+                                     "vtk_frames": list(series.frames) if series is not None else []})
+
+    saved = checkpoint.load(out_dir, k_run) if (ctl is not None and ctl.restart) else None
+    if saved is not None:  # a simulation that had finished before the stop ends at once, its rows restored
         sim.load_state(saved["sim"])
         rows.extend(saved["rows"])
         _restore_in_place(keep, saved["keep"])
@@ -95,6 +98,8 @@ def run_simulation(sim, t_end: float, output_every: float, on_output=None, out_d
         if ctl is not None and ctl.stop_signal is not None:
             status, reason = "interrupted", (f"stopped by signal {ctl.stop_signal} at step {sim.step_no}, "
                                              f"t = {sim.t:.6g} s; continue with sph run --restart {out_dir}")
+        elif ctl is not None:  # a later simulation of the case may yet be stopped: keep this one's end
+            write_checkpoint(sim)
     except SimulationDiverged as e:
         status, reason = "diverged", str(e)
         if series is not None:  # the last state, to see what blew up

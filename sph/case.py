@@ -8,6 +8,8 @@ number in the report is the number the tests check.
 from __future__ import annotations
 
 import dataclasses
+import math
+import numbers
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -32,14 +34,31 @@ class CaseResult:
     extra: dict = field(default_factory=dict)      # arrays for plots (not written)
     backend: str = field(default_factory=lambda: _backend())  # cpu | cuda: where the run stepped
 
+    def __post_init__(self):
+        # issue 17: an infinite metric is an overflow, not a result; a run that made one did not
+        # end "ok" (NaN metrics of an ok run are "not measured", see metrics_json)
+        bad = [k for k, v in self.metrics.items() if _is_number(v) and math.isinf(v)]
+        if self.status == "ok" and bad:
+            self.status = "diverged"
+            self.reason = f"metric '{bad[0]}' is infinite: the computation overflowed"
+
+    def not_measured(self) -> list[str]:
+        """Metrics that are NaN: what this run could not measure (e.g. the front at T = 2.5 in a
+        run that ends at T = 1)."""
+        return [k for k, v in self.metrics.items() if _is_number(v) and math.isnan(v)]
+
     def metrics_json(self) -> dict:
         out = {"case": self.case, "status": self.status, "params": self.params,
                "n_particles": int(self.n_particles), "n_steps": int(self.n_steps),
                "wall_time_s": float(self.wall_time_s), "backend": self.backend}
         if self.reason:
             out["reason"] = self.reason
+        missing = set(self.not_measured())
+        if missing:  # absent, never a NaN beside status "ok"; the names say what was not measured
+            out["not_measured"] = sorted(missing)
         for k, v in self.metrics.items():
-            out[k] = v
+            if k not in missing:
+                out[k] = v
         return out
 
     def write(self, out_dir) -> Path:
@@ -50,6 +69,10 @@ class CaseResult:
                 write_csv(out / name, df)
         write_json(out / "metrics.json", self.metrics_json())
         return out
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
 
 
 def _backend() -> str:

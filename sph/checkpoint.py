@@ -40,8 +40,10 @@ class Control:
     every_s: float = DEFAULT_EVERY_S
     restart: bool = False
     stop_signal: int | None = None        # the signal that asked the run to stop, if any
+    stop_at_step: int | None = None       # stop as SIGINT would once this step is done (scripts, tests)
+    info: dict = field(default_factory=dict)   # case, config, vtk: written beside the state (run.json)
     n_written: int = 0                    # checkpoints written by this process
-    extra: dict = field(default_factory=dict)
+    n_runs: int = 0                       # run_simulation calls so far (a case may run several)
 
     @property
     def dir(self) -> Path:
@@ -60,9 +62,10 @@ def active() -> Control | None:
 
 
 @contextmanager
-def control(out_dir, every_s: float = DEFAULT_EVERY_S, restart: bool = False):
+def control(out_dir, every_s: float = DEFAULT_EVERY_S, restart: bool = False, info: dict | None = None,
+            stop_at_step: int | None = None):
     """Install a run control and the SIGINT/SIGTERM stop handlers for the duration of a run."""
-    ctl = Control(Path(out_dir), every_s, restart)
+    ctl = Control(Path(out_dir), every_s, restart, info=dict(info or {}), stop_at_step=stop_at_step)
 
     def request_stop(signum, frame):
         if ctl.stop_signal is not None:   # a second signal: stop now, the checkpoint may be older
@@ -95,15 +98,37 @@ def read_run_info(out_dir) -> dict:
     return info
 
 
-def save(out_dir, payload: dict) -> Path:
-    """Write DIR/checkpoint/state.pkl atomically."""
-    d = Path(out_dir) / "checkpoint"
+def _state_path(out_dir, k: int) -> Path:
+    """The k-th simulation of a case (most run one; some run a second, e.g. a comparison form)."""
+    return Path(out_dir) / "checkpoint" / (STATE_FILE if k == 0 else f"state_{k}.pkl")
+
+
+def save(ctl: Control, k: int, payload: dict) -> Path:
+    """Write the k-th simulation's checkpoint (and run.json once) atomically."""
+    d = ctl.dir
     d.mkdir(parents=True, exist_ok=True)
-    return atomic_write(d / STATE_FILE, pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
+    if ctl.info and not (d / RUN_FILE).exists():
+        write_run_info(ctl.out_dir, ctl.info["case"], ctl.info["config"], ctl.info.get("vtk", False))
+    path = atomic_write(_state_path(ctl.out_dir, k), pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
+    ctl.n_written += 1
+    return path
 
 
-def load(out_dir) -> dict:
-    return pickle.loads((Path(out_dir) / "checkpoint" / STATE_FILE).read_bytes())
+def load(out_dir, k: int = 0) -> dict | None:
+    """The k-th simulation's checkpoint, None when that simulation had not started."""
+    p = _state_path(out_dir, k)
+    return pickle.loads(p.read_bytes()) if p.exists() else None
+
+
+def has_state(out_dir) -> bool:
+    return _state_path(out_dir, 0).exists()
+
+
+def discard(out_dir) -> None:
+    """Remove DIR/checkpoint/ once a run has finished (ok or diverged): nothing left to continue."""
+    import shutil
+
+    shutil.rmtree(Path(out_dir) / "checkpoint", ignore_errors=True)
 
 
 class StepWatch:
@@ -116,6 +141,8 @@ class StepWatch:
 
     def __call__(self, sim) -> bool:
         ctl = self.ctl
+        if ctl.stop_at_step is not None and sim.step_no >= ctl.stop_at_step and ctl.stop_signal is None:
+            ctl.stop_signal = signal.SIGINT
         if ctl.stop_signal is not None:
             self.write(sim)
             return True

@@ -47,13 +47,71 @@ def cmd_cases(args) -> int:
     return EXIT_OK
 
 
-def cmd_run(args) -> int:
+# ---------------------------------------------------------------- run: output folder, checkpoints (issue 17)
+def check_writable(out: Path, what: str = "--out") -> None:
+    """Refuse an output folder that cannot be created or written, before any computing."""
+    import tempfile
+
     from sph.config import ConfigError
 
     try:
-        mod, cfg = build_config(args.case, args.set, args.quick)
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as e:
+        raise ConfigError(f"{what} {out}: cannot write there ({e.strerror or e})") from None
+
+
+def restart_config(args):
+    """(module, config, out, vtk) of the run checkpointed in --restart DIR (raises ConfigError)."""
+    from cases import get_case
+    from sph import checkpoint
+    from sph.config import ConfigError, validate
+
+    out = Path(args.restart)
+    if args.set or args.quick or args.out:
+        raise ConfigError("--restart DIR reads the case and its configuration from DIR: drop --set, --quick and --out")
+    try:
+        info = checkpoint.read_run_info(out)
+    except (OSError, ValueError) as e:
+        raise ConfigError(f"--restart {out}: no readable checkpoint there ({e})") from None
+    if not checkpoint.has_state(out):
+        raise ConfigError(f"--restart {out}: the checkpoint holds no saved state yet")
+    if args.case and args.case.replace("_", "-") != info["case"]:
+        raise ConfigError(f"--restart {out}: it holds a run of case {info['case']!r}, not {args.case!r}")
+    mod = get_case(info["case"])
+    try:
+        cfg = mod.Config(**{k: tuple(v) if isinstance(v, list) else v for k, v in info["config"].items()})
+    except TypeError as e:
+        raise ConfigError(f"--restart {out}: its configuration does not fit case {info['case']} ({e})") from None
+    validate(cfg)
+    return mod, cfg, out, bool(info.get("vtk"))
+
+
+def cmd_run(args) -> int:
+    import dataclasses
+    import math
+
+    from sph import checkpoint
+    from sph.config import ConfigError
+
+    try:
+        if args.restart:
+            mod, cfg, out, vtk = restart_config(args)
+        else:
+            if not args.case:
+                raise ConfigError("run: name a CASE (or --restart DIR)")
+            mod, cfg = build_config(args.case, args.set, args.quick)
+            out, vtk = (Path(args.out) if args.out else Path("out") / args.case), args.vtk
+        every = args.checkpoint_every
+        if not (math.isfinite(every) and every >= 0):
+            raise ConfigError(f"--checkpoint-every must be a number of seconds >= 0, got {every:g}")
+        if (args.restart or every != checkpoint.DEFAULT_EVERY_S) and args.backend == "cuda":
+            raise ConfigError("--checkpoint-every and --restart run on the cpu backend only")
+        check_writable(out)
     except ConfigError as e:
         return _fail(str(e))
+    run_info = {"case": mod.NAME, "config": dataclasses.asdict(cfg), "vtk": vtk}
     if args.backend == "cuda":
         from sph.cuda import unavailable_reason
         from sph.simulation import set_default_backend
@@ -62,17 +120,22 @@ def cmd_run(args) -> int:
         if reason:
             return _fail(f"--backend cuda: {reason}")
         set_default_backend("cuda")
-    out = Path(args.out) if args.out else Path("out") / args.case
-    res = mod.run(cfg, out_dir=out, vtk=args.vtk, progress=not args.no_progress)
-    res.write(out)
-    if args.vtk and res.status == "ok" and not args.no_render:
+    with checkpoint.control(out, every or math.inf, restart=bool(args.restart), info=run_info) as ctl:
+        res = mod.run(cfg, out_dir=out, vtk=vtk, progress=not args.no_progress)
+        res.write(out)
+    if res.status == "interrupted":
+        print(f"{mod.NAME}: interrupted at step {res.n_steps}; checkpoint and partial metrics in {out} "
+              f"(continue with: sph run --restart {out})", file=sys.stderr)
+        return ctl.exit_code()
+    checkpoint.discard(out)  # finished: DIR holds what an uninterrupted run writes
+    if vtk and res.status == "ok" and not args.no_render:
         try:
             from sph.render import render_case_media
 
             render_case_media(out)
         except Exception as e:  # noqa: BLE001 - pictures are a convenience, never a failure
             print(f"sph: note: could not render pictures: {e}", file=sys.stderr)
-    print(f"{args.case}: {res.status}, {res.n_particles} particles, {res.n_steps} steps, "
+    print(f"{mod.NAME}: {res.status}, {res.n_particles} particles, {res.n_steps} steps, "
           f"{res.wall_time_s:.1f} s -> {out / 'metrics.json'}")
     if res.status != "ok":
         print(f"sph: {res.reason}", file=sys.stderr)
@@ -106,7 +169,7 @@ def make_parser() -> argparse.ArgumentParser:
     c.set_defaults(func=cmd_cases)
 
     r = sub.add_parser("run", help="run one case and write DIR/metrics.json")
-    r.add_argument("case")
+    r.add_argument("case", nargs="?", help="case name (not needed with --restart)")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a parameter")
     r.add_argument("--quick", action="store_true", help="the coarse CI configuration")
     r.add_argument("--out", metavar="DIR", help="output folder (default out/CASE)")
@@ -115,6 +178,9 @@ def make_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.add_argument("--backend", default="cpu", choices=("cpu", "cuda"),
                    help="where the passes run (cuda: numba-cuda kernels of the same row functions)")
+    r.add_argument("--checkpoint-every", type=float, default=600.0, metavar="SECONDS",
+                   help="checkpoint into DIR/checkpoint/ every SECONDS of wall time (default 600; 0 = never)")
+    r.add_argument("--restart", metavar="DIR", help="continue the run checkpointed in DIR (case and config from DIR)")
     r.set_defaults(func=cmd_run)
 
     v = sub.add_parser("verify", help="run every case, write the report, check thresholds")
