@@ -515,7 +515,7 @@ class Simulation:
                 "nbrs": None if self._nbrs is None else tuple(cp(a) for a in self._nbrs),
                 "x_built": None if self._x_built is None else cp(self._x_built), "n_builds": self.n_builds,
                 "stats": {k: (dict(v) if isinstance(v, dict) else v) for k, v in vars(self.stats).items()},
-                "hooks": [{k: v for k, v in vars(h).items() if type(v) in (int, float, bool)}
+                "hooks": [{k: v for k, v in vars(h).items() if isinstance(v, (int, float, np.integer, np.floating))}
                           if hasattr(h, "__dict__") else {} for h in self.force_hooks]}
 
     def load_state(self, d: dict) -> None:
