@@ -63,3 +63,12 @@ def test_stopped_and_restarted_equals_uninterrupted(scene, tmp_path):
     assert _metrics(res) == _metrics(ref)
     for name, df in ref.series.items():
         assert (out / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
+
+
+def test_same_run_twice_is_bit_identical(tmp_path):
+    """Determinism (item 6): positions, velocities, densities, rows and metrics of two runs."""
+    cfg = dataclasses.replace(dam_break_2d.Config.quick(), **SCENES["dam-break kdk"][1])
+    (r1, f1), (r2, f2) = (_run(dam_break_2d, cfg, tmp_path / f"r{k}") for k in (1, 2))
+    for k in ("x", "v", "rho", "p"):
+        np.testing.assert_array_equal(f1["sim"]["pa"][k], f2["sim"]["pa"][k], err_msg=k)
+    assert f1["rows"] == f2["rows"] and _metrics(r1) == _metrics(r2)
