@@ -10,8 +10,8 @@ length of the verification runs.
   seabed) with the piston held still for 10 s: no spurious wave above a stated height at the
   gauges.
 
-The bounds are in ``reports/thresholds.toml`` under the pseudo-cases ``long-run:hydrostatic-hold``
-and ``long-run:basin-at-rest``; the slow tests (``tests/test_robust_long.py``) and the report's
+The bounds are in ``reports/thresholds.toml`` under the pseudo-cases ``hydrostatic-bowl/long-run-20s``
+and ``tsunami-bowl/basin-at-rest``; the slow tests (``tests/test_robust_long.py``) and the report's
 "long-run stability" section (:func:`section`) read the same figures from :func:`run_all`.
 """
 from __future__ import annotations
@@ -24,7 +24,7 @@ import numpy as np
 
 HOLD_T_END = 20.0       # s, issue 17
 BASIN_T_END = 10.0      # s, issue 17
-CASES = ("long-run:hydrostatic-hold", "long-run:basin-at-rest")
+CASES = ("hydrostatic-bowl/long-run-20s", "tsunami-bowl/basin-at-rest")
 
 
 def hydrostatic_hold(t_end: float = HOLD_T_END, progress: bool = False, **overrides) -> dict:
