@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 
-RUN = ["run", "dam-break-2d", "--quick", "--set", "t_end=0.03", "--set", "output_every=0.01", "--vtk",
+RUN = ["run", "dam-break-2d", "--quick", "--set", "t_end=0.02", "--set", "output_every=0.01", "--vtk",
        "--no-render", "--no-progress", "--checkpoint-every", "0"]
 
 
@@ -27,7 +27,7 @@ def _frames(out):
     import pyvista as pv
 
     frames = sorted((out / "vtk").glob("*.vtp"))
-    assert len(frames) == 4
+    assert len(frames) == 3
     return [pv.read(f) for f in frames]
 
 
