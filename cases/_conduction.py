@@ -63,7 +63,7 @@ from typing import ClassVar
 import numpy as np
 import pandas as pd
 
-from reference.fipy_conduction import COPPER_PLATE, T_MIN_FRACTION, solve_conduction
+from reference.fipy_conduction import COPPER_PLATE, conduction_reference
 from sph.boundary import wall_layers
 from sph.case import CaseResult, config_params
 from sph.config import ConfigError, StepConfig, check_memory, param
@@ -104,7 +104,8 @@ class ConductionConfig(StepConfig):
                                     "or no particles (truncated kernel)")
     renormalise: bool = param(True, help="divide eq. (10) by its discrete second moment "
                                          "(removes the lattice error)")
-    ref_cells: int = param(400, min=50, help="finite-volume cells of the FiPy reference")
+    ref_cells: int = param(400, min=50, help="finite-volume cells of the FiPy reference's first level "
+                                             "(it refines until accurate at the output times)")
 
     # ------------------------------------------------------------ materials
     def material(self, x):
@@ -178,14 +179,6 @@ class ConductionConfig(StepConfig):
         if round(n) < n_min:
             raise ConfigError(f"parameter 'dx' ({self.spacing:g} m) must leave at least {n_min} particle "
                               f"columns across length ({self.length:g} m); it leaves {n:.3g}")
-        t_min = T_MIN_FRACTION * self.diffusion_time
-        t_first = float(self.output_times()[0])
-        if t_first < t_min * (1 - 1e-9):
-            set_interval = 0 < self.output_every < self.end_time
-            what = "output_every" if set_interval else "t_end"
-            raise ConfigError(f"parameter '{what}': the first output time {t_first:.4g} s is earlier than "
-                              f"{T_MIN_FRACTION:g} length^2/alpha_min = {t_min:.4g} s, where the FiPy "
-                              f"reference is not yet accurate to 0.01 K")
         check_memory(self.n_rows * (n + 2 * self.n_layers), 2)
 
     @classmethod
@@ -360,25 +353,30 @@ class TemperatureGuard:
 
 @lru_cache(maxsize=16)
 def _reference_on_grid(T_left, T_init, length, k, rho, cp, materials, times, n_cells):
-    """FiPy solution sampled on a fine grid (held x = 0 to length, plus the interface), cached:
-    it depends on the physics and the output times only, so every spacing and variant of a sweep
-    shares one solve.  The sample is piecewise linear between FiPy's nodes, which lie on the grid
-    (exactly when the interface is a whole number of cells), so interpolating it is exact."""
+    """FiPy solution, refined until accurate at the output times, sampled on a fine grid (held
+    x = 0 to length, plus the interface), cached: it depends on the physics and the output times
+    only, so every spacing and variant of a sweep shares one solve.  Returns (x, T, error
+    estimate [K], refinement level).  The grid is REF_GRID_PER_CELL samples per first-level cell,
+    so the finer levels' nodes are among them too."""
     extra = dict(materials)
     x = np.linspace(0.0, length, REF_GRID_PER_CELL * n_cells + 1)
     if "interface" in extra:
         x = np.unique(np.append(x, extra["interface"]))
-    T = solve_conduction(x, np.array(times), T_left, T_init, length, k, rho, cp, n_cells=n_cells, **extra)
-    return x, T
+    ref = conduction_reference(x, np.array(times), T_left, T_init, length, k, rho, cp, n_cells=n_cells,
+                               **extra)
+    return x, ref.values, ref.error_estimate, ref.level
 
 
-def reference(cfg: ConductionConfig, x, times) -> tuple[np.ndarray, np.ndarray]:
+def reference(cfg: ConductionConfig, x, times, info: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(T_ref at positions x and times, shape (n_t, n_x); heat taken up per cross-section
-    rho cp int (T_ref - T_init) dx [J/m^2], trapezoidal on each material's part of the grid)."""
+    rho cp int (T_ref - T_init) dx [J/m^2], trapezoidal on each material's part of the grid).
+    ``info``, when given, receives the reference's own error estimate and refinement level."""
     times = np.asarray(times, dtype=float)
     mats = cfg.reference_materials()
-    xg, Tg = _reference_on_grid(cfg.T_left, cfg.T_init, cfg.length, cfg.k, cfg.rho, cfg.cp,
+    xg, Tg, estimate, level = _reference_on_grid(cfg.T_left, cfg.T_init, cfg.length, cfg.k, cfg.rho, cfg.cp,
                                 tuple(sorted(mats.items())), tuple(times.tolist()), cfg.ref_cells)
+    if info is not None:
+        info.update(ref_error_estimate_K=estimate, ref_level=level)
     T = np.array([np.interp(x, xg, row) for row in Tg]).reshape(times.size, np.size(x))
     T[times == 0] = cfg.T_init  # the initial field; x = 0 itself is never a particle position
     edges = [0.0] + ([mats["interface"]] if "interface" in mats else []) + [cfg.length]
@@ -451,7 +449,7 @@ def run_conduction(cfg: ConductionConfig, name: str, out_dir=None, vtk: bool = F
                "max_overshoot_K": guard.overshoot}
     series = {}
     if t.size:
-        T_ref, heat_ref = reference(cfg, x, t)
+        T_ref, heat_ref = reference(cfg, x, t, metrics)
         prof = pd.DataFrame({"t": np.repeat(t, n), "x": np.tile(x, t.size), "T_sph": T_sph.ravel(),
                              "T_ref": T_ref.ravel()})
         if series_fn is not None:

@@ -14,6 +14,13 @@ no-slip ghost velocities.  Physics: viscosity only (Morris et al. 1997, or the p
 kernel Laplacian), no pressure, no density update, no gravity.  Velocities stay along x, so
 each layer slides rigidly and the particles never leave their y.
 
+Errors are given two ways: over u0 (``l2_rel_error_<form>``, ``linf_rel_error_<form>``) and over
+the reference's own peak max|u_ref(t)| at each output time, the worst time counting
+(``l2_error_over_peak_<form>``, ``linf_error_over_peak_<form>``).  The second is what the error is
+worth: with both plates fixed the flow has decayed to about 0.1 u0 by the default t_end.
+The reference refines itself until accurate at the requested times (``ref_error_estimate``, over
+u0), so no output time is refused because of it.
+
 Accuracy (errors relative to u0, Wendland C2, h = 2 dx):
 
 * Morris's regulariser eta^2 = 0.01 h^2 weakens the nearest pairs (r = dx: r^2/(r^2 + eta^2) =
@@ -40,7 +47,7 @@ import numpy as np
 import pandas as pd
 
 from reference.analytic import couette_fixed, couette_moving
-from reference.skfem_couette import T_MIN_FRACTION, solve_couette
+from reference.skfem_couette import couette_reference
 from sph.boundary import wall_layers
 from sph.case import CaseResult, config_params
 from sph.config import ConfigError, StepConfig, check_memory, param
@@ -121,13 +128,6 @@ class CouetteConfig(StepConfig):
         if round(n) < MIN_LAYERS:
             raise ConfigError(f"parameter 'gap' ({self.gap:g} m) must hold at least {MIN_LAYERS} "
                               f"particle layers of dx = {self.spacing:g} m (it holds {n:.3g})")
-        t_min = T_MIN_FRACTION * self.gap**2 / self.nu
-        t_first = float(self.output_times()[0])
-        if t_first < t_min:
-            what = "output_every" if self.output_every > 0 else "t_end"
-            raise ConfigError(f"parameter '{what}': the first output time {t_first:.4g} s is earlier than "
-                              f"{T_MIN_FRACTION:g} gap^2/nu = {t_min:.4g} s, where the reference is not "
-                              f"yet accurate to 1e-4 u0")
         check_memory(self.strip_columns * (n + 2 * wall_layers(self.h, self.spacing)), 2)
 
     @classmethod
@@ -202,14 +202,40 @@ def _layer_table(cfg: CouetteConfig, rec) -> pd.DataFrame:
     return pd.concat(rows, ignore_index=True)
 
 
+def reference(cfg: CouetteConfig, y, times, moving: bool):
+    """(u_ref at the points y for each time, shape (n_t, n_y); the reference's own error estimate
+    [m/s]): scikit-fem refined until two levels agree (:func:`couette_reference`), solved once on
+    the distinct y and cached, so both viscosity forms and the profile table share one solve."""
+    y = np.asarray(y, dtype=float)
+    yu, back = np.unique(y, return_inverse=True)
+    key = (cfg.u0, cfg.gap, cfg.nu, moving, tuple(yu.tolist()), tuple(np.asarray(times, float).tolist()))
+    if key not in _REF_CACHE:
+        _REF_CACHE.clear()   # one scene at a time: keep memory flat over a sweep
+        _REF_CACHE[key] = couette_reference(yu, times, cfg.u0, cfg.gap, cfg.nu, moving)
+    ref = _REF_CACHE[key]
+    return ref.values[:, back.ravel()], ref.error_estimate
+
+
+_REF_CACHE: dict = {}
+
+
 def _errors(cfg: CouetteConfig, rec, moving: bool):
-    """(L2, Linf, per-time table) of every recorded particle against the FE reference at its own y,
-    relative to u0."""
-    u_ref = solve_couette(rec["y"][0], rec["t"], cfg.u0, cfg.gap, cfg.nu, moving)     # (n_t, n_fluid)
+    """Errors of every recorded particle against the reference at its own y: (L2, Linf) over u0,
+    (L2, Linf) over max|u_ref(t)| at each output time, and the per-time table.
+
+    The second pair is what the error is worth: in the fixed-plate case the flow has decayed to
+    about 0.1 u0 by t_end, so an error over u0 looks ten times smaller than it is."""
+    u_ref, _ = reference(cfg, rec["y"][0], rec["t"], moving)                          # (n_t, n_fluid)
     e = (rec["u"] - u_ref) / cfg.u0
+    peak = np.max(np.abs(u_ref), axis=1, keepdims=True)
+    ep = (rec["u"] - u_ref) / peak
     per_t = pd.DataFrame({"t": rec["t"], "l2_rel_error": np.sqrt(np.mean(e * e, axis=1)),
-                          "linf_rel_error": np.max(np.abs(e), axis=1)})
-    return float(np.sqrt(np.mean(e * e))), float(np.max(np.abs(e))), per_t
+                          "linf_rel_error": np.max(np.abs(e), axis=1),
+                          "l2_error_over_peak": np.sqrt(np.mean(ep * ep, axis=1)),
+                          "linf_error_over_peak": np.max(np.abs(ep), axis=1), "u_ref_peak": peak[:, 0]})
+    # over peak: the worst output time counts (the RMS over each time's own scale, then the max)
+    return (float(np.sqrt(np.mean(e * e))), float(np.max(np.abs(e))),
+            float(per_t.l2_error_over_peak.max()), float(per_t.linf_error_over_peak.max()), per_t)
 
 
 def run_couette(cfg: CouetteConfig, name: str, moving: bool, out_dir=None, vtk: bool = False,
@@ -234,8 +260,9 @@ def run_couette(cfg: CouetteConfig, name: str, moving: bool, out_dir=None, vtk: 
     if n_out:
         prof = _layer_table(cfg, main_rec)
         # particles keep their y, so one FE solve on the layer means serves every output time
-        prof["u_ref"] = solve_couette(prof.y.to_numpy()[: cfg.n_layers], main_rec["t"], cfg.u0, cfg.gap,
-                                      cfg.nu, moving).ravel()
+        u_ref, estimate = reference(cfg, prof.y.to_numpy()[: cfg.n_layers], main_rec["t"], moving)
+        prof["u_ref"] = u_ref.ravel()
+        metrics["ref_error_estimate"] = estimate / cfg.u0
         exact = couette_moving if moving else couette_fixed
         prof["u_series"] = exact(prof.y.to_numpy(), prof.t.to_numpy(), cfg.u0, cfg.gap, cfg.nu)
         series["profiles.csv"] = prof
@@ -247,15 +274,19 @@ def run_couette(cfg: CouetteConfig, name: str, moving: bool, out_dir=None, vtk: 
         metrics[f"diverged_{form}"] = int(out.status != "ok")
         if out.status != "ok":
             continue
-        l2, linf, per_t = _errors(cfg, rec, moving)
+        l2, linf, l2_peak, linf_peak, per_t = _errors(cfg, rec, moving)
         metrics[f"l2_rel_error_{form}"] = l2
         metrics[f"linf_rel_error_{form}"] = linf
+        metrics[f"l2_error_over_peak_{form}"] = l2_peak
+        metrics[f"linf_error_over_peak_{form}"] = linf_peak
         per_time.append(per_t.assign(viscosity=form))
         if form != cfg.viscosity and n_out == len(rec["t"]):
             series["profiles.csv"][f"u_sph_{form}"] = _layer_table(cfg, rec).u_sph.to_numpy()
     if main_out.status == "ok":
         metrics["l2_rel_error"] = metrics[f"l2_rel_error_{cfg.viscosity}"]
         metrics["linf_rel_error"] = metrics[f"linf_rel_error_{cfg.viscosity}"]
+        metrics["l2_error_over_peak"] = metrics[f"l2_error_over_peak_{cfg.viscosity}"]
+        metrics["linf_error_over_peak"] = metrics[f"linf_error_over_peak_{cfg.viscosity}"]
     if per_time:
         series["errors.csv"] = pd.concat(per_time, ignore_index=True)
     params = config_params(cfg, dx=cfg.spacing, h=cfg.h, strip_width=cfg.strip_width, moving=moving)
@@ -323,10 +354,12 @@ def plot_couette(result: CaseResult, title: str):
     err = result.series.get("errors.csv")
     if err is not None:
         for k, (f, g) in enumerate(err.groupby("viscosity")):
-            ax2.semilogy(g.t, g.l2_rel_error, "o-", color=f"C{k}", label=f"{f}: L2")
-            ax2.semilogy(g.t, g.linf_rel_error, "s--", color=f"C{k}", mfc="none", label=f"{f}: Linf")
+            ax2.semilogy(g.t, g.l2_error_over_peak, "o-", color=f"C{k}", label=f"{f}: L2 / max|u_ref(t)|")
+            ax2.semilogy(g.t, g.linf_error_over_peak, "s--", color=f"C{k}", mfc="none",
+                         label=f"{f}: Linf / max|u_ref(t)|")
+            ax2.semilogy(g.t, g.l2_rel_error, ":", color=f"C{k}", lw=1, label=f"{f}: L2 / u0")
         ax2.set_xlabel("t [s]")
-        ax2.set_ylabel("error / u0")
+        ax2.set_ylabel("relative error")
         ax2.legend(fontsize=7)
     ax2.set_title(f"errors against scikit-fem, dx = gap/{result.metrics.get('n_layers', '?')}")
     fig.tight_layout()

@@ -38,17 +38,25 @@ Discrete scheme
   as an undamped oscillation.  Linear systems are solved with the SciPy LU
   solver chosen explicitly, so no PETSc/pysparse/Trilinos is needed.
 
-Accuracy limit
---------------
+Accuracy, and how the reference adapts
+--------------------------------------
 As for the FE Couette solver, the jump at t = 0 leaves a start-up error that
-falls like (h/t)^2, about 0.1 |T_left - T_init| (h/t)^2.  With the defaults
-(200 cells) the copper plate of ``COPPER_PLATE`` matches the series to better
-than 0.01 K for t >= ``T_MIN_FRACTION`` L^2/alpha; measured maximum deviations
-are 9.6e-3 K at 0.01, 1.5e-3 to 3.2e-3 K at 0.02 (depending on the output
-times, which shorten steps) and below 1e-3 K from 0.05 to 1.0
-L^2/alpha.  Solving to 0.5 L^2/alpha takes about 1.6 s (~7 ms per FiPy step).
+falls like (h/t)^2, about 0.1 |T_left - T_init| (h/t)^2, so the first step is
+tied to the first output time (``FIRST_STEP_FRACTION``) as well as to the
+diffusion time: there is no earliest output time the solver cannot serve.
+:func:`conduction_reference` is what the cases call: it solves on a ladder of
+levels, each with twice the cells and half of every step size
+(:func:`reference.refine.refine_until`), until two levels agree to
+``REF_TOL_FRACTION`` |T_left - T_init|, and returns the finer field with that
+difference as its own error estimate (about three times its true error, the
+scheme being second order in space and time).  Measured against the series
+(tests/test_reference.py): the copper plate to 0.5 L^2/alpha, and an aluminium
+plate 5 cm long sampled every 0.3 s from t = 0.3 s (0.012 L^2/alpha, earlier
+than the old fixed discretisation could serve).  Solving to 0.5 L^2/alpha
+takes about 1.6 s per level 0 (~7 ms per FiPy step), twice that per level.
 For two materials the scheme is second order in space (the interface is a
-face); see tests/test_reference.py.
+face); see tests/test_reference.py, and it is checked against the composite
+slab series :func:`reference.analytic.composite_slab_conduction`.
 """
 
 from __future__ import annotations
@@ -64,6 +72,8 @@ from fipy import (
 )
 from fipy.solvers.scipy import LinearLUSolver
 
+from reference.refine import Refined, refine_until
+
 #: Default first time step as a fraction of length^2/alpha (alpha of the slower
 #: material); steps then grow as STEP_GROWTH * t up to DT_MAX_FRACTION.
 DT_FRACTION = 2.5e-4
@@ -74,10 +84,13 @@ STEP_GROWTH = 0.025
 #: ~|T_left - T_init| lambda^3 h^2 t/12, stays below 1e-3 K for t < length^2/alpha.
 DT_MAX_FRACTION = 5e-3
 
-#: Smallest output time, as a fraction of length^2/alpha, from which the default
-#: discretisation is within 0.01 K of the series for the copper plate
-#: (T_left - T_init = 85 K).
-T_MIN_FRACTION = 2e-2
+#: The first step is at most this fraction of the first positive output time: the
+#: start-up error there, ~0.1 |T_left - T_init| (h/t)^2, is then ~1.6e-5 of the jump.
+FIRST_STEP_FRACTION = 1.0 / 80.0
+
+#: Tolerance of :func:`conduction_reference` (difference of two successive levels),
+#: as a fraction of |T_left - T_init| (1.7e-3 K for the paper's 85 K jump).
+REF_TOL_FRACTION = 2e-5
 
 #: Number of backward-Euler half steps of the Rannacher start.
 N_RANNACHER_HALF_STEPS = 4
@@ -105,7 +118,7 @@ def _mesh(length, n_cells, interface):
 
 def solve_conduction(x, times, T_left, T_init, length, k, rho, cp,
                      k2=None, rho2=None, cp2=None, interface=None,
-                     n_cells=200, dt=None):
+                     n_cells=200, dt=None, step_growth=STEP_GROWTH, dt_max=None):
     """Temperature T(x, t) of a plate heated at x = 0, by FiPy finite volumes.
 
     Parameters
@@ -131,11 +144,16 @@ def solve_conduction(x, times, T_left, T_init, length, k, rho, cp,
     n_cells : int
         Number of finite-volume cells.
     dt : float, optional
-        First (smallest) time step [s]; default ``DT_FRACTION * length**2 /
-        alpha_min`` with alpha_min the smaller diffusivity.  Later steps grow as
-        ``STEP_GROWTH * t`` up to ``max(dt, DT_MAX_FRACTION * length**2 /
-        alpha_min)``, and are shortened to land on every output time; a dt at or
-        above that cap gives uniform steps of size dt.
+        First (smallest) time step [s]; default the smaller of ``DT_FRACTION *
+        length**2 / alpha_min`` (alpha_min the smaller diffusivity) and
+        ``FIRST_STEP_FRACTION`` times the first positive output time.  Later
+        steps grow as ``step_growth * t`` up to ``dt_max`` (default ``max(dt,
+        DT_MAX_FRACTION * length**2 / alpha_min)``), and are shortened to land on
+        every output time; a dt at or above that cap gives uniform steps of size dt.
+    step_growth : float
+        Step over current time once the steps grow (``STEP_GROWTH``).
+    dt_max : float, optional
+        Largest step [s].
 
     Returns
     -------
@@ -169,7 +187,10 @@ def solve_conduction(x, times, T_left, T_init, length, k, rho, cp,
     diffusion_time = length**2 / alpha_min
     if dt is None:
         dt = DT_FRACTION * diffusion_time
-    dt_max = max(dt, DT_MAX_FRACTION * diffusion_time)
+        positive = times[times > 0]
+        if positive.size:
+            dt = min(dt, FIRST_STEP_FRACTION * float(positive[0]))
+    dt_max = max(dt, DT_MAX_FRACTION * diffusion_time if dt_max is None else dt_max)
     # Harmonic face average, frozen into plain FaceVariables: the coefficients do
     # not change in time, and FiPy would otherwise re-evaluate the expression tree
     # at every step.
@@ -226,7 +247,7 @@ def solve_conduction(x, times, T_left, T_init, length, k, rho, cp,
             # Graded step: the start-up error scales like (h/t)^2, so h may grow
             # in proportion to t; dt_max bounds the error of the slow modes.
             # The rest of the interval is split evenly, so no sliver step is left.
-            h_rule = min(max(dt, STEP_GROWTH * t_now), dt_max)
+            h_rule = min(max(dt, step_growth * t_now), dt_max)
             remaining = t_out - t_now
             n_left = int(np.ceil(remaining / h_rule - 1e-9))
             h = remaining / max(n_left, 1)
@@ -243,3 +264,30 @@ def solve_conduction(x, times, T_left, T_init, length, k, rho, cp,
         else:
             out[i] = sample()
     return out
+
+
+def conduction_reference(x, times, T_left, T_init, length, k, rho, cp, k2=None, rho2=None, cp2=None,
+                         interface=None, n_cells=200, tol=None) -> Refined:
+    """:func:`solve_conduction` refined until accurate at ``times``: level l has
+    ``n_cells * 2**l`` cells and every step size (first step, growth, cap) divided by 2**l;
+    levels are added until two agree to ``tol`` [K] (default ``REF_TOL_FRACTION *
+    |T_left - T_init|``).  Returns :class:`reference.refine.Refined` (values shape
+    (n_t, n_x) [K], ``error_estimate`` [K], the level reached).  Never refuses a time range."""
+    times = np.atleast_1d(np.asarray(times, dtype=float))
+    if tol is None:
+        tol = REF_TOL_FRACTION * max(abs(T_left - T_init), 1e-12)
+    alpha_min = k / (rho * cp) if interface is None else min(k / (rho * cp), k2 / (rho2 * cp2))
+    diffusion_time = length**2 / alpha_min
+    positive = times[times > 0]
+    dt0 = DT_FRACTION * diffusion_time
+    if positive.size:
+        dt0 = min(dt0, FIRST_STEP_FRACTION * float(positive[0]))
+    dt_max0 = max(dt0, DT_MAX_FRACTION * diffusion_time)
+
+    def level(n):
+        f = 2.0 ** -n
+        return solve_conduction(x, times, T_left, T_init, length, k, rho, cp, k2, rho2, cp2, interface,
+                                n_cells=n_cells * 2**n, dt=dt0 * f, step_growth=STEP_GROWTH * f,
+                                dt_max=dt_max0 * f)
+
+    return refine_until(level, tol)

@@ -26,17 +26,23 @@ Discrete scheme
 * Initial condition: nodal interpolation of u0 at the interior nodes, the wall
   nodes carry the boundary values, so the jump is smeared over one element.
 
-Accuracy limit
---------------
+Accuracy, and how the reference adapts
+--------------------------------------
 The jump makes the exact solution singular at t = 0 (u_t ~ t^(-1/2) near the
 walls).  After the Rannacher start the remaining error is the time-stepping
 error of that start-up layer, which falls like (dt/t)^2: measured, the maximum
 deviation from the series is about 0.09 u0 (dt/t)^2 and does not change when
-the mesh is refined (100 to 400 elements).  With the defaults (200 P2 elements,
-dt = 1e-4 gap^2/nu) that is below 1e-4 u0 for t >= ``T_MIN_FRACTION`` gap^2/nu
-(3.8e-5 u0 at 5e-3 gap^2/nu, 9e-6 u0 at 1e-2, < 1e-6 u0 after 5e-2); earlier
-output times need a smaller dt.  Run time is about 0.4 s per diffusion time
-gap^2/nu simulated.
+the mesh is refined (100 to 400 elements).  So the steps are tied to the first
+output time: within each output interval the step is at most
+``FIRST_STEP_FRACTION`` of the first output time or ``STEP_GROWTH`` of the
+interval's start time, whichever is larger, and never above ``DT_FRACTION``
+gap^2/nu; there is no earliest output time the solver cannot serve (the old
+fixed dt needed t >= 5e-3 gap^2/nu).  :func:`couette_reference`, which the
+cases call, solves on a ladder of levels with twice the elements and half of
+every step (:func:`reference.refine.refine_until`) until two agree to
+``REF_TOL_FRACTION`` u0, and returns the finer one with that difference as its
+error estimate.  Run time is about 0.4 s per diffusion time gap^2/nu simulated
+at level 0.
 """
 
 from __future__ import annotations
@@ -45,10 +51,17 @@ import numpy as np
 from scipy.sparse.linalg import splu
 from skfem import Basis, BilinearForm, ElementLineP2, MeshLine, asm, condense
 
-#: Smallest output time, as a fraction of the diffusion time gap^2/nu, from
-#: which the default discretisation is within 1e-4 u0 of the series
-#: (error ~ 0.09 u0 (dt/t)^2 gives 3.8e-5 u0 here; see the module docstring).
-T_MIN_FRACTION = 5e-3
+from reference.refine import Refined, refine_until
+
+#: Step at most this fraction of the first output time: the start-up error there,
+#: ~0.09 u0 (dt/t)^2, is then ~3.6e-5 u0 (before refinement).
+FIRST_STEP_FRACTION = 0.02
+
+#: Later intervals: step at most this fraction of the interval's start time.
+STEP_GROWTH = 0.02
+
+#: Tolerance of :func:`couette_reference` (difference of two levels), fraction of u0.
+REF_TOL_FRACTION = 1e-5
 
 #: Default time step, as a fraction of gap^2/nu (CN error ~ (lambda dt)^2 for
 #: the slowest modes, and the start-up layer needs steps well below T_MIN_FRACTION).
@@ -68,7 +81,8 @@ def _laplace(u, v, _):
     return u.grad[0] * v.grad[0]
 
 
-def solve_couette(y, times, u0, gap, nu, moving, n_elements=200, dt=None):
+def solve_couette(y, times, u0, gap, nu, moving, n_elements=200, dt=None, first_dt=None,
+                  step_growth=STEP_GROWTH):
     """Velocity u(y, t) of transient Couette flow by P2 finite elements.
 
     Parameters
@@ -89,9 +103,14 @@ def solve_couette(y, times, u0, gap, nu, moving, n_elements=200, dt=None):
     n_elements : int
         Number of P2 elements (2 n_elements + 1 nodes).
     dt : float, optional
-        Target time step [s]; default ``DT_FRACTION * gap**2 / nu``.  Each output
-        interval is split into equal steps no larger than dt, so every output
-        time is hit exactly.
+        Largest time step [s]; default ``DT_FRACTION * gap**2 / nu``.
+    first_dt : float, optional
+        Step in the first output interval [s]; default ``FIRST_STEP_FRACTION``
+        times the first positive output time.  Each output interval [t_a, t_b]
+        is split into equal steps no larger than min(dt, max(first_dt,
+        step_growth t_a)), so every output time is hit exactly.
+    step_growth : float
+        Step over the interval's start time once steps grow.
 
     Returns
     -------
@@ -106,6 +125,9 @@ def solve_couette(y, times, u0, gap, nu, moving, n_elements=200, dt=None):
         raise ValueError("y must lie within [0, gap]")
     if dt is None:
         dt = DT_FRACTION * gap**2 / nu
+    positive = times[times > 0]
+    if first_dt is None:
+        first_dt = FIRST_STEP_FRACTION * float(positive[0]) if positive.size else dt
 
     mesh = MeshLine(np.linspace(0.0, gap, n_elements + 1))
     basis = Basis(mesh, ElementLineP2())
@@ -144,17 +166,40 @@ def solve_couette(y, times, u0, gap, nu, moving, n_elements=200, dt=None):
     t_now = 0.0
     half_steps_left = N_RANNACHER_HALF_STEPS
     for i, t_out in enumerate(times):
-        span = t_out - t_now
-        if span > 0:
-            n_steps = max(1, int(np.ceil(span / dt - 1e-9)))
-            h = span / n_steps
-            for _ in range(n_steps):
-                if half_steps_left > 0:
-                    # Rannacher start: two implicit-Euler half steps per CN step.
-                    u = step(step(u, 0.5 * h, 1.0), 0.5 * h, 1.0)
-                    half_steps_left -= 2
-                else:
-                    u = step(u, h, 0.5)
-            t_now = t_out
+        while t_now < t_out:
+            # Graded steps: the start-up error falls like (h/t)^2, so h may grow with t.  The
+            # rule is rounded down to first_dt times a power of two, so only a few distinct
+            # steps (each factorised once) occur; the rest of an interval is split evenly.
+            h_rule = min(dt, max(first_dt, step_growth * t_now))
+            h_rule = min(dt, first_dt * 2.0 ** np.floor(np.log2(h_rule / first_dt) + 1e-12))
+            remaining = t_out - t_now
+            n_left = int(np.ceil(remaining / h_rule - 1e-9))
+            h = remaining / max(n_left, 1) if n_left <= 2 else h_rule
+            if half_steps_left > 0:
+                # Rannacher start: two implicit-Euler half steps per CN step.
+                u = step(step(u, 0.5 * h, 1.0), 0.5 * h, 1.0)
+                half_steps_left -= 2
+            else:
+                u = step(u, h, 0.5)
+            t_now = t_out if n_left <= 1 else t_now + h
         out[i] = probe @ u
     return out
+
+
+def couette_reference(y, times, u0, gap, nu, moving, n_elements=200, tol=None) -> Refined:
+    """:func:`solve_couette` refined until accurate at ``times``: level l has ``n_elements *
+    2**l`` elements and every step bound (dt, first_dt, step_growth) divided by 2**l; levels are
+    added until two agree to ``tol`` [m/s] (default ``REF_TOL_FRACTION * u0``).  Returns
+    :class:`reference.refine.Refined` (values (n_t, n_y) [m/s], ``error_estimate`` [m/s])."""
+    times = np.atleast_1d(np.asarray(times, dtype=float))
+    tol = REF_TOL_FRACTION * abs(u0) if tol is None else tol
+    positive = times[times > 0]
+    dt0 = DT_FRACTION * gap**2 / nu
+    first0 = FIRST_STEP_FRACTION * float(positive[0]) if positive.size else dt0
+
+    def level(n):
+        f = 2.0 ** -n
+        return solve_couette(y, times, u0, gap, nu, moving, n_elements=n_elements * 2**n, dt=dt0 * f,
+                             first_dt=first0 * f, step_growth=STEP_GROWTH * f)
+
+    return refine_until(level, tol)
