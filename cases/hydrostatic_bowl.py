@@ -6,10 +6,27 @@ The paper lets the column settle for 3 s and reads the slope of pressure against
 density with delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS, pressure force,
 Monaghan artificial viscosity, gravity and Adami dummy walls.
 
+``start = "rest"`` is what the paper did: uniform density rho0 (p = 0, m = rho0 dx^2), released
+at t = 0, so the column compresses under its weight and settles; the damping of its acoustic
+oscillation is the artificial viscosity and the delta-SPH diffusion.  It is bounded at t_end.
+
 The Tait law compresses the column: at the bottom rho/rho0 - 1 ~ g depth / c0^2, so the
 measured slope exceeds rho0 g by about g depth / (2 c0^2).  With c0 = c_factor sqrt(g depth)
 that is 1 / (2 c_factor^2): 0.5 % at c_factor 10, 0.125 % at 20 (the default), at the cost of
 a time step half as long.
+
+Measurements at t_end (depth below the free surface, the top particle plus half a spacing):
+
+* ``rel_error_slope``: |slope - rho0 g| / (rho0 g), the slope of a least-squares line through the
+  particles deeper than 2h.  The layer within 2h of the surface is left out: its kernel support
+  is cut off by the surface, so its pressure is not the interior scheme's (a fit over every
+  particle, ``rel_error_slope_all``, mixes that layer in and can hide a curved profile whose
+  errors cancel);
+* ``p_max_rel_deviation``: max |p - rho0 g depth| / (rho0 g depth_max) over the same particles,
+  depth_max the deepest particle's depth: the worst single particle, not a fit.
+
+Depth and width must be whole numbers of spacings (the lattice cannot fill a fraction of a
+row): anything else is refused with the nearest valid values, never silently changed.
 """
 from __future__ import annotations
 
@@ -47,8 +64,19 @@ class Config(StepConfig):
     dx: float = param(0.02, positive=True, help="particle spacing [m]")
     t_end: float = param(3.0, positive=True, help="end time [s]")
     output_every: float = param(0.05, nonnegative=True, help="output interval [s]")
+    start: str = param("hydrostatic", choices=("hydrostatic", "rest"),
+                       help="initial state: hydrostatic density (inverse Tait law) or uniform rho0 at rest, "
+                            "settling under gravity (the paper's set-up)")
 
     def check(self):
+        for name in ("depth", "width"):
+            value = getattr(self, name)
+            n = value / self.dx
+            if abs(n - round(n)) > 1e-6 * max(n, 1.0):
+                lo, hi = math.floor(n) * self.dx, math.ceil(n) * self.dx
+                raise ConfigError(f"parameter '{name}' ({value:g} m) must be a whole number of spacings "
+                                  f"dx = {self.dx:g} m (it holds {n:.4g}): use {name}={lo:.6g} or {hi:.6g}, "
+                                  f"or a dx that divides it")
         if self.depth > self.tank_height:
             raise ConfigError(f"parameter 'depth' ({self.depth:g} m) must not exceed the container's "
                               f"tank_height ({self.tank_height:g} m)")
@@ -68,8 +96,12 @@ class Config(StepConfig):
 def build(cfg: Config) -> Particles:
     fluid = lattice((0.0, 0.0), (cfg.width, cfg.depth), cfg.dx)
     depth_i = cfg.depth - fluid[:, 1]
-    p = hydrostatic_pressure(depth_i, cfg.rho0, cfg.g)
-    rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
+    if cfg.start == "rest":
+        p = np.zeros(fluid.shape[0])
+        rho = np.full(fluid.shape[0], cfg.rho0)
+    else:
+        p = hydrostatic_pressure(depth_i, cfg.rho0, cfg.g)
+        rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
     nl = wall_layers(cfg.h, cfg.dx)
     walls = box_walls((0.0, 0.0), (cfg.width, cfg.tank_height), cfg.dx, nl, open_faces=("top",))
     # m = rho dx^2: each lattice cell holds the mass of compressed water, so the volumes
@@ -77,6 +109,23 @@ def build(cfg: Config) -> Particles:
     fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * cfg.dx**2, rho=rho, kind=FLUID, p=p)
     wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * cfg.dx**2, rho=cfg.rho0, kind=WALL)
     return Particles.concat(fl, wa)
+
+
+def profile_metrics(depth, p, rho0, g, h) -> dict:
+    """Slope and worst deviation of p(depth) from rho0 g depth over the particles deeper than 2h
+    (full kernel support below the surface), and the old all-particle fit beside them."""
+    rho_g = rho0 * g
+    slope_all, icpt_all = np.polyfit(depth, p, 1)
+    deep = depth > 2.0 * h
+    out = {"dpdz_slope_all": float(slope_all), "rel_error_slope_all": abs(slope_all - rho_g) / rho_g,
+           "p_rms_deviation": float(np.sqrt(np.mean((p - (slope_all * depth + icpt_all)) ** 2))),
+           "n_deep": int(deep.sum())}
+    if deep.sum() >= 2:
+        slope, _ = np.polyfit(depth[deep], p[deep], 1)
+        out.update(dpdz_slope=float(slope), rel_error_slope=abs(slope - rho_g) / rho_g,
+                   p_max_rel_deviation=float(np.max(np.abs(p[deep] - hydrostatic_pressure(depth[deep], rho0, g)))
+                                             / (rho_g * depth.max())))
+    return out
 
 
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
@@ -108,11 +157,8 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     metrics = {"rho_g": cfg.rho0 * cfg.g, "max_penetration": float(max(hist["penetration"] or [0.0])),
                "mass_drift": abs(sim.fluid_mass() - m0) / m0, "c0": cfg.c0}
     if np.all(np.isfinite(p)) and np.all(np.isfinite(depth)):
-        slope, icpt = np.polyfit(depth, p, 1)
-        resid = p - (slope * depth + icpt)
-        metrics.update(dpdz_slope=float(slope), rel_error_slope=abs(slope - cfg.rho0 * cfg.g) / (cfg.rho0 * cfg.g),
-                       p_rms_deviation=float(np.sqrt(np.mean(resid**2))),
-                       max_speed_end=float(np.linalg.norm(pa.v[fluid], axis=1).max()),
+        metrics.update(profile_metrics(depth, p, cfg.rho0, cfg.g, h))
+        metrics.update(max_speed_end=float(np.linalg.norm(pa.v[fluid], axis=1).max()),
                        surface_height_end=float(surface), column_shortening_rel=float((cfg.depth - surface) / cfg.depth))
     series = {"pressure_depth.csv": pd.DataFrame({"depth": depth, "p": p, "x": x[:, 0],
                                                   "p_ref": hydrostatic_pressure(depth, cfg.rho0, cfg.g)}),
@@ -128,15 +174,24 @@ def plot(result: CaseResult):
     import matplotlib.pyplot as plt
 
     df = result.series["pressure_depth.csv"]
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    fig, (ax, ax3, ax2) = plt.subplots(1, 3, figsize=(13, 3.6))
     ax.plot(df.depth, df.p, ".", ms=2, label="SPH particles")
     d = np.linspace(0, df.depth.max(), 50)
     rho_g = result.metrics["rho_g"]
     ax.plot(d, rho_g * d, "k-", label="rho0 g depth")
+    ax.axvspan(0, 2 * result.params["h"], color="0.9", label="within 2h: not fitted")
     ax.set_xlabel("depth below free surface [m]")
     ax.set_ylabel("p [Pa]")
     ax.legend(fontsize=8)
-    ax.set_title(f"slope {result.metrics.get('dpdz_slope', float('nan')):.1f} Pa/m (rho0 g = {rho_g:.1f})")
+    m = result.metrics
+    ax.set_title(f"slope {m.get('dpdz_slope', float('nan')):.1f} Pa/m (rho0 g = {rho_g:.1f}), "
+                 f"max dev {100 * m.get('p_max_rel_deviation', float('nan')):.2f} %", fontsize=9)
+    d_max = df.depth.max()
+    ax3.plot(df.depth, (df.p - df.p_ref) / (rho_g * d_max), ".", ms=2)
+    ax3.axvspan(0, 2 * result.params["h"], color="0.9")
+    ax3.axhline(0, color="k", lw=0.5)
+    ax3.set_xlabel("depth below free surface [m]")
+    ax3.set_ylabel("(p - rho0 g depth) / (rho0 g depth_max)")
     hist = result.series["history.csv"]
     ax2.semilogy(hist.t, np.maximum(hist.max_speed, 1e-12))
     ax2.set_xlabel("t [s]")

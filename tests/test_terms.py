@@ -4,7 +4,7 @@ import pytest
 
 from sph.particles import FLUID, Particles, lattice
 from sph.simulation import Physics, Simulation
-from sph.terms.eos import density_from_pressure, tait_density, tait_pressure
+from sph.terms.eos import RHO_MIN_RATIO, density_from_pressure, tait_density, tait_pressure
 
 
 @pytest.mark.parametrize("rho", [950.0, 1000.0, 1003.7, 1100.0])
@@ -13,6 +13,45 @@ def test_tait_round_trip(rho):
     assert tait_density(p, 1000.0, 30.0, 7.0) == pytest.approx(rho, rel=1e-14)
     assert density_from_pressure(p, 1000.0, 30.0, 7.0) == pytest.approx(rho, rel=1e-14)
     assert np.sign(p) == np.sign(rho - 1000.0)
+
+
+@pytest.mark.parametrize("p_over_b", [-1.0, -1.5, -1e6, -(1.0 - RHO_MIN_RATIO**7)])
+def test_tait_inverse_is_clamped_where_the_law_has_no_density(p_over_b):
+    """p <= -B has no Tait density (the old inverse returned 0 there, and p_j / rho_j^2 was
+    infinite in the pressure force); the inverse clamps at RHO_MIN_RATIO rho0, finite and
+    continuous with the law at the clamp."""
+    rho0, c0, gamma = 1000.0, 30.0, 7.0
+    b = c0 * c0 * rho0 / gamma
+    rho = tait_density(p_over_b * b, rho0, c0, gamma)
+    assert rho == pytest.approx(RHO_MIN_RATIO * rho0, rel=1e-12)
+    assert density_from_pressure(np.array([p_over_b * b]), rho0, c0, gamma)[0] == pytest.approx(rho, rel=1e-12)
+    assert np.isfinite(p_over_b * b / rho**2)
+    # just above the clamp the law itself holds (round trip), so the clamp is continuous
+    p_above = tait_pressure(RHO_MIN_RATIO * rho0 * (1 + 1e-9), rho0, c0, gamma)
+    assert tait_density(p_above, rho0, c0, gamma) == pytest.approx(RHO_MIN_RATIO * rho0 * (1 + 1e-9), rel=1e-12)
+
+
+def test_wall_density_stays_finite_under_tension_beyond_the_law():
+    """A fluid particle far below -B next to a wall: the wall pass extrapolates its pressure
+    into the wall and stores the clamped density, never 0 (no infinite force)."""
+    from sph.boundary import box_walls
+
+    dx, rho0, c0 = 0.1, 1000.0, 10.0
+    fluid = lattice((0.0, 0.0), (1.0, 1.0), dx)
+    walls = box_walls((0.0, 0.0), (1.0, 1.0), dx, 3, open_faces=("top",))
+    b = c0 * c0 * rho0 / 7.0
+    fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho0 * dx**2, rho=rho0, kind=FLUID,
+                   p=np.full(fluid.shape[0], -3.0 * b))
+    from sph.particles import WALL
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=rho0 * dx**2, rho=rho0, kind=WALL)
+    pa = Particles.concat(fl, wa)
+    ph = Physics(h=0.15, c0=c0, rho0=rho0, density="fixed", move=False)
+    sim = Simulation(pa, ph, (-0.5, -0.5), (1.5, 2.0))
+    pa.rho[pa.kind == FLUID] = RHO_MIN_RATIO * rho0 * 0.999   # its Tait pressure: below the clamp
+    sim.evaluate()
+    w = pa.kind == WALL
+    assert np.all(np.isfinite(pa.rho[w])) and np.all(pa.rho[w] >= RHO_MIN_RATIO * rho0 * (1 - 1e-12))
+    assert np.all(np.isfinite(sim.acc))
 
 
 def _random_block(seed=0, n_side=14, dx=0.1):
@@ -35,20 +74,47 @@ def test_pair_forces_conserve_momentum(viscosity):
     assert np.all(np.abs(total) <= 1e-12 * scale)
 
 
-def test_gradient_correction_is_exact_for_linear_fields():
-    """With the Bonet-Lok matrix, sum_j V_j (f_j - f_i) L_i grad W_ij reproduces grad f on a
-    disordered set (checked through the pressure pass with p linear)."""
+def _corrected_pressure_acc(pa, p):
+    """Acceleration of the corrected symmetric pressure pass for the pressure field p."""
+    pa.p[:] = p
+    sim = Simulation(pa, Physics(h=0.2, density="fixed", move=False, gradient_correction=True),
+                     (-1, -1), (3, 3))
+    sim.evaluate()
+    return sim.acc.copy(), sim.L.copy()
+
+
+# rounding of a sum of ~30 pairs with values ~|p| / rho / h, relative to |grad p| / rho
+TOL_EXACT = 1e-10
+
+
+def test_gradient_correction_is_exact_for_linear_fields_per_particle():
+    """With the Bonet-Lok matrix, the difference form sum_j V_j (p_j - p_i) L_i grad W_ij equals
+    grad p for a linear p at EVERY particle of a disordered set, edges included (the identity
+    L_i M_i = I).  It is read from the symmetric pass as S(p) - p_i S(1), since the symmetric form
+    is the difference form plus 2 p_i L_i sum_j V_j grad W_ij (S(1) = that sum, times -2/rho)."""
     pa = _random_block(seed=2)
     pa.rho[:] = 1000.0
     g = np.array([3.0, -2.0])
-    pa.p[:] = pa.x @ g
-    ph = Physics(h=0.2, density="fixed", move=False, gradient_correction=True)
-    sim = Simulation(pa, ph, (-1, -1), (3, 3))
-    sim.evaluate()
-    # interior particles: full support inside the block; the symmetric form adds
-    # -(p_i/rho) L_i sum_j V_j grad W_ij, zero only on average -> compare with a looser bound
-    inner = np.all((pa.x > 0.45) & (pa.x < 0.95), axis=1)
-    L = sim.L[inner]
+    p = pa.x @ g + 5.0
+    acc_p, L = _corrected_pressure_acc(pa, p)
+    acc_1, _ = _corrected_pressure_acc(pa, np.ones(pa.n))
     assert np.all(np.isfinite(L))
-    a = sim.acc[inner].mean(0)
-    np.testing.assert_allclose(a, -g / 1000.0, rtol=0.05)
+    difference_form = acc_p - p[:, None] * acc_1
+    err = np.abs(difference_form - (-g / 1000.0)).max() / (np.abs(g).max() / 1000.0)
+    assert err <= TOL_EXACT, err
+
+
+def test_corrected_symmetric_form_is_exact_per_particle_on_a_lattice_interior():
+    """On a lattice the symmetric corrected form is exact at every particle whose support is
+    whole (sum_j V_j grad W_ij = 0 by symmetry); at the truncated edges it is not (the
+    pressure-gradient case bounds that error)."""
+    dx = 0.1
+    x = lattice((0.0, 0.0), (1.6, 1.6), dx)
+    pa = Particles(x=x, v=np.zeros_like(x), m=1000 * dx**2, rho=1000.0, kind=FLUID)
+    g = np.array([3.0, -2.0])
+    acc, _ = _corrected_pressure_acc(pa, x @ g + 5.0)
+    err = np.abs(acc - (-g / 1000.0)).max(axis=1) / (np.abs(g).max() / 1000.0)
+    inner = np.all((x > 2 * 0.2) & (x < 1.6 - 2 * 0.2), axis=1)
+    assert inner.sum() >= 16
+    assert err[inner].max() <= TOL_EXACT, err[inner].max()
+    assert err[~inner].max() > 1e3 * TOL_EXACT   # the edges are not exact: the claim is interior-only

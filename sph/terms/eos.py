@@ -4,9 +4,20 @@
 
 c0 is the artificial sound speed: c0 >= 10 x the largest flow speed keeps density
 variations below about 1 % (Monaghan 1994).
+
+The inverse law rho = rho0 (1 + p/B)^(1/gamma), B = c0^2 rho0 / gamma, has no density for
+p <= -B (tension beyond total expansion), and tends to 0 as p -> -B, where the pressure force
+p_j / rho_j^2 would be infinite.  The wall pass extrapolates pressures that can fall there, so
+the inverse is clamped at ``RHO_MIN_RATIO`` rho0: a pressure below the Tait pressure of that
+density (-(1 - RHO_MIN_RATIO^gamma) B, -0.992 B for gamma = 7) maps to RHO_MIN_RATIO rho0, a
+finite density far outside the divergence check's range, so a run that gets there stops as
+diverged instead of computing with infinities.
 """
 import numpy as np
 from numba import njit, prange
+
+#: Smallest density the inverse law returns, as a fraction of rho0 (see the module docstring).
+RHO_MIN_RATIO = 0.5
 
 
 @njit(cache=True, inline="always")
@@ -22,11 +33,13 @@ def tait_pressure(rho, rho0, c0, gamma):
 
 @njit(cache=True, inline="always")
 def tait_density(p, rho0, c0, gamma):
-    """Inverse of :func:`tait_pressure`; p below -B (tension beyond the law's range) gives rho -> 0."""
+    """Inverse of :func:`tait_pressure`, clamped below at RHO_MIN_RATIO rho0 (p at or below the
+    Tait pressure of that density, including p <= -B, where the law has no density)."""
     b = c0 * c0 * rho0 / gamma
     s = 1.0 + p / b
-    if s <= 0.0:
-        return 0.0
+    s_min = RHO_MIN_RATIO**gamma
+    if s <= s_min:
+        return RHO_MIN_RATIO * rho0
     return rho0 * s ** (1.0 / gamma)
 
 
@@ -45,6 +58,7 @@ def pressure_from_density(rho, kind, rho0, c0, gamma, p):
 
 
 def density_from_pressure(p, rho0, c0, gamma):
-    """Vectorised inverse for initial conditions (hydrostatic start)."""
+    """Vectorised inverse for initial conditions (hydrostatic start), clamped as :func:`tait_density`."""
     b = c0 * c0 * rho0 / gamma
-    return rho0 * np.power(1.0 + np.asarray(p) / b, 1.0 / gamma)
+    s = np.maximum(1.0 + np.asarray(p, dtype=float) / b, RHO_MIN_RATIO**gamma)
+    return rho0 * np.power(s, 1.0 / gamma)
