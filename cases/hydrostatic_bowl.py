@@ -15,7 +15,7 @@ measured slope exceeds rho0 g by about g depth / (2 c0^2).  With c0 = c_factor s
 that is 1 / (2 c_factor^2): 0.5 % at c_factor 10, 0.125 % at 20 (the default), at the cost of
 a time step half as long.
 
-Measurements at t_end (depth below the free surface, the top particle plus half a spacing):
+Measurements at t_end (depth below the free surface: :func:`free_surface`):
 
 * ``rel_error_slope``: |slope - rho0 g| / (rho0 g), the slope of a least-squares line through the
   particles deeper than 2h.  The layer within 2h of the surface is left out: its kernel support
@@ -111,6 +111,15 @@ def build(cfg: Config) -> Particles:
     return Particles.concat(fl, wa)
 
 
+def free_surface(x, dx) -> float:
+    """Height of the free surface [m]: the median over the lattice columns of the top particle's
+    height, plus half a spacing (a particle stands for its cell).  The median, not the maximum:
+    one particle bobbing above the rest (seen: 0.15 dx at t_end) must not move every depth."""
+    col = np.floor(x[:, 0] / dx).astype(np.int64)
+    tops = pd.Series(x[:, 1]).groupby(col).max().to_numpy()
+    return float(np.median(tops)) + 0.5 * dx
+
+
 def profile_metrics(depth, p, rho0, g, h) -> dict:
     """Slope and worst deviation of p(depth) from rho0 g depth over the particles deeper than 2h
     (full kernel support below the surface), and the old all-particle fit beside them."""
@@ -152,7 +161,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     out = run_simulation(sim, cfg.t_end, cfg.output_every, record, out_dir, vtk, progress, desc=NAME)
     x = pa.x[fluid]
     p = pa.p[fluid]
-    surface = x[:, 1].max() + 0.5 * cfg.dx
+    surface = free_surface(x, cfg.dx)
     depth = surface - x[:, 1]
     metrics = {"rho_g": cfg.rho0 * cfg.g, "max_penetration": float(max(hist["penetration"] or [0.0])),
                "mass_drift": abs(sim.fluid_mass() - m0) / m0, "c0": cfg.c0}

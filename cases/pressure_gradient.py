@@ -6,7 +6,12 @@ eq. (4) is evaluated once, no time loop.  The exact force per mass is
 
 On a lattice the plain kernel-gradient sum misses its first moment by a few per cent
 at small h/dx, so the default applies the Bonet & Lok (1999) kernel-gradient
-correction; the plain result is reported beside it.  Near the edges the kernel support
+correction; the plain result (the paper's method) is reported beside it.  With the
+correction a linear field is exact at every interior particle by construction
+(``rel_error_interior``, ``rel_error_interior_max``: invariants, rounding only); what can fail
+is the per-particle maximum over every particle, edges included (``rel_error_edge_max``),
+and the plain eq. (4) (``rel_error_interior_plain``, ``rel_error_edge_max_plain``).  Near the
+edges the kernel support
 is truncated (no particles outside): ``rel_error_edge_max`` shows what that does.  The
 symmetric form's edge error is dominated by p_i sum_j V_j grad W_ij, which vanishes in
 the interior but not at a truncated edge, so it scales with the gauge |p| there (largest
@@ -97,6 +102,9 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         mean = float(np.mean(f[interior]))
         return mean, abs(mean - f_ref) / scale, float(np.max(np.abs(f - f_ref)) / scale)
 
+    def interior_max(f):
+        return float(np.max(np.abs(f[interior] - f_ref)) / scale)
+
     mean_u, err_u, edge_u = stats(f_used)
     mean_p, err_p, edge_p = stats(f_plain)
     mean_c, err_c, edge_c = stats(f_corr)
@@ -112,6 +120,8 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         "rel_error_interior": err_u, "rel_error_edge_max": edge_u,
         "rel_error_interior_plain": err_p, "rel_error_edge_max_plain": edge_p,
         "rel_error_interior_corrected": err_c, "rel_error_edge_max_corrected": edge_c,
+        "rel_error_interior_max": interior_max(f_used), "rel_error_interior_max_plain": interior_max(f_plain),
+        "rel_error_interior_max_corrected": interior_max(f_corr),
         "force_interior_mean_plain": mean_p, "n_interior": int(interior.sum()),
         "interior_force_std_rel": float(np.std(f_used[interior]) / scale),
     }

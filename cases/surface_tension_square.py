@@ -13,6 +13,16 @@ with ``curvature=divergence`` (CSF, Brackbill et al. 1992, Morris 2000) or
 * relaxation: ``ke_end_over_peak``, the kinetic energy at t_end over its peak (at the outputs);
 * the shape: ``radius_std_rel`` = std / mean of the distance from the centre of the outer row
   (colour below SURFACE_COLOUR; a flat edge row has c = 0.69, the next 0.93).
+* averaged over the last N_AVERAGE capillary times (``rel_error_laplace_avg``,
+  ``radius_std_rel_avg``): the Laplace pressure and the radius spread are time means of the
+  outputs in [t_end - 3 t_c, t_end], the theory sigma / R with the time mean of R, so a value
+  read at one instant of a residual oscillation cannot flatter or spoil the result.  The
+  ``_avg`` metrics are the bounded ones; the t_end readings are kept beside them.
+
+What the bounds verify: Laplace's law and the shape for the CSF divergence curvature
+(``curvature=divergence``, Brackbill et al. 1992), the default.  The paper's eq. (8) form,
+kappa from lap(c) (``curvature=laplacian``), is biased on a free surface (it carries an
+O(sigma / h) surface pressure independent of the curvature): it is reported, not verified.
 
 Scales.  Capillary time t_c = sqrt(rho R^3 / sigma), capillary speed u_c = R / t_c =
 sqrt(sigma / (rho R)), Ohnesorge number Oh = mu / sqrt(rho sigma R) = nu / (R u_c).  The
@@ -66,6 +76,7 @@ EQUATIONS = "(4), (5), (7), (8)"
 
 SURFACE_COLOUR = 0.8  # a particle is on the drop's outer row when its colour is below this (flat row: 0.69)
 CORE_FRACTION = 0.5   # Laplace pressure: mean over particles within CORE_FRACTION * R of the centre
+N_AVERAGE = 3.0       # averaged metrics: over the last N_AVERAGE capillary times of the run
 
 
 @dataclass(frozen=True)
@@ -195,6 +206,10 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     d = shape(pa.x, pa.m, pa.rho, pa.v, pa.p, hook.colour)
     theory = cfg.sigma / d["radius_area"]
     ke = df.kinetic_energy.to_numpy()
+    last = df.t.to_numpy() >= cfg.t_end - N_AVERAGE * cfg.capillary_time * (1 + 1e-9)
+    r_avg = float(df.radius_area[last].mean())
+    p_avg = float(df.p_inside[last].mean())
+    theory_avg = cfg.sigma / r_avg
     speed_end = float(np.linalg.norm(pa.v, axis=1).max())
     metrics = {
         "radius_std_rel": d["radius_std"] / d["radius_mean"],
@@ -204,6 +219,11 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         "laplace_dp": d["p_inside"],
         "laplace_dp_theory": theory,
         "rel_error_laplace": abs(d["p_inside"] - theory) / theory,
+        "laplace_dp_avg": p_avg,
+        "rel_error_laplace_avg": abs(p_avg - theory_avg) / theory_avg,
+        "laplace_bias_avg": (p_avg - theory_avg) / theory_avg,
+        "radius_std_rel_avg": float((df.radius_std[last] / df.radius_mean[last]).mean()),
+        "t_average_s": N_AVERAGE * cfg.capillary_time,
         "parasitic_speed_max": speed_end,
         "parasitic_capillary_number": speed_end * cfg.rho0 * cfg.nu / cfg.sigma,
         "kinetic_energy_peak": float(ke.max()),
@@ -253,9 +273,12 @@ def plot(result: CaseResult):
     ax = axes[1]
     ax.plot(df.t, df.p_inside, label="SPH, core mean")
     ax.axhline(m["laplace_dp_theory"], color="k", ls="--", label="sigma / R")
+    ax.axvspan(df.t.iloc[-1] - m.get("t_average_s", 0.0), df.t.iloc[-1], color="0.9",
+               label=f"averaged ({N_AVERAGE:g} t_c)")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("p inside [Pa]")
-    ax.set_title(f"Laplace: error {m['rel_error_laplace']:.1%}")
+    ax.set_title(f"Laplace: error {m.get('rel_error_laplace_avg', math.nan):.1%} (mean of the last "
+                 f"{N_AVERAGE:g} t_c)", fontsize=9)
     ax.legend(fontsize=8)
     ax = axes[2]
     ax.semilogy(df.t, df.radius_std / df.radius_mean, label="radius std / mean")
@@ -287,7 +310,7 @@ def stability_map(quick: bool) -> dict:
 
 
 SWEEP = dict(
-    metric="rel_error_laplace",
+    metric="rel_error_laplace_avg",
     dx=(5.0e-5, 3.333e-5, 2.5e-5),
     quick_dx=(1.0e-4, 6.667e-5, 5.0e-5),
     # the laplacian option diverges at the default Oh ~ 0.5; at Oh ~ 2.5 it runs on coarse spacings

@@ -277,3 +277,101 @@ def pressure_gradient_force(p_left, p_right, width, rho):
     Batchelor 1967 sec. 3.1), the same at every point.
     """
     return -(p_right - p_left) / (width * rho)
+
+
+def _composite_slab_modes(k1, c1, k2, c2, a, b, rate_max):
+    """Decay rates lambda^2 [1/s] and mode data of the composite slab below ``rate_max``.
+
+    With beta_m = lambda / sqrt(alpha_m), the modes are X = sin(beta1 x) for x < a and
+    X = A cos(beta2 (L - x)) for x >= a (held at 0, insulated at L); continuity of X and of the
+    flux k X' at x = a gives the eigen-equation (Carslaw & Jaeger 1959, sec. 3.6; Mikhailov &
+    Ozisik 1984, *Unified Analysis and Solutions of Heat and Mass Diffusion*, ch. 7)
+
+        G(lambda) = (k1/sqrt(alpha1)) cos(beta1 a) cos(beta2 b) - (k2/sqrt(alpha2)) sin(beta1 a) sin(beta2 b) = 0,
+
+    a smooth function (no poles), whose roots are found by a sign scan at a twentieth of the
+    mean root spacing, each refined by brentq.
+    """
+    from scipy.optimize import brentq
+
+    s1, s2 = np.sqrt(k1 / c1), np.sqrt(k2 / c2)          # sqrt(alpha)
+    g1, g2 = k1 / s1, k2 / s2
+
+    def G(lam):
+        return g1 * np.cos(lam * a / s1) * np.cos(lam * b / s2) - g2 * np.sin(lam * a / s1) * np.sin(lam * b / s2)
+
+    travel = a / s1 + b / s2                              # roots are about pi / travel apart
+    lam_max = np.sqrt(rate_max)
+    grid = np.arange(1, int(np.ceil(lam_max * travel / np.pi * 20.0)) + 2) * (np.pi / travel / 20.0)
+    values = G(grid)
+    roots = [brentq(G, grid[i], grid[i + 1], xtol=1e-14 * grid[i + 1], rtol=1e-15)
+             for i in np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]]
+    roots = np.array(roots)
+    # a root on a grid point is found from both sides: keep one
+    if roots.size:
+        roots = roots[np.r_[True, np.diff(roots) > 1e-9 * roots[1:]]]
+    b1, b2 = roots / s1, roots / s2
+    # the amplitude A from whichever matching condition is better conditioned
+    cos_b, sin_b = np.cos(b2 * b), np.sin(b2 * b)
+    use_value = np.abs(cos_b) >= np.abs(sin_b)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        amp = np.where(use_value, np.sin(b1 * a) / cos_b, k1 * b1 * np.cos(b1 * a) / (k2 * b2 * sin_b))
+    norm = (c1 * (a / 2 - np.sin(2 * b1 * a) / (4 * b1))
+            + c2 * amp**2 * (b / 2 + np.sin(2 * b2 * b) / (4 * b2)))
+    coef = (c1 * (1 - np.cos(b1 * a)) / b1 + c2 * amp * sin_b / b2) / norm
+    return roots**2, b1, b2, amp, coef
+
+
+def composite_slab_conduction(x, t, T_left, T_init, length, k, rho, cp, k2, rho2, cp2, interface,
+                              tol=SERIES_TOL):
+    """Temperature of a two-layer slab heated at x = 0 and insulated at x = length.
+
+    PDE::
+
+        rho cp T_t = d/dx (k dT/dx),  (k, rho cp) = (k, rho cp) for x < interface, (k2, rho2 cp2) beyond,
+        T(0, t) = T_left,  dT/dx(length, t) = 0,  T(x, 0) = T_init,  T and k dT/dx continuous at the interface.
+
+    Solution by the eigenfunctions of the composite medium (Carslaw & Jaeger 1959, sec. 3.6;
+    Mikhailov & Ozisik 1984, ch. 7), orthogonal with the weight rho cp::
+
+        T = T_left + (T_init - T_left) sum_n c_n X_n(x) exp(-lambda_n^2 t),
+        c_n = int rho cp X_n dx / int rho cp X_n^2 dx,
+
+    X_n and lambda_n from :func:`_composite_slab_modes`.  The sum keeps every mode with
+    exp(-lambda^2 t_min) above ``tol`` (t_min the smallest positive time asked), so the truncation
+    is about ``tol`` times the jump for t well above 0; for very early times the number of modes
+    grows like 1/sqrt(t_min).  t = 0 returns the initial condition exactly.
+
+    Parameters
+    ----------
+    x : array_like, distance from the held face [m], within [0, length].
+    t : array_like, time [s], >= 0; broadcast against ``x``.
+    T_left, T_init : float, held and initial temperatures [K].
+    length, interface : float, slab length and the position where material 2 starts [m].
+    k, rho, cp, k2, rho2, cp2 : float, the two materials (SI).
+
+    Returns
+    -------
+    ndarray, shape ``np.broadcast(x, t).shape``, temperature [K].
+    """
+    x, t = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
+    if np.any(t < 0):
+        raise ValueError("time must be non-negative")
+    if not 0.0 < interface < length:
+        raise ValueError("interface must lie strictly inside (0, length)")
+    a, b = interface, length - interface
+    c1, c2 = rho * cp, rho2 * cp2
+    out = np.where(x > 0, 1.0, 0.0)
+    later = t > 0
+    if np.any(later):
+        rate_max = np.log(1.0 / tol) / t[later].min()
+        rates, b1, b2, amp, coef = _composite_slab_modes(k, c1, k2, c2, a, b, rate_max)
+        xs, ts = x[later], t[later]
+        theta = np.zeros(xs.shape)
+        one = xs < a
+        for rate, p1, p2, A, c in zip(rates, b1, b2, amp, coef):   # a mode at a time: flat memory
+            mode = np.where(one, np.sin(p1 * xs), A * np.cos(p2 * (length - xs)))
+            theta += c * mode * np.exp(-rate * ts)
+        out = out.astype(float)
+        out[later] = theta
+    return T_left + (T_init - T_left) * out
