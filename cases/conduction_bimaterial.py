@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from reference.analytic import composite_slab_conduction
 from reference.fipy_conduction import STEEL_SECOND
 from sph.case import CaseResult
 from sph.config import ConfigError, param
@@ -86,7 +87,12 @@ class Config(ConductionConfig):
 
 
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
-    return run_conduction(cfg, NAME, out_dir, vtk, progress)
+    def series(x, t):
+        """The composite-slab eigenfunction series (reference.analytic), which checks FiPy."""
+        return composite_slab_conduction(x, t, cfg.T_left, cfg.T_init, cfg.length, cfg.k, cfg.rho, cfg.cp,
+                                         cfg.k2, cfg.rho2, cfg.cp2, cfg.x_interface)
+
+    return run_conduction(cfg, NAME, out_dir, vtk, progress, series_fn=series)
 
 
 def plot(result: CaseResult):

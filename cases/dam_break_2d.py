@@ -54,6 +54,8 @@ from ._dam_break import DamBreakConfig, plot_front, run_dam_break
 NAME = "dam-break-2d"
 DESCRIPTION = "2D water-column collapse: surge front and residual height vs Koshizuka & Oka, Martin & Moyce"
 EQUATIONS = "(4), (5), (9)"
+#: free surface: the report shows the particles coloured by speed at key times (reports/build.py)
+MEDIA = True
 
 
 @dataclass(frozen=True)

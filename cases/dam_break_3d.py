@@ -33,6 +33,8 @@ from ._dam_break import T_COMPARE, DamBreakConfig, plot_front, run_dam_break
 NAME = "dam-break-3d"
 DESCRIPTION = "3D water-column collapse: mid-plane front against the 2D case and the experiments"
 EQUATIONS = "(4), (5), (9)"
+#: free surface: the report shows the particles coloured by speed at key times (reports/build.py)
+MEDIA = True
 
 
 @dataclass(frozen=True)

@@ -49,6 +49,8 @@ from ._common import run_simulation
 NAME = "hydrostatic-bowl"
 DESCRIPTION = "water settling in a 2D tank: slope of p against depth vs rho0 g (paper Fig. 4)"
 EQUATIONS = "(4), (5), (9)"
+#: free surface: the report shows the particles coloured by speed at key times (reports/build.py)
+MEDIA = True
 
 
 @dataclass(frozen=True)

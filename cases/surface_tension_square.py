@@ -73,6 +73,8 @@ from ._common import run_simulation
 NAME = "surface-tension-square"
 DESCRIPTION = "square drop -> circle under colour-field surface tension: Laplace pressure, spurious currents"
 EQUATIONS = "(4), (5), (7), (8)"
+#: free surface: the report shows the particles coloured by speed at key times (reports/build.py)
+MEDIA = True
 
 SURFACE_COLOUR = 0.8  # a particle is on the drop's outer row when its colour is below this (flat row: 0.69)
 CORE_FRACTION = 0.5   # Laplace pressure: mean over particles within CORE_FRACTION * R of the centre

@@ -285,8 +285,10 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
         if main["ok"] and not verdicts:
             problems.append(f"{name}: no bound in reports/thresholds.toml for mode {mode}")
             failed_lines.append(problems[-1])
+        acc, inv = th.accuracy(verdicts), th.invariants(verdicts)
         summary_rows.append(dict(case=name, status=main["status"],
-                                 bounds=f"{len(verdicts) - len(bad)}/{len(verdicts)} pass",
+                                 bounds=f"{len(acc) - len(th.failures(acc))}/{len(acc)} pass",
+                                 invariants=f"{len(inv) - len(th.failures(inv))}/{len(inv)} hold",
                                  particles=main["n_particles"], steps=main["n_steps"],
                                  wall_time_s=main["wall_time_s"]))
         metric_rows.append({"case": name, "mode": mode, "status": main["status"],
@@ -315,19 +317,26 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
                     parts.append(f'<img src="{Path(p).relative_to(out_dir).as_posix()}" alt="{name} plot {k}">')
             except Exception as e:  # noqa: BLE001
                 parts.append(f'<p class="warn">plot failed: {html.escape(repr(e))}</p>')
+        if getattr(mod, "MEDIA", False) and main["status"] == "ok" and main["task"].get("out_dir"):
+            try:
+                pics = _key_pictures(Path(main["task"]["out_dir"]), mod.MEDIA, fig_dir, name)
+                parts.append("<h3>The flow</h3><p class='small'>Particles coloured by speed at key times "
+                             "(walls grey); the animation below.</p><div class='grid'>" + "".join(
+                                 f'<img src="{Path(q).relative_to(out_dir).as_posix()}" alt="{name} at t = {t:.3g} s">'
+                                 for t, q in pics) + "</div>")
+            except Exception as e:  # noqa: BLE001 - a picture is never a failure of the physics
+                parts.append(f'<p class="warn">key-time pictures not rendered: {html.escape(repr(e))}</p>')
         for m in main.get("media", []):
             rel = Path(m).resolve().relative_to(out_dir.resolve()).as_posix()
             parts.append(f'<img src="{rel}" alt="{name} picture">')
         if main.get("media_error"):
             parts.append(f'<p class="warn">pictures not rendered: {html.escape(main["media_error"])}</p>')
-        # thresholds table
-        if verdicts:
-            rows = "".join(
-                f"<tr><td>{html.escape(v.bound.metric)}</td><td>{_fmt(v.value)}</td><td>{html.escape(v.bound.describe())}</td>"
-                f'<td class="{"pass" if v.passed else "fail"}">{"pass" if v.passed else "FAIL"}</td>'
-                f'<td class="small">{html.escape(v.bound.source)}</td></tr>' for v in verdicts)
-            parts.append("<h3>Errors against thresholds</h3><table><tr><th>metric</th><th>value</th><th>bound</th>"
-                         f"<th>verdict</th><th>source of the bound</th></tr>{rows}</table>")
+        # thresholds: the accuracy measurements, then the invariants (hold by construction)
+        for title, subset in (("Errors against thresholds", th.accuracy(verdicts)),
+                              ("Invariants (hold by construction; a failure is a broken implementation)",
+                               th.invariants(verdicts))):
+            if subset:
+                parts.append(f"<h3>{html.escape(title)}</h3>{_verdict_table(subset)}")
         other = {k: v for k, v in main["metrics"].items() if k not in {v.bound.metric for v in verdicts}}
         if other:
             rows = "".join(f"<tr><td>{html.escape(k)}</td><td>{_fmt(v)}</td></tr>" for k, v in other.items())
@@ -394,6 +403,40 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
     return 1 if failed_lines else 0
 
 
+#: Key times of a case's pictures, as fractions of its last output time (a case's MEDIA may
+#: be True or a dict with "times" of its own).
+KEY_TIME_FRACTIONS = (0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0)
+
+
+def _key_pictures(case_dir: Path, media, fig_dir: Path, name: str) -> list[tuple[float, str]]:
+    """PNG frames of the VTK series a case wrote, coloured by speed, at its key times (sph.render);
+    returns [(t, path)].  The view and colour range are those of the whole series, so the
+    pictures compare."""
+    from sph.render import make_view, read_series, render_frame
+
+    frames = read_series(case_dir)
+    fractions = media.get("times", KEY_TIME_FRACTIONS) if isinstance(media, dict) else KEY_TIME_FRACTIONS
+    t_last = frames[-1].t
+    view = make_view(frames, "speed")
+    bounds = tuple(v for pair in zip(view.lo, view.hi) for v in pair)
+    out = []
+    for k, f in enumerate(fractions):
+        frame = min(frames, key=lambda fr: abs(fr.t - f * t_last))
+        path = render_frame([frame], fig_dir / f"{name}_t{k}.png", "speed", clim=view.clim, bounds=bounds,
+                            title=name)
+        out.append((frame.t, path.as_posix()))
+    return out
+
+
+def _verdict_table(verdicts) -> str:
+    rows = "".join(
+        f"<tr><td>{html.escape(v.bound.metric)}</td><td>{_fmt(v.value)}</td><td>{html.escape(v.bound.describe())}</td>"
+        f'<td class="{"pass" if v.passed else "fail"}">{"pass" if v.passed else "FAIL"}</td>'
+        f'<td class="small">{html.escape(v.bound.source)}</td></tr>' for v in verdicts)
+    return ("<table><tr><th>metric</th><th>value</th><th>bound</th><th>verdict</th>"
+            f"<th>source of the bound</th></tr>{rows}</table>")
+
+
 def _has_tabulate() -> bool:
     try:
         import tabulate  # noqa: F401
@@ -407,7 +450,8 @@ def _header(mode, elapsed, summary, failed_lines, jobs, n_tasks) -> str:
 
     rows = "".join(
         f'<tr><td><a href="#{r.case}">{html.escape(r.case)}</a></td><td class="{"pass" if r.status == "ok" else "fail"}">'
-        f'{html.escape(r.status)}</td><td>{html.escape(r.bounds)}</td><td>{r.particles}</td><td>{r.steps}</td>'
+        f'{html.escape(r.status)}</td><td>{html.escape(r.bounds)}</td><td>{html.escape(r.invariants)}</td>'
+        f"<td>{r.particles}</td><td>{r.steps}</td>"
         f"<td>{r.wall_time_s:.1f}</td></tr>" for r in summary.itertuples())
     verdict = ('<p class="pass">Every bound of reports/thresholds.toml holds.</p>' if not failed_lines else
                '<p class="fail">Broken:</p><ul>' + "".join(f"<li>{html.escape(x)}</li>" for x in failed_lines) + "</ul>")
@@ -415,10 +459,12 @@ def _header(mode, elapsed, summary, failed_lines, jobs, n_tasks) -> str:
             f"<p class='small'>Generated {time.strftime('%Y-%m-%d %H:%M:%S')} on {html.escape(platform.node())} "
             f"({os.cpu_count()} cores, Python {platform.python_version()}, Numba {numba.__version__}). "
             f"<b>Report run time {elapsed:.0f} s</b> for {n_tasks} runs on {jobs} processes.</p>"
-            f"{verdict}<table><tr><th>case</th><th>status</th><th>bounds</th><th>particles</th><th>steps</th>"
+            f"{verdict}<table><tr><th>case</th><th>status</th><th>accuracy bounds</th><th>invariants</th>"
+            f"<th>particles</th><th>steps</th>"
             f"<th>wall time [s]</th></tr>{rows}</table>"
             "<p class='small'>Each case below: what it checks, the plot of SPH against its reference, the errors "
-            "with their thresholds, the accuracy-against-cost sweep and the stability map where the case has them. "
+            "with their thresholds (accuracy: measurements that can fail; invariants apart: properties that hold by "
+            "construction), pictures of the particles for free-surface cases, the accuracy-against-cost sweep and the stability map where the case has them. "
             "Numbers come from the same <code>cases.&lt;name&gt;.run</code> that <code>sph run</code> and the tests call.</p>")
 
 

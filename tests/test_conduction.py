@@ -9,7 +9,6 @@ import pytest
 
 from cases import conduction_2d, conduction_bimaterial
 from cases._conduction import HeldEdgeLedger, build, physics
-from reference.fipy_conduction import T_MIN_FRACTION
 from reports.thresholds import check, failures
 from sph.config import ConfigError, validate
 from sph.simulation import Simulation
@@ -50,7 +49,6 @@ def _check_profiles(result, cfg):
     assert prof.x.min() > 0 and prof.x.max() < cfg.length
     times = np.unique(prof.t)
     assert times.size >= 6 and np.all(prof.groupby("t").size() == cfg.n_columns)
-    assert times[times > 0].min() >= T_MIN_FRACTION * cfg.diffusion_time * (1 - 1e-9)
     assert math.isclose(times[-1], cfg.end_time)
 
 
@@ -112,8 +110,6 @@ def test_insulated_edges_pass_no_heat(held_wall, insulated_end):
 @pytest.mark.parametrize("case, overrides, needle", [
     (conduction_2d, {"dx": 0.003}, "'dx'"),                       # does not divide the length
     (conduction_2d, {"dx": 0.02}, "'dx'"),                        # too few columns
-    (conduction_2d, {"t_end": 1.0}, "'t_end'"),                   # before the reference is accurate
-    (conduction_2d, {"output_every": 1.0}, "'output_every'"),
     (conduction_2d, {"k": 0.0}, "'k' must be > 0"),
     (conduction_2d, {"held_wall": "ghost"}, "'held_wall' must be one of"),
     (conduction_bimaterial, {"interface": 0.2}, "'interface'"),    # outside the plate
@@ -124,6 +120,28 @@ def test_bad_input_names_the_parameter(case, overrides, needle):
     cfg = dataclasses.replace(case.Config(), **overrides)
     with pytest.raises(ConfigError, match=needle):
         validate(cfg)
+
+
+#: The aluminium plate of issue 13 (once refused because the fixed FiPy discretisation was not
+#: accurate at t = 0.3 s = 0.012 length^2/alpha): a material, length and time range the case
+#: was not tuned to.
+ALUMINIUM_PLATE = {"length": 0.05, "k": 237.0, "rho": 2700.0, "cp": 897.0, "T_left": 350.0, "T_init": 290.0,
+                   "t_end": 6.0}
+
+
+def test_aluminium_plate_runs_and_meets_the_copper_bounds():
+    """A reference's own limitation never refuses a valid run: the FiPy reference refines until
+    accurate at every output time (its estimate is bounded) and the SPH run meets the quick
+    bounds set on the copper plate, against FiPy and against the series."""
+    cfg = dataclasses.replace(conduction_2d.Config(), dx=ALUMINIUM_PLATE["length"] / 50,
+                              **{k: v for k, v in ALUMINIUM_PLATE.items()})
+    validate(cfg)
+    r = conduction_2d.run(cfg, progress=False)
+    assert r.status == "ok", r.reason
+    assert r.metrics["t_first_output_s"] == pytest.approx(0.3)
+    assert_bounds(conduction_2d.NAME, r.metrics)
+    # against the exact series too, with the same bound as against FiPy
+    assert_bound(conduction_2d.NAME, "max_abs_error_K", r.metrics["max_abs_error_series_K"])
 
 
 def test_unstable_time_step_is_reported_as_diverged():

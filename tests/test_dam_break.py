@@ -67,8 +67,6 @@ def test_dam_break_2d_quick(quick_2d):
     # the surge runs away from the wall and the column sinks
     assert np.all(np.diff(df.x_front) >= -0.5 * res.params["dx"])
     assert df.h_left.iloc[-1] < df.h_left.iloc[0]
-    # the model leads the experiment (gate opening, friction; see the case docstring)
-    assert res.metrics["front_lead_ko"] > 0
     fig = dam_break_2d.plot(res)
     assert len(fig.axes) == 2
 

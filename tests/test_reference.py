@@ -9,9 +9,10 @@ import pytest
 
 from reference import analytic, experiments
 from reference.analytic import couette_fixed, couette_moving, slab_conduction
-from reference.fipy_conduction import COPPER_PLATE, STEEL_SECOND, solve_conduction
-from reference.skfem_couette import T_MIN_FRACTION as SKFEM_T_MIN_FRACTION
-from reference.skfem_couette import solve_couette
+from reference.analytic import composite_slab_conduction
+from reference.fipy_conduction import COPPER_PLATE, STEEL_SECOND, conduction_reference, solve_conduction
+from reference.refine import refine_until
+from reference.skfem_couette import couette_reference, solve_couette
 
 # Series: the tail bounds in analytic.py give SERIES_TOL (1e-12) per evaluation;
 # 1e-10 leaves room for the rounding of ~10 terms and finite-difference checks.
@@ -122,12 +123,32 @@ def test_closed_forms_of_statics():
 
 @pytest.mark.parametrize("moving, exact", [(False, couette_fixed), (True, couette_moving)])
 def test_skfem_couette_matches_series(moving, exact):
-    fractions = np.array([SKFEM_T_MIN_FRACTION, 0.01, 0.05, 0.2, 1.0])
+    # 1e-3 gap^2/nu is five times earlier than the old fixed discretisation could serve
+    fractions = np.array([1e-3, 0.01, 0.05, 0.2, 1.0])
     times = fractions * T_DIFF
     u = solve_couette(Y, times, U0, GAP, NU, moving=moving)
     assert u.shape == (times.size, Y.size)
     error = np.abs(u - exact(Y[np.newaxis, :], times[:, np.newaxis], U0, GAP, NU)).max()
     assert error <= TOL_SKFEM * U0
+
+
+@pytest.mark.parametrize("moving, exact", [(False, couette_fixed), (True, couette_moving)])
+def test_couette_reference_states_an_honest_error_estimate(moving, exact):
+    """The refined reference's own estimate (two levels' difference) bounds its true error."""
+    times = np.array([1e-3, 0.05]) * T_DIFF
+    ref = couette_reference(Y, times, U0, GAP, NU, moving)
+    true = np.abs(ref.values - exact(Y[np.newaxis, :], times[:, np.newaxis], U0, GAP, NU)).max()
+    assert ref.converged and ref.error_estimate <= 1e-5 * U0
+    assert true <= ref.error_estimate
+
+
+def test_refine_until_stops_at_the_tolerance_and_reports_non_convergence():
+    """A second-order sequence 1 + 2^(-2 l): stops at the first level whose difference is <= tol;
+    a sequence that never settles is returned with converged False, not refused."""
+    r = refine_until(lambda level: np.array([1.0 + 4.0 ** -level]), tol=1e-3, max_levels=8)
+    assert r.converged and r.level == 6 and r.error_estimate == pytest.approx(3 * 4.0 ** -6)
+    bad = refine_until(lambda level: np.array([float(level)]), tol=1e-3, max_levels=3)
+    assert not bad.converged and bad.error_estimate == 1.0
 
 
 # ------------------------------------------------------------------ FiPy ----
@@ -140,6 +161,42 @@ def test_fipy_single_material_matches_series():
     exact = slab_conduction(X[np.newaxis, :], times[:, np.newaxis],
                             p["T_left"], p["T_init"], L_PLATE, ALPHA_CU)
     assert np.abs(T - exact).max() <= TOL_FIPY_K
+
+
+def test_fipy_reference_adapts_to_the_aluminium_plate():
+    """The plate of issue 13 (5 cm of aluminium, outputs every 0.3 s from 0.012 L^2/alpha): the
+    refined reference is within its own estimate of the series, and that within 0.01 K."""
+    p = {"T_left": 350.0, "T_init": 290.0, "length": 0.05, "k": 237.0, "rho": 2700.0, "cp": 897.0}
+    alpha = p["k"] / (p["rho"] * p["cp"])
+    x = np.linspace(0.0, p["length"], 101)
+    times = 0.3 * np.array([1.0, 2.0, 5.0, 20.0])
+    ref = conduction_reference(x, times, **p)
+    exact = slab_conduction(x[np.newaxis, :], times[:, np.newaxis], p["T_left"], p["T_init"], p["length"], alpha)
+    true = np.abs(ref.values - exact).max()
+    assert ref.converged and ref.error_estimate <= TOL_FIPY_K
+    assert true <= ref.error_estimate
+
+
+def test_composite_slab_series_reduces_to_one_material():
+    """Two equal materials: the composite eigenfunction series is the single-slab series."""
+    p = COPPER_PLATE
+    t = L_PLATE**2 / ALPHA_CU * np.array([1e-3, 0.05, 0.5])
+    both = composite_slab_conduction(X[np.newaxis, :], t[:, np.newaxis], p["T_left"], p["T_init"], L_PLATE,
+                                     p["k"], p["rho"], p["cp"], p["k"], p["rho"], p["cp"], 0.37 * L_PLATE)
+    one = slab_conduction(X[np.newaxis, :], t[:, np.newaxis], p["T_left"], p["T_init"], L_PLATE, ALPHA_CU)
+    assert np.abs(both - one).max() <= TOL_SERIES * abs(p["T_left"] - p["T_init"])
+
+
+def test_fipy_bimaterial_matches_the_composite_slab_series():
+    """FiPy (harmonic face conductivity, interface on a face) against the eigenfunction series of
+    the copper | steel slab, as the single-material reference is checked (issue 13 item 10)."""
+    p = COPPER_PLATE
+    times = _slowest_diffusion_time() * np.array([0.01, 0.05])
+    ref = conduction_reference(X, times, **p, **STEEL_SECOND, interface=0.5 * L_PLATE)
+    exact = composite_slab_conduction(X[np.newaxis, :], times[:, np.newaxis], p["T_left"], p["T_init"],
+                                      L_PLATE, p["k"], p["rho"], p["cp"], STEEL_SECOND["k2"],
+                                      STEEL_SECOND["rho2"], STEEL_SECOND["cp2"], 0.5 * L_PLATE)
+    assert np.abs(ref.values - exact).max() <= TOL_FIPY_K
 
 
 def _bimaterial(n_cells, times, **kwargs):

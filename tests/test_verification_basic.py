@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from cases import hydrostatic_bowl, pressure_gradient
-from reports.thresholds import check, failures
+from reports.thresholds import check, failures, invariants
 
 
 def assert_bounds(name, result, mode="quick"):
@@ -13,17 +13,30 @@ def assert_bounds(name, result, mode="quick"):
     assert not bad, "; ".join(v.line() for v in bad)
 
 
+def assert_invariants(name, result, mode="quick"):
+    verdicts = invariants(check(name, result.metrics, mode))
+    assert verdicts, f"no invariants for {name} in mode {mode}"
+    bad = failures(verdicts)
+    assert not bad, "; ".join(v.line() for v in bad)
+
+
 @pytest.mark.parametrize("overrides", [
     {}, {"width": 2.0, "p_left": 1e5, "p_right": 2e5, "rho": 1.2, "dx": 0.05},
     {"kernel": "cubic"}, {"h_factor": 1.3},
 ])
 def test_pressure_gradient_any_field(overrides):
-    """Interior force equals -(1/rho) dp/dx to 1e-4 for any width, pressures, density, kernel."""
+    """The corrected interior force equals -(1/rho) dp/dx at every interior particle for any width,
+    pressures, density, kernel (an invariant of the Bonet-Lok correction).  The accuracy bounds
+    (edges, the plain eq. 4) hold for the case's own quick field: the edge error scales with the
+    gauge pressure and 1/h, the plain error with h/dx (2.6 % at 1.3), so they are not claimed for
+    every field."""
     import dataclasses
 
     cfg = dataclasses.replace(pressure_gradient.Config.quick(), **overrides)
     r = pressure_gradient.run(cfg)
-    assert_bounds(pressure_gradient.NAME, r)
+    assert_invariants(pressure_gradient.NAME, r)
+    if not overrides:
+        assert_bounds(pressure_gradient.NAME, r)
     # the plain (uncorrected) sum misses the lattice first moment: it must be reported, not hidden
     assert r.metrics["rel_error_interior_plain"] > 10 * r.metrics["rel_error_interior"]
 
@@ -49,3 +62,35 @@ def test_hydrostatic_bowl_full():
     r = hydrostatic_bowl.run(hydrostatic_bowl.Config(), progress=False)
     assert r.status == "ok", r.reason
     assert_bounds(hydrostatic_bowl.NAME, r, "full")
+
+
+@pytest.mark.parametrize("overrides, name", [({"depth": 0.45}, "depth"), ({"width": 0.99}, "width")])
+def test_hydrostatic_bowl_refuses_a_depth_it_cannot_fill(overrides, name):
+    """A depth or width that is not a whole number of spacings is refused with the nearest valid
+    values, never silently changed (0.45 m at dx = 0.02 once became 0.44 m)."""
+    import dataclasses
+
+    from sph.config import ConfigError, validate
+
+    with pytest.raises(ConfigError, match=f"'{name}'.*use {name}="):
+        validate(dataclasses.replace(hydrostatic_bowl.Config(), **overrides))
+
+
+def test_hydrostatic_bowl_untuned_depth_and_gravity_quick():
+    """A depth and g the case was not tuned to (0.48 m, 9.72 m/s^2) meet the quick bounds."""
+    import dataclasses
+
+    cfg = dataclasses.replace(hydrostatic_bowl.Config.quick(), depth=0.48, g=9.72)
+    r = hydrostatic_bowl.run(cfg, progress=False)
+    assert r.status == "ok", r.reason
+    assert_bounds(hydrostatic_bowl.NAME, r)
+
+
+@pytest.mark.slow
+def test_hydrostatic_bowl_settles_from_rest_full():
+    """The paper's set-up: uniform density at rest, settling for 3 s."""
+    import dataclasses
+
+    r = hydrostatic_bowl.run(dataclasses.replace(hydrostatic_bowl.Config(), start="rest"), progress=False)
+    assert r.status == "ok", r.reason
+    assert_bounds("hydrostatic-bowl[start=rest]", r, "full")
