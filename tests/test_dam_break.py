@@ -98,6 +98,20 @@ def test_vtk_series_and_pictures(quick_2d):
         assert gif.n_frames == 4
 
 
+def test_report_pictures_at_key_times(quick_2d, tmp_path):
+    """The report's pictures of a MEDIA case: particles coloured by speed at four key times."""
+    from reports.build import KEY_TIME_FRACTIONS, _key_pictures
+    from sph.render import image_stats
+
+    res, out = quick_2d
+    assert dam_break_2d.MEDIA
+    pics = _key_pictures(out, dam_break_2d.MEDIA, tmp_path, dam_break_2d.NAME)
+    assert len(pics) == len(KEY_TIME_FRACTIONS)
+    times = [t for t, _ in pics]
+    assert times[0] == pytest.approx(0.0) and times[-1] == pytest.approx(res.params["t_end"])
+    assert all(image_stats(p)["drawn_fraction"] > 0.05 for _, p in pics)
+
+
 def test_front_ignores_a_droplet():
     """A particle thrown ahead of the bulk does not move the bulk front."""
     dx = 0.01

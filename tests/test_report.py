@@ -39,3 +39,36 @@ def test_missing_metric_fails():
 def test_observed_order():
     dx = [0.1, 0.05, 0.025]
     assert abs(observed_order(dx, [d**2 for d in dx]) - 2.0) < 1e-12
+
+
+def test_invariants_load_apart_and_old_bounds_still_work(tmp_path):
+    """[[invariant]] and kind = "invariant" both load as invariants; a plain [[bound]] (the old
+    format other helpers append) is an accuracy bound; a bad kind is refused."""
+    from reports.thresholds import accuracy, invariants
+
+    f = tmp_path / "t.toml"
+    f.write_text('[[bound]]\ncase = "c"\nmetric = "a"\nmax = 1.0\nsource = "s"\n\n'
+                 '[[bound]]\ncase = "c"\nmetric = "b"\nkind = "invariant"\nmax = 0.0\nsource = "s"\n\n'
+                 '[[invariant]]\ncase = "c"\nmetric = "m"\nmin = 1.0\nsource = "s"\n')
+    bounds = load(f)
+    verdicts = check("c", {"a": 0.5, "b": 0.0, "m": 2.0}, "quick", bounds)
+    assert [v.bound.metric for v in accuracy(verdicts)] == ["a"]
+    assert sorted(v.bound.metric for v in invariants(verdicts)) == ["b", "m"]
+    assert all(v.passed for v in verdicts)
+    f.write_text('[[bound]]\ncase = "c"\nmetric = "a"\nkind = "exact"\nmax = 1.0\nsource = "s"\n')
+    try:
+        load(f)
+    except ValueError as e:
+        assert "kind" in str(e)
+    else:
+        raise AssertionError("a bad kind must be refused")
+
+
+def test_the_shipped_invariants_are_apart_from_accuracy():
+    """Bounds that hold by construction are marked invariant in reports/thresholds.toml."""
+    by_kind = {(b.case, b.metric): b.kind for b in load()}
+    for key in [("hydrostatic-bowl", "mass_drift"), ("conduction-2d", "wall_T_max_change_K"),
+                ("conduction-2d", "energy_balance_rel_error"), ("surface-tension-square", "t_end_over_t_capillary"),
+                ("pressure-gradient", "rel_error_interior"), ("dam-break-2d/cuda", "max_rel_difference")]:
+        assert by_kind[key] == "invariant", key
+    assert by_kind[("hydrostatic-bowl", "rel_error_slope")] == "accuracy"
