@@ -72,7 +72,7 @@ from ._common import run_simulation
 
 NAME = "surface-tension-square"
 DESCRIPTION = "square drop -> circle under colour-field surface tension: Laplace pressure, spurious currents"
-EQUATIONS = "(4), (5), (7), (8)"
+EQUATIONS = "(4), (5), (7); (8) reported, biased on a free surface"
 #: free surface: the report shows the particles coloured by speed at key times (reports/build.py)
 MEDIA = True
 

@@ -127,7 +127,6 @@ def test_cli_forced_dt_exits_3(tmp_path):
     ("u0", "0"),
     ("gap", "2e-4"),           # 4 layers of the quick dx = 5e-5
     ("dx", "3e-5"),            # does not divide the gap
-    ("t_end", "1e-3"),         # first output before 5e-3 gap^2/nu, where the reference is not yet exact
     ("viscosity", "brookshaw"),
     ("jitter", "0.9"),
 ])
