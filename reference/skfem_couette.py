@@ -64,7 +64,7 @@ STEP_GROWTH = 0.02
 REF_TOL_FRACTION = 1e-5
 
 #: Default time step, as a fraction of gap^2/nu (CN error ~ (lambda dt)^2 for
-#: the slowest modes, and the start-up layer needs steps well below T_MIN_FRACTION).
+#: the slowest modes, and the start-up layer needs steps tied to the first output time, FIRST_STEP_FRACTION).
 DT_FRACTION = 1e-4
 
 #: Number of backward-Euler half steps of the Rannacher start.
