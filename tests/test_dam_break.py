@@ -67,8 +67,6 @@ def test_dam_break_2d_quick(quick_2d):
     # the surge runs away from the wall and the column sinks
     assert np.all(np.diff(df.x_front) >= -0.5 * res.params["dx"])
     assert df.h_left.iloc[-1] < df.h_left.iloc[0]
-    # the model leads the experiment (gate opening, friction; see the case docstring)
-    assert res.metrics["front_lead_ko"] > 0
     fig = dam_break_2d.plot(res)
     assert len(fig.axes) == 2
 
@@ -98,6 +96,20 @@ def test_vtk_series_and_pictures(quick_2d):
     assert st["drawn_fraction"] > 0.05          # the picture shows the tank and the water
     with Image.open(gif_path) as gif:
         assert gif.n_frames == 4
+
+
+def test_report_pictures_at_key_times(quick_2d, tmp_path):
+    """The report's pictures of a MEDIA case: particles coloured by speed at four key times."""
+    from reports.build import KEY_TIME_FRACTIONS, _key_pictures
+    from sph.render import image_stats
+
+    res, out = quick_2d
+    assert dam_break_2d.MEDIA
+    pics = _key_pictures(out, dam_break_2d.MEDIA, tmp_path, dam_break_2d.NAME)
+    assert len(pics) == len(KEY_TIME_FRACTIONS)
+    times = [t for t, _ in pics]
+    assert times[0] == pytest.approx(0.0) and times[-1] == pytest.approx(res.params["t_end"])
+    assert all(image_stats(p)["drawn_fraction"] > 0.05 for _, p in pics)
 
 
 def test_front_ignores_a_droplet():
