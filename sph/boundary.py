@@ -81,3 +81,72 @@ def above_ground(points: np.ndarray, poly, clearance: float) -> np.ndarray:
     poly = np.asarray(poly, dtype=float)
     above = points[:, 1] > ground_profile(poly, points[:, 0])
     return above & (polyline_distance(points, poly) >= clearance)
+
+
+# ---------------------------------------------------------------------------- walls along a polyline (issue 14)
+def solid_mask(points: np.ndarray, poly, depth: float = 1e3) -> np.ndarray:
+    """Mask of 2D points inside the solid below a ground outline.
+
+    ``poly`` (M, 2) runs left to right with x non-decreasing (a vertical face is two vertices at
+    one x, so sea walls and the end wall are allowed); the solid is the polygon closed by going
+    ``depth`` below the outline's lowest point at both ends."""
+    from matplotlib.path import Path
+
+    poly = np.asarray(poly, dtype=float)
+    lo = poly[:, 1].min() - depth
+    ring = np.vstack([poly, [poly[-1, 0] + depth, poly[-1, 1]], [poly[-1, 0] + depth, lo],
+                      [poly[0, 0] - depth, lo], [poly[0, 0] - depth, poly[0, 1]]])
+    return Path(ring).contains_points(points)
+
+
+def offset_polyline(poly: np.ndarray, d: float) -> np.ndarray:
+    """The outline moved by ``d`` into the solid (to the right of the direction of travel).
+
+    Each vertex moves along the mitre n_a + n_b scaled by d / (1 + n_a . n_b) (n: the unit
+    normals of its two segments), so straight pieces move by exactly d and corners stay sharp."""
+    seg = np.diff(poly, axis=0)
+    t = seg / np.linalg.norm(seg, axis=1)[:, None]
+    n = np.stack([t[:, 1], -t[:, 0]], axis=1)
+    na = np.vstack([n[:1], n])    # normal before each vertex (the first segment's at the start)
+    nb = np.vstack([n, n[-1:]])   # normal after each vertex
+    m = na + nb
+    return poly + d * m / (1.0 + np.sum(na * nb, axis=1))[:, None]
+
+
+def resample(poly: np.ndarray, ds: float) -> np.ndarray:
+    """Points at arc lengths (k + 1/2) ds along a polyline (vertices (M, 2))."""
+    seg = np.linalg.norm(np.diff(poly, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    n = int(math.floor(s[-1] / ds + 1e-9))
+    sk = (np.arange(n) + 0.5) * ds
+    return np.stack([np.interp(sk, s, poly[:, 0]), np.interp(sk, s, poly[:, 1])], axis=1)
+
+
+def polyline_layers(poly, dx: float, n_layers: int) -> np.ndarray:
+    """Wall particles in ``n_layers`` rows parallel to a ground outline (not a lattice staircase).
+
+    Row k lies (k + 1/2) dx inside the solid (:func:`offset_polyline`), its particles dx apart along
+    it, so a slope is as smooth to the fluid as a flat floor: the wall surface is the outline itself
+    at every angle.  Points that a thin solid (a sea wall narrower than 2 n_layers dx) folds out of
+    the solid, or that come closer than dx/2 to a point already placed (convex corners), are dropped.
+    """
+    from scipy.spatial import cKDTree
+
+    poly = np.asarray(poly, dtype=float)
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(poly, axis=0), axis=1) > 1e-12])
+    poly = poly[keep]
+    rows = [resample(offset_polyline(poly, (k + 0.5) * dx), dx) for k in range(n_layers)]
+    pts = np.vstack(rows)
+    inside = solid_mask(pts, poly) & (polyline_distance(pts, poly) <= n_layers * dx + 1e-9)
+    pts = pts[inside]
+    tree = cKDTree(pts)
+    taken = np.zeros(pts.shape[0], dtype=bool)
+    dropped = np.zeros(pts.shape[0], dtype=bool)
+    for i in range(pts.shape[0]):  # greedy thinning, row by row (inner rows first)
+        if dropped[i]:
+            continue
+        taken[i] = True
+        for j in tree.query_ball_point(pts[i], 0.5 * dx):
+            if j > i:
+                dropped[j] = True
+    return pts[taken]

@@ -1,0 +1,617 @@
+"""A 2D wave flume that takes a user's own bathymetry and wave (issue 14).
+
+One scene, configured by solitary-beach (NTHMP BP4), composite-beach (NTHMP BP5) and
+tsunami-bowl (the paper's sea wall):
+
+* the solid is a ground outline (x, z), x non-decreasing (a vertical face is two vertices at one
+  x): the bathymetry, an optional sea wall with its crest and dry land, and the vertical end wall
+  at the last x.  The bed runs on flat behind the first bathymetry point to wherever the paddle
+  stands.  Still water fills the flume from the paddle face to where the bed first rises above
+  ``level`` (the shoreline, or a sea wall's face);
+* bed particles lie in rows parallel to the outline (:func:`sph.boundary.polyline_layers`), not on
+  a lattice staircase; ``bed_particles=lattice`` keeps the staircase for comparison;
+* wave makers (a position X(t) of the paddle face relative to its rest face, with its velocity and
+  acceleration for Adami's moving-wall pressure): :class:`TrajectoryPaddle` (a t, x file, on the
+  file's clock), :class:`reference.solitary.GoringPiston`, :class:`RampPiston` (the paper's),
+  or none with an initial solitary wave (:func:`initial_solitary`: sech^2 surface with the long-wave
+  velocity u = eta sqrt(g/d), w from continuity);
+* gauges: the free-surface elevation from a colour-function level set
+  (:func:`surface_elevation`), the wet contact line on a beach (:func:`contact_line`), the highest
+  fluid at a wall face (:func:`wall_runup`), overtopping volume over a crest (:class:`Overtopping`).
+
+Scheme: weakly compressible SPH as tsunami-bowl (continuity density with delta-SPH, Tait EOS,
+Monaghan artificial viscosity, gravity, Adami dummy walls with a moving piston, Monaghan's wall
+repulsion), plus optional particle shifting (:mod:`sph.terms.shifting`, Lind et al. 2012).
+Nothing here assumes 2D where it costs nothing: positions are (N, d) and the vertical is the last
+axis; the outline and the colour function are the 2D parts.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from numba import njit
+
+from sph.boundary import (
+    ground_profile,
+    polyline_distance,
+    polyline_layers,
+    polyline_walls,
+    solid_mask,
+    wall_layers,
+)
+from sph.config import ConfigError, StepConfig, param
+from sph.kernels import get_kernel
+from sph.particles import FLUID, WALL, Particles, lattice
+from sph.passes import KERNEL_ID, kernel_w
+from sph.simulation import MovingWall, Physics, Simulation
+from sph.terms.eos import density_from_pressure
+
+# the colour function's level that marks the free surface: half the kernel support filled
+SURFACE_COLOUR = 0.5
+# a bed probe is wet when water fills this fraction of the kernel support the solid leaves free
+# (still water fills about 0.75 a quarter spacing above the bed; a film one particle thick about 0.35)
+WET_FRACTION = 0.25
+
+
+@dataclass(frozen=True)
+class FlumeNumerics(StepConfig):
+    """The numerics every flume case shares (the case sets its own defaults)."""
+
+    g: float = param(9.81, positive=True, help="gravity [m/s^2]")
+    rho0: float = param(1000.0, positive=True, help="reference density [kg/m^3]")
+    c_factor: float = param(10.0, min=5.0, max=100.0,
+                            help="c0 = c_factor x the scene's flow-speed scale (see the case docstring)")
+    alpha: float = param(0.02, nonnegative=True, max=1.0, help="Monaghan artificial viscosity alpha")
+    delta: float = param(0.1, nonnegative=True, max=1.0, help="delta-SPH density diffusion coefficient")
+    repulsion_range: float = param(0.75, nonnegative=True, max=1.0,
+                                   help="Monaghan (1994) wall repulsion range r0 / dx (0 = off)")
+    shifting: float = param(0.0, nonnegative=True, max=1.0,
+                            help="particle shifting coefficient A (Lind et al. 2012; dr = -A h^2 grad C; 0 = off)")
+    bed_particles: str = param("polyline", choices=("polyline", "lattice"),
+                               help="bed wall particles: rows along the outline, or a lattice staircase")
+
+
+# ---------------------------------------------------------------------------- input files
+def _data_rows(path: str, param_name: str, columns: tuple) -> tuple[np.ndarray, list]:
+    """(values (n, len(columns)), file line number of each row) of a CSV with a header row of
+    names (comment lines '#' skipped); a bad file is refused naming the parameter and the line."""
+    try:
+        with open(path) as fh:
+            lines = fh.readlines()
+    except OSError as e:
+        raise ConfigError(f"parameter '{param_name}': cannot read {path!r} ({e.strerror})") from None
+    header, vals, where = None, [], []
+    for k, line in enumerate(lines, start=1):
+        s = line.strip()
+        if not s or s.startswith("#"):
+            continue
+        cells = [c.strip() for c in s.split(",")]
+        if header is None:
+            header = [c.lower() for c in cells]
+            missing = [c for c in columns if c not in header]
+            if missing:
+                raise ConfigError(f"parameter '{param_name}': {path} line {k}: header {s!r} lacks column(s) "
+                                  f"{', '.join(missing)} (needs {','.join(columns)})")
+            idx = [header.index(c) for c in columns]
+            continue
+        try:
+            row = [float(cells[i]) for i in idx]
+        except (ValueError, IndexError):
+            raise ConfigError(f"parameter '{param_name}': {path} line {k}: {s!r} is not {len(columns)} "
+                              f"numbers ({','.join(columns)})") from None
+        if not all(math.isfinite(v) for v in row):
+            raise ConfigError(f"parameter '{param_name}': {path} line {k}: {s!r} has NaN or infinity")
+        vals.append(row)
+        where.append(k)
+    if len(vals) < 2:
+        raise ConfigError(f"parameter '{param_name}': {path} has {len(vals)} data row(s); needs at least 2")
+    return np.array(vals), where
+
+
+def _increasing(a: np.ndarray, where: list, param_name: str, path: str, column: str) -> None:
+    bad = np.flatnonzero(np.diff(a) <= 0.0)
+    if bad.size:
+        k = bad[0] + 1
+        raise ConfigError(f"parameter '{param_name}': {path} line {where[k]}: {column} = {a[k]:g} does not "
+                          f"increase (previous row {a[k - 1]:g}); {column} must increase strictly")
+
+
+def read_bathymetry(path: str) -> np.ndarray:
+    """Bed polyline (M, 2) from a CSV with columns x, z [m], x strictly increasing (last x = end wall)."""
+    xz, where = _data_rows(path, "bathymetry", ("x", "z"))
+    _increasing(xz[:, 0], where, "bathymetry", path, "x")
+    return xz
+
+
+def read_paddle(path: str) -> tuple[np.ndarray, np.ndarray, list]:
+    """(t [s], x [m], file lines) of a paddle trajectory CSV with columns t, x; t strictly increasing."""
+    tx, where = _data_rows(path, "paddle", ("t", "x"))
+    _increasing(tx[:, 0], where, "paddle", path, "t")
+    return tx[:, 0], tx[:, 1], where
+
+
+def check_water(bed: np.ndarray, level: float, x_paddle: float, what: str = "water_level") -> None:
+    """The still water must stand above the bed at the paddle (else the flume holds no water)."""
+    zb = float(np.interp(x_paddle, bed[:, 0], bed[:, 1]))
+    if not level > zb:
+        raise ConfigError(f"parameter '{what}' ({level:g} m) leaves no water: the bed at the paddle "
+                          f"(x = {x_paddle:g} m) stands at z = {zb:g} m")
+
+
+# ---------------------------------------------------------------------------- wave makers
+class RampPiston:
+    """The paper's piston: u(t) = speed r(t), r rising as sin^2 over ``ramp``, holding 1, falling as
+    cos^2 over ``ramp``; the integral of u dt = speed (t_plateau + ramp) = stroke."""
+
+    def __init__(self, speed: float, stroke: float, ramp: float):
+        self.speed, self.stroke, self.ramp = speed, stroke, ramp
+        self.t_stop = stroke / speed + ramp
+
+    def velocity(self, t: float) -> float:
+        s, r = self.speed, self.ramp
+        t2 = self.stroke / s
+        if t <= 0.0 or t >= t2 + r:
+            return 0.0
+        if t < r:
+            return s * math.sin(0.5 * math.pi * t / r) ** 2
+        if t < t2:
+            return s
+        return s * math.cos(0.5 * math.pi * (t - t2) / r) ** 2
+
+    def acceleration(self, t: float) -> float:
+        s, r = self.speed, self.ramp
+        t2 = self.stroke / s
+        if t <= 0.0 or t >= t2 + r:
+            return 0.0
+        if t < r:
+            return s * 0.5 * math.pi / r * math.sin(math.pi * t / r)
+        if t < t2:
+            return 0.0
+        return -s * 0.5 * math.pi / r * math.sin(math.pi * (t - t2) / r)
+
+    def position(self, t: float) -> float:
+        s, r = self.speed, self.ramp
+        t = min(max(t, 0.0), self.t_stop)
+        t2 = self.stroke / s
+        if t < r:
+            return s * (0.5 * t - r / (2 * math.pi) * math.sin(math.pi * t / r))
+        x1 = 0.5 * s * r
+        if t < t2:
+            return x1 + s * (t - r)
+        u = t - t2
+        return x1 + s * (t2 - r) + s * (0.5 * u + r / (2 * math.pi) * math.sin(math.pi * u / r))
+
+    def extent(self) -> tuple[float, float]:
+        return 0.0, self.stroke
+
+
+class TrajectoryPaddle:
+    """A paddle face following a measured trajectory x(t) (absolute positions, the file's clock).
+
+    A clamped cubic spline through the rows (zero velocity at the first and last row) gives
+    X, dX/dt and d^2X/dt^2; the paddle is at rest at the first x before the first row and at the
+    last x after the last.  Positions are returned relative to the first x (the rest face), times
+    relative to the first row (the run's t = 0)."""
+
+    def __init__(self, t: np.ndarray, x: np.ndarray):
+        from scipy.interpolate import CubicSpline
+
+        self.t0, self.x0 = float(t[0]), float(x[0])
+        self.t_rows, self.x_rows = t - self.t0, x - self.x0
+        self.spline = CubicSpline(self.t_rows, self.x_rows, bc_type="clamped")
+        self.t_stop = float(self.t_rows[-1])
+
+    def _eval(self, t: float, nu: int) -> float:
+        if t <= 0.0 or t >= self.t_stop:
+            return float(self.x_rows[0 if t <= 0.0 else -1]) if nu == 0 else 0.0
+        return float(self.spline(t, nu))
+
+    def position(self, t):
+        return self._eval(t, 0)
+
+    def velocity(self, t):
+        return self._eval(t, 1)
+
+    def acceleration(self, t):
+        return self._eval(t, 2)
+
+    def extent(self) -> tuple[float, float]:
+        tt = np.linspace(0.0, self.t_stop, 4 * len(self.t_rows))
+        xs = self.spline(tt)
+        return float(min(xs.min(), 0.0)), float(max(xs.max(), 0.0))
+
+
+class GoringPaddle:
+    """:class:`reference.solitary.GoringPiston` as a flume wave maker."""
+
+    def __init__(self, H: float, d: float, g: float):
+        from reference.solitary import GoringPiston
+
+        self.p = GoringPiston(H, d, g)
+        self.t_stop = self.p.duration
+
+    def position(self, t):
+        return self.p.position(t)
+
+    def velocity(self, t):
+        return self.p.velocity(t)
+
+    def acceleration(self, t):
+        return self.p.acceleration(t)
+
+    def extent(self):
+        return 0.0, self.p.position(self.p.duration)
+
+
+# ---------------------------------------------------------------------------- the scene
+@dataclass
+class FlumeSpec:
+    """What a case asks of the flume (SI units, z up, x toward the end wall).
+
+    ``bed``: the ground outline without the flat run behind it (x non-decreasing; the last vertex
+    is the foot of the end wall); ``x_paddle``: the paddle's rest face; ``wave``: a wave maker
+    (None: a fixed end wall at x_paddle) ; ``solitary``: (H, x_crest) of an initial solitary wave;
+    ``gauges``: name -> x; ``wall_x``: the face whose run-up is measured (None: none);
+    ``beach``: (x_lo, x_hi) where the wet contact line is tracked (None: none);
+    ``crest``: (x_face, x_back) of a sea wall whose overtopping is counted (None: none);
+    ``speed``: the flow-speed scale, c0 = c_factor speed; ``t_clock``: the file clock at t = 0.
+    """
+
+    bed: np.ndarray
+    level: float
+    x_paddle: float = 0.0
+    wave: object = None
+    solitary: tuple = None
+    gauges: dict = field(default_factory=dict)
+    wall_x: float = None
+    beach: tuple = None
+    crest: tuple = None
+    wall_height: float = None   # end wall (and paddle) top above the still water [m]; None = 3 x depth
+    speed: float = 1.0
+    t_clock: float = 0.0
+    depth: float = None          # still-water depth at the paddle (set by resolve)
+
+    def resolve(self, dx: float, h: float) -> "FlumeSpec":
+        """Outline with the flat run under the paddle's travel and the end wall's vertical face."""
+        lo, _ = self.wave.extent() if self.wave is not None else (0.0, 0.0)
+        nl = wall_layers(h, dx)
+        # a whole number of spacings behind the paddle's rest face, so a lattice bed lines up with the water
+        x0 = self.x_paddle - math.ceil(-min(lo, 0.0) / dx + nl + 2) * dx
+        bed = np.asarray(self.bed, dtype=float)
+        z0 = float(np.interp(self.x_paddle, bed[:, 0], bed[:, 1]))
+        z_x0 = float(np.interp(x0, bed[:, 0], bed[:, 1]))  # flat behind the first point (np.interp holds it)
+        bed = np.vstack([[x0, z_x0], bed[bed[:, 0] > x0]])
+        depth = self.level - z0
+        top = self.level + (self.wall_height if self.wall_height is not None else 3.0 * depth)
+        outline = np.vstack([bed, [bed[-1, 0], max(top, bed[-1, 1] + dx)]])
+        return FlumeSpec(**{**self.__dict__, "bed": outline, "depth": depth})
+
+
+def wet_end(outline: np.ndarray, level: float, x_start: float) -> float:
+    """The first x beyond x_start where the outline rises to the still-water level."""
+    z = outline[:, 1]
+    for k in range(len(outline) - 1):
+        (xa, za), (xb, zb) = outline[k], outline[k + 1]
+        if xb <= x_start:
+            continue
+        if za < level <= zb:
+            return xa if xb == xa else xa + (level - za) / (zb - za) * (xb - xa)
+    return float(outline[-1, 0]) if z[-1] < level else float(outline[-1, 0])
+
+
+def fluid_lattice(spec: FlumeSpec, dx: float) -> tuple[np.ndarray, float]:
+    """Still water: columns dx apart from the paddle face, rows dz ~ dx apart down from the level
+    (dz = depth / round(depth / dx), so the top row lies dz/2 below the still-water level and the
+    water is exactly ``depth`` deep at the paddle), at least dx/2 clear of the bed."""
+    depth = spec.depth
+    dz = depth / max(round(depth / dx), 1)
+    x_hi = wet_end(spec.bed, spec.level, spec.x_paddle)
+    zmin = float(spec.bed[:, 1].min())
+    xs = spec.x_paddle + (np.arange(int(math.floor((x_hi - spec.x_paddle) / dx + 1e-9))) + 0.5) * dx
+    zs = spec.level - (np.arange(int(math.ceil((spec.level - zmin) / dz))) + 0.5) * dz
+    gx, gz = np.meshgrid(xs, zs, indexing="ij")
+    pts = np.stack([gx.ravel(), gz.ravel()], axis=1)
+    keep = ~solid_mask(pts, spec.bed) & (polyline_distance(pts, spec.bed) >= 0.5 * dx * (1 - 1e-9))
+    return pts[keep], dz
+
+
+def initial_solitary(pts: np.ndarray, spec: FlumeSpec, dz: float, g: float):
+    """Stretch each column to the surface level + eta (eta = H sech^2(k (x - x_crest)), Goring's k)
+    and give it the long-wave velocity u = eta sqrt(g/d) toward +x and w = -(z - z_b) du/dx
+    (continuity over the column).  Returns (positions, velocities, column stretch factor)."""
+    from reference.solitary import long_wave_velocity, wave_number
+
+    H, xc = spec.solitary
+    d = spec.depth
+    x = pts[:, 0]
+    k = wave_number(H, d)
+    eta = H / np.cosh(k * (x - xc)) ** 2
+    zb = ground_profile(spec.bed, x)
+    col = np.maximum(spec.level - zb, 1e-12)
+    stretch = 1.0 + eta / col
+    z = zb + (pts[:, 1] - zb) * stretch
+    u = long_wave_velocity(eta, d, g)
+    dudx = -2.0 * k * np.tanh(k * (x - xc)) * u
+    v = np.zeros_like(pts)
+    v[:, 0] = u
+    v[:, -1] = -(z - zb) * dudx
+    return np.stack([x, z], axis=1), v, stretch
+
+
+@dataclass
+class Scene:
+    pa: Particles
+    paddle: np.ndarray      # mask of the paddle's particles
+    spec: FlumeSpec         # resolved
+    dz: float
+    lo: tuple
+    hi: tuple
+
+
+def build(spec: FlumeSpec, cfg: FlumeNumerics) -> Scene:
+    """Particles of the flume: hydrostatic still water (or the solitary wave), bed and end wall, paddle."""
+    dx, h = cfg.dx, cfg.h
+    spec = spec if spec.depth is not None else spec.resolve(dx, h)
+    nl = wall_layers(h, dx)
+    fluid, dz = fluid_lattice(spec, dx)
+    v = np.zeros_like(fluid)
+    stretch = np.ones(fluid.shape[0])
+    surface = np.full(fluid.shape[0], spec.level)
+    if spec.solitary is not None:
+        fluid, v, stretch = initial_solitary(fluid, spec, dz, cfg.g)
+        zb = ground_profile(spec.bed, fluid[:, 0])
+        surface = zb + (spec.level - zb) * stretch
+    p = cfg.rho0 * cfg.g * (surface - fluid[:, 1])
+    c0 = cfg.c_factor * spec.speed
+    rho = density_from_pressure(p, cfg.rho0, c0, 7.0)
+    fl = Particles(x=fluid, v=v, m=rho * dx * dz * stretch, rho=rho, kind=FLUID, p=p)
+    bed = spec.bed
+    if cfg.bed_particles == "polyline":
+        ground = polyline_layers(bed, dx, nl)
+    else:
+        z0 = spec.level - spec.depth
+        lo = (bed[0, 0], z0 - math.ceil((z0 - bed[:, 1].min()) / dx + nl + 1) * dx)
+        hi = (bed[-1, 0] + (nl + 1) * dx, bed[-1, 1])
+        ground = polyline_walls(bed, lo, hi, dx, nl)
+        ground = ground[solid_mask(ground, bed)]
+    z0 = spec.level - spec.depth
+    top = bed[-1, 1]
+    # the paddle: nl columns behind its rest face, from the bed to the end wall's top
+    paddle = lattice((spec.x_paddle - nl * dx, z0), (spec.x_paddle, top), dx)
+    walls = np.concatenate([ground, paddle])
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * dx**2, rho=cfg.rho0, kind=WALL)
+    pa = Particles.concat(fl, wa)
+    mask = np.zeros(pa.n, dtype=bool)
+    mask[pa.n - paddle.shape[0]:] = True
+    lo_w, hi_w = spec.wave.extent() if spec.wave is not None else (0.0, 0.0)
+    lo = (bed[0, 0] - 2 * dx + min(lo_w, 0.0), bed[:, 1].min() - (nl + 2) * dx)
+    hi = (bed[-1, 0] + (nl + 2) * dx, top + spec.depth)
+    return Scene(pa, mask, spec, dz, lo, hi)
+
+
+def make_simulation(spec: FlumeSpec, cfg: FlumeNumerics, integrator: str = "kdk") -> tuple[Simulation, Scene]:
+    """The flume's Simulation: its physics, the paddle as a moving wall, shifting as a force hook."""
+    sc = build(spec, cfg)
+    dx, h = cfg.dx, cfg.h
+    c0 = cfg.c_factor * spec.speed
+    ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=c0, delta=cfg.delta, alpha=cfg.alpha,
+                 gravity=(0.0, -cfg.g), v_limit=0.5 * c0,
+                 # Monaghan's (1994) wall repulsion, D = 5 g depth: zero at rest, keeps thin films out of walls
+                 wall_repulsion=((cfg.repulsion_range * dx, 5.0 * cfg.g * sc.spec.depth)
+                                 if cfg.repulsion_range > 0 else ()))
+    walls = []
+    wave = spec.wave
+    if wave is not None:
+        dim = sc.pa.dim
+
+        def vec(a):
+            out = np.zeros(dim)
+            out[0] = a
+            return out
+
+        walls = [MovingWall(sc.paddle, velocity=lambda t: vec(wave.velocity(t)),
+                            acceleration=lambda t: vec(wave.acceleration(t)))]
+    hooks = []
+    if cfg.shifting > 0:
+        from sph.terms.shifting import shifting_hook
+
+        hooks.append(shifting_hook(cfg.shifting, dx))
+    sim = Simulation(sc.pa, ph, sc.lo, sc.hi, moving_walls=walls, force_hooks=hooks, cfl=cfg.cfl, dt=cfg.dt,
+                     integrator=integrator)
+    return sim, sc
+
+
+# ---------------------------------------------------------------------------- gauges
+@njit(cache=True)
+def _kernel_sum(rows, q, vol, kid, n):
+    """out[rows[k]] += vol[k] w(q[k]) (the dimensionless kernel of id kid: 0 Wendland C2, 1 cubic)."""
+    out = np.zeros(n)
+    for k in range(rows.shape[0]):
+        out[rows[k]] += vol[k] * kernel_w(kid, q[k])
+    return out
+
+
+def colour(points: np.ndarray, x: np.ndarray, vol: np.ndarray, h: float, kernel: str = "wendland") -> np.ndarray:
+    """Colour function C(r) = sum_j V_j W(r - r_j) at ``points`` (Shepard's denominator): 1 inside
+    the water, 1/2 on a flat free surface, 0 in the air (Monaghan 1992)."""
+    from scipy.spatial import cKDTree
+
+    kern = get_kernel(kernel)
+    if points.shape[0] == 0 or x.shape[0] == 0:
+        return np.zeros(points.shape[0])
+    pairs = cKDTree(points).sparse_distance_matrix(cKDTree(x), kern.support * h, output_type="coo_matrix")
+    c = _kernel_sum(pairs.row.astype(np.int64), pairs.data / h, vol[pairs.col], KERNEL_ID[kernel], points.shape[0])
+    return c * kern.norm_w(h, x.shape[1])
+
+
+def surface_elevation(xg: float, x: np.ndarray, vol: np.ndarray, h: float, z_bed: float, z_top: float,
+                      level: float, kernel: str = "wendland") -> float:
+    """Free-surface elevation above still water at x = xg: the highest z where the colour function
+    C(xg, z) crosses SURFACE_COLOUR, linear between samples dz = h/8 apart; NaN when dry.
+
+    Why a colour-function level set and not a kernel-weighted height: C is a partition-of-unity
+    sum that a lone droplet cannot lift past 1/2 (its peak is V W(0) ~ 0.14 at h = 2 dx), it
+    needs no window width, and on still water it puts the surface half a spacing above the top
+    row, where the particle volumes end (:func:`tests.test_flume` checks it on a known wave)."""
+    near = np.abs(x[:, 0] - xg) < 2.0 * h
+    if not near.any():
+        return math.nan
+    # the highest crossing lies within the support of the highest particle over the gauge
+    z_hi = min(float(x[near & (np.abs(x[:, 0] - xg) < h), -1].max(initial=z_bed)) + 2.0 * h, z_top)
+    zs = np.arange(max(z_bed, z_hi - 5.0 * h), z_hi + h / 16, h / 8)
+    pts = np.zeros((zs.size, x.shape[1]))
+    pts[:, 0] = xg
+    pts[:, -1] = zs
+    c = colour(pts, x[near], vol[near], h, kernel)
+    wet = np.flatnonzero(c >= SURFACE_COLOUR)
+    if wet.size == 0:
+        return math.nan
+    k = wet[-1]
+    if k + 1 >= zs.size:
+        return float(zs[-1] - level)
+    z = zs[k] + (c[k] - SURFACE_COLOUR) / (c[k] - c[k + 1]) * (zs[k + 1] - zs[k])
+    return float(z - level)
+
+
+def contact_line(x: np.ndarray, vol: np.ndarray, x_wall: np.ndarray, vol_wall: np.ndarray, outline: np.ndarray,
+                 x_lo: float, x_hi: float, h: float, dx: float, kernel: str = "wendland") -> tuple[float, float]:
+    """(x, z) of the wet contact line on a beach between x_lo (always wet, offshore) and x_hi.
+
+    Probes dx/4 apart along the bed, a quarter spacing above it; a probe is wet where water fills
+    at least WET_FRACTION of the part of its kernel support the solid leaves free,
+    C_fluid >= WET_FRACTION (1 - C_wall) (C: colour functions of the fluid and of the wall
+    particles, which together make a partition of unity under water).  The line is the last probe
+    of the run of wet probes that starts at x_lo, so a droplet landed further up does not count."""
+    xs = np.arange(x_lo, x_hi, 0.25 * dx)
+    zb = ground_profile(outline, xs)
+    probes = np.zeros((xs.size, x.shape[1]))
+    probes[:, 0] = xs
+    probes[:, -1] = zb + 0.25 * dx
+    cf = colour(probes, x, vol, h, kernel)
+    cw = colour(probes, x_wall, vol_wall, h, kernel)
+    dry = np.flatnonzero(cf < WET_FRACTION * np.maximum(1.0 - cw, 0.0) + 1e-12)
+    k = max((dry[0] - 1) if dry.size else xs.size - 1, 0)
+    return float(xs[k]), float(zb[k])
+
+
+def wall_runup(x: np.ndarray, x_wall: float, dx: float, dz: float) -> float:
+    """Highest fluid at a wall face x_wall: the top particle within 2 dx seaward of the face plus
+    dz/2 (its half spacing); NaN when none is there."""
+    near = (x[:, 0] >= x_wall - 2.0 * dx) & (x[:, 0] <= x_wall + dx)
+    return float(x[near, -1].max() + 0.5 * dz) if near.any() else math.nan
+
+
+class Overtopping:
+    """Volume [m^2 in 2D] of the fluid that has ever passed a crest's seaward edge x_face (each
+    particle counted once, so it never decreases), and the fluid behind x_back now."""
+
+    def __init__(self, n_fluid: int, x_face: float, x_back: float):
+        self.crossed = np.zeros(n_fluid, dtype=bool)
+        self.x_face, self.x_back = x_face, x_back
+
+    def __call__(self, x: np.ndarray, vol: np.ndarray) -> tuple[float, float]:
+        self.crossed |= x[:, 0] > self.x_face
+        return float(vol[self.crossed].sum()), float(vol[x[:, 0] > self.x_back].sum())
+
+
+# ---------------------------------------------------------------------------- measuring a run
+class Probe:
+    """The measurements of one output as a dict row (collected in one list by :func:`run_flume`)."""
+
+    def __init__(self, sim: Simulation, sc: Scene, cfg: FlumeNumerics):
+        self.sim, self.sc, self.cfg = sim, sc, cfg
+        self.fluid = sim.pa.kind == FLUID
+        self.level = sc.spec.level
+        spec = sc.spec
+        self.over = Overtopping(int(self.fluid.sum()), *spec.crest) if spec.crest else None
+        self.z_top = float(spec.bed[-1, 1])
+        self.z_shore = None
+        near_bed = ~self.fluid & ~sc.paddle
+        self.x_wall = sim.pa.x[near_bed]
+        self.vol_wall = sim.pa.m[near_bed] / sim.pa.rho[near_bed]
+
+    def row(self, s) -> dict:
+        spec, cfg, dx, h = self.sc.spec, self.cfg, self.cfg.dx, self.cfg.h
+        x = s.pa.x[self.fluid]
+        vol = s.pa.m[self.fluid] / s.pa.rho[self.fluid]
+        out = {"t": s.t, "t_clock": s.t + spec.t_clock}
+        for name, xg in spec.gauges.items():
+            zb = float(ground_profile(spec.bed, np.array([xg]))[0])
+            out[name] = surface_elevation(xg, x, vol, h, zb, self.z_top, self.level, cfg.kernel)
+        if spec.wall_x is not None:
+            out["wall"] = wall_runup(x, spec.wall_x, dx, self.sc.dz) - self.level
+        if spec.beach is not None:
+            xc, zc = contact_line(x, vol, self.x_wall, self.vol_wall, spec.bed, *spec.beach, h, dx, cfg.kernel)
+            if self.z_shore is None:
+                # the particles' water ends about a spacing below the still-water shoreline (no particle
+                # fits where the water is shallower than dx): run-up is measured from this rest line
+                self.z_shore = zc
+            out["shore_x"], out["runup"] = xc, zc - self.z_shore
+        if self.over is not None:
+            out["overtopped_volume"], out["landed_volume"] = self.over(x, vol)
+        paddle = self.sc.paddle
+        out["paddle_x"] = float(s.pa.x[paddle, 0].max()) + 0.5 * dx if paddle.any() else math.nan
+        speed = np.linalg.norm(s.pa.v[self.fluid], axis=1)
+        out["max_speed"] = float(speed.max())
+        out["kinetic_energy"] = s.kinetic_energy()
+        return out
+
+
+@dataclass
+class FlumeRun:
+    outcome: object
+    history: pd.DataFrame
+    sim: Simulation
+    scene: Scene
+    best: tuple            # (t, Particles) at the highest run-up (or None)
+
+
+def run_flume(spec: FlumeSpec, cfg: FlumeNumerics, t_end: float, output_every: float, out_dir=None,
+              vtk: bool = False, progress: bool = True, desc: str = "flume", runup_key: str = "runup") -> FlumeRun:
+    """Run the flume to t_end (the run's clock, 0 at the first paddle row), one measurement row per output."""
+    from ._common import run_simulation
+
+    sim, sc = make_simulation(spec, cfg)
+    probe = Probe(sim, sc, cfg)
+    rows = []
+    best = {"r": -math.inf, "state": None}
+
+    def record(s):
+        row = probe.row(s)
+        rows.append(row)
+        r = row.get(runup_key, math.nan)
+        if math.isfinite(r) and r > best["r"]:  # keep the state at the highest run-up for the picture
+            best.update(r=r, state=(s.t, Particles(**{k: a.copy() for k, a in s.pa.arrays().items()})))
+        return row
+
+    out = run_simulation(sim, t_end, output_every, record, out_dir, vtk, progress, desc=desc)
+    return FlumeRun(out, pd.DataFrame(rows), sim, sc, best["state"])
+
+
+def peak(t: np.ndarray, eta: np.ndarray) -> tuple[float, float]:
+    """(max eta, time of the max) of a record, NaN-safe."""
+    eta = np.asarray(eta, dtype=float)
+    if not np.isfinite(eta).any():
+        return math.nan, math.nan
+    k = int(np.nanargmax(eta))
+    return float(eta[k]), float(np.asarray(t)[k])
+
+
+# ---------------------------------------------------------------------------- preview
+def scene_preview(spec: FlumeSpec, dx: float, h: float) -> dict:
+    """The t = 0 geometry without running: the solid outline (bed, sea wall, end wall), the paddle
+    face and its travel, the still-water polygon, and the gauge positions (all in m)."""
+    r = spec.resolve(dx, h) if spec.depth is None else spec
+    x_hi = wet_end(r.bed, r.level, r.x_paddle)
+    xs = r.bed[(r.bed[:, 0] > r.x_paddle) & (r.bed[:, 0] < x_hi)]
+    z_p = float(np.interp(r.x_paddle, r.bed[:, 0], r.bed[:, 1]))
+    z_end = float(np.interp(x_hi, r.bed[:, 0], r.bed[:, 1])) if x_hi < r.bed[-1, 0] else r.level
+    water = np.vstack([[r.x_paddle, r.level], [r.x_paddle, z_p], xs, [x_hi, min(z_end, r.level)], [x_hi, r.level]])
+    lo, hi = r.wave.extent() if r.wave is not None else (0.0, 0.0)
+    return {"bed": r.bed.tolist(), "level": r.level, "paddle_x": r.x_paddle,
+            "paddle_travel": [r.x_paddle + lo, r.x_paddle + hi], "water": water.tolist(),
+            "gauges": dict(r.gauges), "wall_x": r.wall_x, "crest": list(r.crest) if r.crest else None,
+            "depth": r.depth, "solitary": list(r.solitary) if r.solitary else None}

@@ -1,0 +1,268 @@
+"""NTHMP benchmark 4: a solitary wave runs up a plane beach (Synolakis 1987), on the flume of cases/_flume.py.
+
+Flume frame: x toward the beach, the offshore wall (or paddle) at x = 0, flat bed of depth ``depth``
+to the beach toe, then the plane beach 1:``beach_cot`` rising through the still-water shoreline to a
+dry beach 1.2 d high (enough for R/d up to about 1) closed by an end wall.  The lab frame (the
+profiles' x/d) runs from the initial shoreline, positive offshore: x_lab = x_shore - x.
+
+Wave (``generation``):
+  * ``initial``: BP4's initial condition, eta = H sech^2(gamma (x_lab - x_s)/d), gamma = sqrt(3H/(4d)),
+    crest at x_s = d cot(beta) + d acosh(sqrt 20)/gamma (so eta = H/20 at the toe), u = eta sqrt(g/d)
+    toward the beach (cases/_flume.initial_solitary); lab t = 0 at the start;
+  * ``piston``: Goring's (1978) solitary-wave piston at x = 0 (reference/solitary.GoringPiston); lab
+    t = 0 when the crest passes x_s in theory, t0 + x(x_s)/c.
+Offshore the water reaches acosh(sqrt 500)/gamma d behind the crest (eta = H/500 at the wall).
+
+Measurements at every output (every T/2, T = sqrt(d/g)): the surface elevation on a grid of x/d
+(the colour-function level set of cases/_flume.surface_elevation; on dry beach the bed itself) and the
+wet contact line (cases/_flume.contact_line).  profiles.csv interpolates the profiles linearly in time
+to the lab times (t/T = 15, 20, 25, 30 for H/d = 0.3; 30..70 for H/d = 0.0185) and every 5 T.
+
+Metrics: ``runup_over_d`` (highest contact line / d), ``runup_rel_error_law`` (against Synolakis'
+R/d = 2.831 sqrt(cot beta) (H/d)^(5/4), for non-breaking H/d <= 0.045, else NaN), ``runup_rel_error_lab``
+(H/d = 0.3: against the issue's lab R/d = 0.55), ``profile_error_lab`` (mean |eta_sph - eta_lab| / H over
+the lab points, for a lab H/d) and ``profile_error_lab_over_d`` (the same / d).
+c0 = c_factor sqrt(g d) (1 + H/d) (the crest's particle speed is about sqrt(g d) H/d; the tongue's
+speed stays below sqrt(g d) (1 + H/d) in the runs measured, c0_over_max_speed reports it).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from reference.solitary import (
+    BP4_LAB_H_OVER_D,
+    bp4_profiles,
+    celerity,
+    synolakis_runup,
+    wave_number,
+)
+from sph.case import CaseResult, config_params
+from sph.config import ConfigError, check_memory, param
+
+from . import _flume as fl
+
+NAME = "solitary-beach"
+DESCRIPTION = "NTHMP BP4: solitary-wave run-up on a 1:19.85 plane beach against Synolakis (1987)"
+EQUATIONS = "(4), (5), (9)"
+
+LAW_MAX_H_OVER_D = 0.045         # Synolakis' law holds for non-breaking waves
+LAB_RUNUP = {0.3: 0.55}          # R/d of the lab's breaking case (issue 14)
+LAB_TIMES = {0.0185: (30, 40, 50, 60, 70), 0.3: (15, 20, 25, 30)}
+DRY_BEACH = 1.2                  # dry beach height above still water / d
+TAIL = math.acosh(math.sqrt(500.0))   # offshore water behind the crest: eta = H/500 at the wall
+
+
+@dataclass(frozen=True)
+class Config(fl.FlumeNumerics):
+    depth: float = param(0.15, positive=True, help="offshore still-water depth d [m]")
+    H_over_d: float = param(0.3, positive=True, max=0.8, help="solitary-wave height / depth H/d (0, 0.8]")
+    beach_cot: float = param(19.85, positive=True, min=1.0, help="beach slope cot(beta) (1:cot)")
+    generation: str = param("initial", choices=("initial", "piston"),
+                            help="initial: BP4's sech^2 wave with u = eta sqrt(g/d); piston: Goring (1978) paddle")
+    dx: float = param(0.01, positive=True, help="particle spacing [m]")
+    h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    t_end: float = param(0.0, nonnegative=True, help="end time on the lab clock [s] (0 = 45 sqrt(d/g))")
+    output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = sqrt(d/g)/2)")
+
+    def check(self):
+        if not 0.0 < self.H_over_d <= 0.8:
+            raise ConfigError(f"parameter 'H_over_d' must lie in (0, 0.8], got {self.H_over_d:g}")
+        if self.depth < 6 * self.dx:
+            raise ConfigError(f"parameter 'dx' ({self.dx:g} m) must be at most depth/6 ({self.depth / 6:g} m)")
+        if self.t_end and self.t_end <= 0.5 * self.T:
+            raise ConfigError(f"parameter 't_end' ({self.t_end:g} s) must exceed T/2 = {0.5 * self.T:g} s")
+        L = self.geometry()["x_end"]
+        check_memory(L * self.depth * 2.0 / self.dx**2, 2)
+
+    @classmethod
+    def quick(cls):
+        return cls(dx=0.015, t_end=35 * math.sqrt(0.15 / 9.81))
+
+    @property
+    def T(self) -> float:
+        return math.sqrt(self.depth / self.g)
+
+    @property
+    def H(self) -> float:
+        return self.H_over_d * self.depth
+
+    def law(self) -> float:
+        return float(synolakis_runup(self.H_over_d, self.beach_cot))
+
+    def geometry(self) -> dict:
+        d, cot = self.depth, self.beach_cot
+        gamma = math.sqrt(0.75 * self.H_over_d)
+        half = d * math.acosh(math.sqrt(20.0)) / gamma
+        back = d * TAIL / gamma
+        stroke = 2.0 * self.H / (wave_number(self.H, d) * d) if self.generation == "piston" else 0.0
+        x_crest = back + stroke
+        x_toe = x_crest + half
+        x_shore = x_toe + d * cot
+        x_end = x_shore + DRY_BEACH * d * cot
+        return dict(x_crest=x_crest, x_toe=x_toe, x_shore=x_shore, x_end=x_end, x_s=d * cot + half)
+
+
+def spec_of(cfg: Config) -> tuple[fl.FlumeSpec, float]:
+    """The flume for a config, and the run time at lab t = 0."""
+    d, g = cfg.depth, cfg.g
+    ge = cfg.geometry()
+    bed = np.array([[0.0, 0.0], [ge["x_toe"], 0.0], [ge["x_end"], DRY_BEACH * d + d]])
+    speed = math.sqrt(g * d) * (1.0 + cfg.H_over_d)
+    kw = dict(bed=bed, level=d, x_paddle=0.0, beach=(ge["x_toe"], ge["x_end"]), wall_height=DRY_BEACH * d + d,
+              speed=speed)
+    if cfg.generation == "initial":
+        return fl.FlumeSpec(solitary=(cfg.H, ge["x_crest"]), **kw), 0.0
+    wave = fl.GoringPaddle(cfg.H, d, g)
+    t_lab0 = wave.p.t0 + ge["x_crest"] / celerity(cfg.H, d, g)
+    return fl.FlumeSpec(wave=wave, **kw), t_lab0
+
+
+def scene_preview(cfg: Config) -> dict:
+    """The t = 0 geometry (bed, walls, water, gauges) without running (for the GUI)."""
+    spec, _ = spec_of(cfg)
+    return fl.scene_preview(spec, cfg.dx, cfg.h)
+
+
+def lab_times(cfg: Config, t_end_lab: float) -> list:
+    lab = LAB_TIMES.get(round(cfg.H_over_d, 4), ())
+    every5 = list(np.arange(5, t_end_lab / cfg.T + 1e-9, 5.0))
+    return sorted(set(float(t) for t in (*lab, *every5) if t * cfg.T <= t_end_lab + 1e-9))
+
+
+def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+    spec, t_lab0 = spec_of(cfg)
+    d, T, H = cfg.depth, cfg.T, cfg.H
+    ge = cfg.geometry()
+    t_end_lab = cfg.t_end or 45.0 * T
+    x_grid = np.round(np.arange(-DRY_BEACH * cfg.beach_cot, 20.0 + 1e-9, 0.1), 6)  # x/d, lab frame
+    x_flume = ge["x_shore"] - x_grid * d
+    x_flume = x_flume[(x_flume > 0.5 * cfg.dx)]
+    x_grid = x_grid[: x_flume.size]
+    spec.gauges = {f"p{k}": float(x) for k, x in enumerate(x_flume)}
+    res = fl.run_flume(spec, cfg, t_lab0 + t_end_lab, cfg.output_every or 0.5 * T, out_dir, vtk, progress,
+                       desc=NAME)
+    h = res.history
+    t_lab = (h.t.to_numpy() - t_lab0) / T
+    zb = fl.ground_profile(res.scene.spec.bed, x_flume) - d
+    prof = h[list(spec.gauges)].to_numpy(dtype=float)
+    prof = np.where(np.isnan(prof), zb[None, :], prof) / d   # dry beach: the surface is the bed
+    times = lab_times(cfg, t_end_lab)
+    rows = []
+    for tt in times:
+        if t_lab[0] <= tt <= t_lab[-1]:
+            eta = np.array([np.interp(tt, t_lab, prof[:, k]) for k in range(prof.shape[1])])
+            rows.append(pd.DataFrame({"t_over_T": tt, "x_over_d": x_grid, "eta_over_d": eta}))
+    profiles = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=["t_over_T", "x_over_d",
+                                                                                        "eta_over_d"])
+    shore = pd.DataFrame({"t_over_T": t_lab, "x_over_d": (ge["x_shore"] - h.shore_x) / d,
+                          "runup_over_d": h.runup / d})
+    runup = float(np.nanmax(h.runup[t_lab >= 0])) / d if (t_lab >= 0).any() else math.nan
+    metrics = {"runup_over_d": runup, "runup_law_over_d": cfg.law(),
+               "runup_rel_error_law": (abs(runup - cfg.law()) / cfg.law() if cfg.H_over_d <= LAW_MAX_H_OVER_D
+                                       else math.nan),
+               "max_speed": float(h.max_speed.max()),
+               "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12),
+               "mass_drift": 0.0}
+    lab_r = LAB_RUNUP.get(round(cfg.H_over_d, 4))
+    metrics["runup_rel_error_lab"] = abs(runup - lab_r) / lab_r if lab_r else math.nan
+    lab = bp4_profiles(cfg.H_over_d)
+    metrics["profile_error_lab"] = metrics["profile_error_lab_over_d"] = math.nan
+    if lab is not None:
+        errs = []
+        for tt, g in lab.groupby("t_over_T"):
+            if t_lab[0] <= tt <= t_lab[-1]:
+                eta = np.array([np.interp(tt, t_lab, prof[:, k]) for k in range(prof.shape[1])])
+                errs.append(np.abs(np.interp(g.x_over_d, x_grid, eta) - g.eta_over_d))
+        if errs:
+            e = float(np.mean(np.concatenate(errs)))
+            metrics["profile_error_lab_over_d"] = e
+            metrics["profile_error_lab"] = e / cfg.H_over_d
+    m0 = float(np.sum(res.sim.pa.m[res.sim.pa.fluid]))
+    metrics["mass_drift"] = abs(res.sim.fluid_mass() - m0) / m0
+    result = CaseResult(NAME, res.outcome.status, config_params(cfg, h=cfg.h, c0=cfg.c_factor * spec.speed,
+                                                                t_lab0=t_lab0, T=T, H=H), res.sim.pa.n,
+                        res.outcome.n_steps, res.outcome.wall_time_s, metrics,
+                        {"profiles.csv": profiles, "shoreline.csv": shore}, res.outcome.reason,
+                        extra={"max_runup_state": res.best, "profile_history": (t_lab, x_grid, prof)})
+    if out_dir is not None:
+        result.write(out_dir)
+    return result
+
+
+# ---------------------------------------------------------------------------- report
+def plot(result: CaseResult):
+    """Profiles over the lab points at the lab times; shoreline run-up in time; run-up vs H/d with the law."""
+    import matplotlib.pyplot as plt
+
+    p = result.params
+    prof = result.series["profiles.csv"]
+    lab = bp4_profiles(p["H_over_d"])
+    times = sorted(set(lab.t_over_T)) if lab is not None else sorted(set(prof.t_over_T))[:4]
+    fig, axes = plt.subplots(1, len(times) + 1, figsize=(3.2 * (len(times) + 1), 3.2))
+    for ax, tt in zip(axes, times):
+        s = prof[np.isclose(prof.t_over_T, tt)]
+        ax.plot(s.x_over_d, s.eta_over_d, "b-", lw=1, label="SPH")
+        if lab is not None:
+            g = lab[lab.t_over_T == tt]
+            ax.plot(g.x_over_d, g.eta_over_d, "k.", ms=3, label="lab (Synolakis 1987)")
+        xb = np.linspace(-DRY_BEACH * p["beach_cot"], 0, 2)
+        ax.plot(xb, -xb / p["beach_cot"], "0.5", lw=0.8)
+        ax.set_xlim(-8, 20)
+        ax.set_title(f"t/T = {tt:g}")
+        ax.set_xlabel("x/d (from the shoreline)")
+    axes[0].set_ylabel("eta/d")
+    axes[0].legend(fontsize=7)
+    ax = axes[-1]
+    hd = np.geomspace(0.005, 0.5, 50)
+    ax.loglog(hd, synolakis_runup(hd, p["beach_cot"]), "k-", lw=1, label="Synolakis (1987) law")
+    for h_d, r in LAB_RUNUP.items():
+        ax.loglog([h_d], [r], "ks", mfc="none", label="lab (issue 14)")
+    ax.loglog([p["H_over_d"]], [result.metrics["runup_over_d"]], "ro", label="SPH")
+    ax.set_xlabel("H/d")
+    ax.set_ylabel("R/d")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    figs = [fig]
+    pic = _picture(result)
+    if pic is not None:
+        figs.append(pic)
+    return figs
+
+
+def _picture(result: CaseResult):
+    """Particles coloured by speed at the moment of maximum run-up (None if no state was kept)."""
+    import tempfile
+
+    import matplotlib.pyplot as plt
+
+    if result.extra.get("max_runup_state") is None:
+        return None
+    try:  # a picture is a convenience: the numbers stand without it
+        from sph.render import render_frame
+
+        with tempfile.TemporaryDirectory() as tmp:
+            img = plt.imread(render_frame(result.extra["max_runup_state"], f"{tmp}/max_runup.png", "speed",
+                                          title=f"{result.case}: maximum run-up", backend="auto"))
+        fig, ax = plt.subplots(figsize=(10, 4.2))
+        ax.imshow(img)
+        ax.set_axis_off()
+        fig.tight_layout()
+        return fig
+    except Exception:  # noqa: BLE001
+        return None
+
+
+MEDIA = True
+# run-up over spacings at H/d = 0.3 (lab R/d 0.55)
+SWEEP = dict(metric="runup_rel_error_lab", dx=(0.015, 0.01, 0.0075), quick_dx=(0.02, 0.015), order=None)
+
+
+if __name__ == "__main__":
+    r = run(Config())
+    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
+    for k, v in r.metrics.items():
+        print(f"    {k:28s} {v:.6g}")

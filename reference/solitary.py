@@ -1,0 +1,162 @@
+"""Solitary waves, their wave makers and run-up laws, and the NTHMP laboratory records (issue 14).
+
+Each closed form is defined once here, with its citation; the flume cases, their tests and
+the report import it.
+
+* Solitary wave (Boussinesq, first order): eta(x, t) = H sech^2(k (x - x0 - c t)),
+  k = sqrt(3 H / (4 d^3)), c = sqrt(g (d + H)) (Goring 1978, eq. 2.29; Synolakis 1987).
+* Goring (1978) piston: the paddle moves with the depth-averaged speed of the wave,
+  dX/dt = c eta / (d + eta) at eta = eta(X, t).  With theta = k (c (t - t0) - X) this gives
+  dX/dtheta = eta / (k d) = H sech^2(theta) / (k d), so exactly
+  X(t) = (H / (k d)) (1 + tanh theta),  theta = k (c (t - t0) - X)   (stroke S = 2 H / (k d)),
+  solved here by Newton's method on theta.
+* Long-wave piston theory: a piston of speed U in depth h makes a wave of height
+  eta = U h / sqrt(g h) (linear shallow water, Dean & Dalrymple 1991 sec. 6.2).
+* Run-up law of Synolakis (1987), non-breaking solitary waves on a plane beach:
+  R/d = 2.831 sqrt(cot beta) (H/d)^(5/4).
+"""
+from __future__ import annotations
+
+import math
+import re
+from importlib import resources
+
+import numpy as np
+import pandas as pd
+
+# sech^2 of the paddle's start phase: the piston starts where the wave is this fraction of H
+GORING_START = 1e-3
+
+
+def wave_number(H: float, d: float) -> float:
+    """k = sqrt(3 H / (4 d^3)) [1/m] (Goring 1978)."""
+    return math.sqrt(3.0 * H / (4.0 * d**3))
+
+
+def celerity(H: float, d: float, g: float = 9.81) -> float:
+    """c = sqrt(g (d + H)) [m/s]."""
+    return math.sqrt(g * (d + H))
+
+
+def solitary_eta(x, t, H: float, d: float, x0: float, g: float = 9.81):
+    """eta = H sech^2(k (x - x0 - c t)): a crest at x0 at t = 0 travelling toward +x."""
+    k, c = wave_number(H, d), celerity(H, d, g)
+    return H / np.cosh(k * (np.asarray(x, dtype=float) - x0 - c * t)) ** 2
+
+
+def long_wave_velocity(eta, d: float, g: float = 9.81):
+    """u = eta sqrt(g / d): the depth-averaged speed under a long wave (the BP4 initial condition)."""
+    return np.asarray(eta, dtype=float) * math.sqrt(g / d)
+
+
+def synolakis_runup(H_over_d, cot_beta: float):
+    """R/d = 2.831 sqrt(cot beta) (H/d)^(5/4) (Synolakis 1987, non-breaking)."""
+    return 2.831 * math.sqrt(cot_beta) * np.asarray(H_over_d, dtype=float) ** 1.25
+
+
+def long_wave_piston_height(U: float, h: float, g: float = 9.81) -> float:
+    """eta = U h / sqrt(g h): the height of the long wave a piston of speed U makes in depth h."""
+    return U * h / math.sqrt(g * h)
+
+
+class GoringPiston:
+    """Goring's (1978) solitary-wave piston for a wave of height H in depth d.
+
+    The paddle starts at rest (X = 0) at t = 0, when the wave it makes is GORING_START H high at the
+    paddle, and stops after ``duration`` with the stroke S = 2 H / (k d).  Positions are relative to
+    the paddle's rest face.
+    """
+
+    def __init__(self, H: float, d: float, g: float = 9.81):
+        self.H, self.d, self.g = H, d, g
+        self.k, self.c = wave_number(H, d), celerity(H, d, g)
+        self.stroke = 2.0 * H / (self.k * d)
+        self.theta0 = math.acosh(1.0 / math.sqrt(GORING_START))
+        self.x_start = self._x(-self.theta0)
+        # t0: the crest passes the (moving) paddle; theta = -theta0 at t = 0 where X = x_start
+        self.t0 = (self.x_start - self.theta0 / self.k) / -self.c
+        self.duration = 2.0 * self.t0 + self.stroke / self.c
+
+    def _x(self, theta):
+        return self.H / (self.k * self.d) * (1.0 + np.tanh(theta))
+
+    def theta(self, t: float) -> float:
+        """Solve theta = k (c (t - t0) - X(theta)) by Newton (monotone: f' = 1 + (H/d) sech^2 theta > 0)."""
+        tt = min(max(t, 0.0), self.duration)
+        a = self.k * self.c * (tt - self.t0)
+        b = self.H / self.d  # k * H/(k d)
+        th = a - b
+        for _ in range(50):
+            f = th - a + b * (1.0 + math.tanh(th))
+            fp = 1.0 + b / math.cosh(th) ** 2
+            step = f / fp
+            th -= step
+            if abs(step) < 1e-14:
+                break
+        return th
+
+    def position(self, t: float) -> float:
+        """X(t) - X(0) [m]: 0 before the start, the stroke minus the end offset after the stop."""
+        return float(self._x(self.theta(t))) - self.x_start
+
+    def velocity(self, t: float) -> float:
+        """dX/dt = c eta / (d + eta), eta = H sech^2 theta (0 outside [0, duration])."""
+        if t <= 0.0 or t >= self.duration:
+            return 0.0
+        eta = self.H / math.cosh(self.theta(t)) ** 2
+        return self.c * eta / (self.d + eta)
+
+    def acceleration(self, t: float) -> float:
+        """d/dt of :meth:`velocity`: c d/(d+eta)^2 deta/dt, deta/dt = -2 eta tanh(theta) k c d/(d+eta)."""
+        if t <= 0.0 or t >= self.duration:
+            return 0.0
+        th = self.theta(t)
+        eta = self.H / math.cosh(th) ** 2
+        dth = self.k * self.c * self.d / (self.d + eta)
+        return self.c * self.d / (self.d + eta) ** 2 * (-2.0 * eta * math.tanh(th) * dth)
+
+
+# ---------------------------------------------------------------------------- laboratory records
+def _text(name: str) -> str:
+    return resources.files("reference").joinpath("data", "nthmp", name).read_text()
+
+
+def load(name: str) -> pd.DataFrame:
+    """One bundled NTHMP CSV (reference/data/nthmp/), its comment header skipped."""
+    with resources.files("reference").joinpath("data", "nthmp", name).open("r") as handle:
+        return pd.read_csv(handle, comment="#")
+
+
+def bp4_profiles(H_over_d: float) -> pd.DataFrame | None:
+    """Synolakis' (1987) profiles (t_over_T, x_over_d, eta_over_d) for a lab H/d, else None."""
+    files = {0.0185: "bp4_profiles_H0p0185.csv", 0.3: "bp4_profiles_H0p3.csv"}
+    for h, f in files.items():
+        if abs(H_over_d - h) < 1e-9:
+            return load(f)
+    return None
+
+
+BP4_LAB_H_OVER_D = (0.0185, 0.3)
+
+
+def bp5_gauge_positions() -> dict:
+    """Gauge name -> x [m] from bp5_geometry.csv's header (G4A/B/C: the incident gauge of each case)."""
+    head = _text("bp5_geometry.csv")
+    out = {}
+    m = re.search(r"case A ([\d.]+), case B ([\d.]+), case C ([\d.]+)", head)
+    out.update(G4A=float(m.group(1)), G4B=float(m.group(2)), G4C=float(m.group(3)))
+    for name, x in re.findall(r"(G\d+) ([\d.]+) \(", head):
+        if name != "G4":
+            out[name] = float(x)
+    return out
+
+
+def bp5_water_level() -> float:
+    """Still-water level z [m] above the flume floor (bp5_geometry.csv's header)."""
+    return float(re.search(r"Still-water level z = (\d+(?:\.\d+)?)", _text("bp5_geometry.csv")).group(1))
+
+
+def bp5_runup(case: str) -> dict:
+    """Row of bp5_runup.csv for case A or B: target/actual H/d, R [m], R/d."""
+    df = load("bp5_runup.csv")
+    return df[df["case"] == case].iloc[0].to_dict()

@@ -1,0 +1,123 @@
+"""Particle shifting with free-surface detection (Lind, Xu, Stansby & Rogers 2012, J. Comput. Phys. 231:1499).
+
+Fick's-law shifting moves each fluid particle down the gradient of the particle concentration,
+
+    dr_i = -A h^2 grad C_i,   grad C_i = sum_j V_j (1 + R (W_ij / W(dx))^n) grad_i W_ij
+
+(V_j = m_j / rho_j; the bracket is Monaghan's (2000) anti-clumping term with R = 0.2, n = 4 as
+Lind et al. use it), so the particles keep a near-uniform spacing without a net drift.  At a free
+surface grad C points out of the water for want of neighbours, not of disorder: there the shift
+keeps only its part tangent to the surface, dr - (dr . n) n with n = grad C / |grad C|, and a
+particle whose position divergence div r_i = -sum_j V_j x_ij . grad_i W_ij is below
+DIV_SURFACE (full support gives the dimension, d) is a surface particle and is not shifted
+normally.  The shift is capped at CAP h a step (Lind et al. cap it at a fraction of the spacing).
+
+The pair function and the row are scalars only (no allocation), the shape of the rows in
+sph/passes.py, so the row can become a pass on both backends; for now :func:`shifting_hook`
+applies it through Simulation's force hooks, once per force evaluation.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ..neighbors import minimum_image
+
+R_ANTICLUMP = 0.2      # Monaghan (2000) tensile-correction strength, as Lind et al. (2012)
+N_ANTICLUMP = 4
+DIV_SURFACE = 1.5      # div r below this (2D: 2 in the bulk): a free-surface particle (Lind et al. 2012)
+CAP = 0.05             # the largest shift in a step, in units of h
+
+
+@njit(cache=True, inline="always")
+def shifting_pair(vol_j, dw_over_r, w_over_wdx):
+    """Coefficient of x_ij in V_j (1 + R (W_ij/W(dx))^4) grad_i W_ij (grad_i W = dw_over_r x_ij)."""
+    return vol_j * (1.0 + R_ANTICLUMP * w_over_wdx ** N_ANTICLUMP) * dw_over_r
+
+
+@njit(cache=True, inline="always")
+def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, out):
+    """out[i] = -coef grad C_i, tangential only at a free surface, capped at CAP h (Wendland C2)."""
+    out[i, 0] = 0.0
+    out[i, 1] = 0.0
+    if dim == 3:
+        out[i, 2] = 0.0
+    if kind[i] != 0:
+        return
+    inv_h = 1.0 / h
+    g0 = 0.0
+    g1 = 0.0
+    g2 = 0.0
+    div = 0.0
+    for s in range(start[i], start[i + 1]):
+        j = nbr[s]
+        if j == i:
+            continue
+        d0 = minimum_image(x[i, 0] - x[j, 0], box_len[0])
+        d1 = minimum_image(x[i, 1] - x[j, 1], box_len[1])
+        d2 = minimum_image(x[i, 2] - x[j, 2], box_len[2]) if dim == 3 else 0.0
+        r2 = d0 * d0 + d1 * d1 + d2 * d2
+        q = math.sqrt(r2) * inv_h
+        if q >= 2.0:
+            continue
+        a = 1.0 - 0.5 * q
+        w = nw * a * a * a * a * (2.0 * q + 1.0)
+        dwr = ng * (-5.0 * a * a * a)   # Wendland C2 |grad W| / r
+        vol = m[j] / rho[j]
+        c = shifting_pair(vol, dwr, w / w_dx)
+        g0 += c * d0
+        g1 += c * d1
+        g2 += c * d2
+        div -= vol * dwr * r2
+    s0 = -coef * g0
+    s1 = -coef * g1
+    s2 = -coef * g2
+    if div < DIV_SURFACE:
+        gn = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
+        if gn > 0.0:
+            n0, n1, n2 = g0 / gn, g1 / gn, g2 / gn
+            sn = s0 * n0 + s1 * n1 + s2 * n2
+            s0 -= sn * n0
+            s1 -= sn * n1
+            s2 -= sn * n2
+    sm = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    cap = CAP * h
+    if sm > cap:
+        s0 *= cap / sm
+        s1 *= cap / sm
+        s2 *= cap / sm
+    out[i, 0] = s0
+    out[i, 1] = s1
+    if dim == 3:
+        out[i, 2] = s2
+
+
+@njit(cache=True, parallel=True)
+def shifting_pass(idx, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, out):
+    for k in prange(idx.shape[0]):
+        shifting_row(idx[k], dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, out)
+
+
+def shifting_hook(A: float, dx: float):
+    """A force hook that shifts the fluid by -A h^2 grad C after each force evaluation (Wendland C2)."""
+    from ..kernels import get_kernel
+
+    def hook(sim):
+        pa = sim.pa
+        if sim.ph.kernel != "wendland":
+            raise ValueError("particle shifting is written for the Wendland C2 kernel")
+        kern = get_kernel("wendland")
+        h, dim = sim.ph.h, pa.dim
+        nw, ng = kern.norm_w(h, dim), kern.norm_grad(h, dim)
+        w_dx = nw * kern.w(dx / h)
+        out = getattr(sim, "_shift_out", None)
+        if out is None or out.shape != pa.x.shape:
+            out = sim._shift_out = np.zeros_like(pa.x)
+        start, nbr = sim.neighbours
+        shifting_pass(sim._idx["fluid"], dim, pa.x, pa.m, pa.rho, pa.kind, start, nbr, sim.grid.box_len, h, nw,
+                      ng, w_dx, A * h * h, out)
+        pa.x += out
+
+    return hook
