@@ -256,7 +256,7 @@ class FlumeSpec:
     (None: a fixed end wall at x_paddle) ; ``solitary``: (H, x_crest) of an initial solitary wave;
     ``gauges``: name -> x; ``wall_x``: the face whose run-up is measured (None: none);
     ``beach``: (x_lo, x_hi) where the wet contact line is tracked (None: none);
-    ``crest``: (x_face, x_back) of a sea wall whose overtopping is counted (None: none);
+    ``wall_window``: the x range read for the wall run-up; ``crest``: (x_face, x_back) of a sea wall whose overtopping is counted (None: none);
     ``speed``: the flow-speed scale, c0 = c_factor speed; ``t_clock``: the file clock at t = 0.
     """
 
@@ -267,6 +267,7 @@ class FlumeSpec:
     solitary: tuple = None
     gauges: dict = field(default_factory=dict)
     wall_x: float = None
+    wall_window: tuple = None   # (x_lo, x_hi) of the wall run-up's window; None = 2 dx seaward of wall_x
     beach: tuple = None
     crest: tuple = None
     wall_height: float = None   # end wall (and paddle) top above the still water [m]; None = 3 x depth
@@ -497,10 +498,10 @@ def contact_line(x: np.ndarray, vol: np.ndarray, x_wall: np.ndarray, vol_wall: n
     return float(xs[k]), float(zb[k])
 
 
-def wall_runup(x: np.ndarray, x_wall: float, dx: float, dz: float) -> float:
-    """Highest fluid at a wall face x_wall: the top particle within 2 dx seaward of the face plus
-    dz/2 (its half spacing); NaN when none is there."""
-    near = (x[:, 0] >= x_wall - 2.0 * dx) & (x[:, 0] <= x_wall + dx)
+def wall_runup(x: np.ndarray, x_lo: float, x_hi: float, dz: float) -> float:
+    """Highest fluid at a wall face: the top particle with x_lo <= x <= x_hi (the flume takes 2 dx
+    seaward of the face to the face) plus dz/2 (its half spacing); NaN when none is there."""
+    near = (x[:, 0] >= x_lo) & (x[:, 0] <= x_hi)
     return float(x[near, -1].max() + 0.5 * dz) if near.any() else math.nan
 
 
@@ -542,7 +543,8 @@ class Probe:
             zb = float(ground_profile(spec.bed, np.array([xg]))[0])
             out[name] = surface_elevation(xg, x, vol, h, zb, self.z_top, self.level, cfg.kernel)
         if spec.wall_x is not None:
-            out["wall"] = wall_runup(x, spec.wall_x, dx, self.sc.dz) - self.level
+            lo, hi = spec.wall_window or (spec.wall_x - 2.0 * dx, spec.wall_x + dx)
+            out["wall"] = wall_runup(x, lo, hi, self.sc.dz) - self.level
         if spec.beach is not None:
             xc, zc = contact_line(x, vol, self.x_wall, self.vol_wall, spec.bed, *spec.beach, h, dx, cfg.kernel)
             if self.z_shore is None:
@@ -570,8 +572,10 @@ class FlumeRun:
 
 
 def run_flume(spec: FlumeSpec, cfg: FlumeNumerics, t_end: float, output_every: float, out_dir=None,
-              vtk: bool = False, progress: bool = True, desc: str = "flume", runup_key: str = "runup") -> FlumeRun:
-    """Run the flume to t_end (the run's clock, 0 at the first paddle row), one measurement row per output."""
+              vtk: bool = False, progress: bool = True, desc: str = "flume", runup_key: str = "runup",
+              extra_row=None) -> FlumeRun:
+    """Run the flume to t_end (the run's clock, 0 at the first paddle row), one measurement row per
+    output (:meth:`Probe.row`, plus ``extra_row(sim, scene)``'s entries when given)."""
     from ._common import run_simulation
 
     sim, sc = make_simulation(spec, cfg)
@@ -581,6 +585,8 @@ def run_flume(spec: FlumeSpec, cfg: FlumeNumerics, t_end: float, output_every: f
 
     def record(s):
         row = probe.row(s)
+        if extra_row is not None:
+            row.update(extra_row(s, sc))
         rows.append(row)
         r = row.get(runup_key, math.nan)
         if math.isfinite(r) and r > best["r"]:  # keep the state at the highest run-up for the picture
@@ -615,3 +621,33 @@ def scene_preview(spec: FlumeSpec, dx: float, h: float) -> dict:
             "paddle_travel": [r.x_paddle + lo, r.x_paddle + hi], "water": water.tolist(),
             "gauges": dict(r.gauges), "wall_x": r.wall_x, "crest": list(r.crest) if r.crest else None,
             "depth": r.depth, "solitary": list(r.solitary) if r.solitary else None}
+
+
+# ---------------------------------------------------------------------------- propagation loss
+def propagation_loss(cfg: FlumeNumerics, depth: float, H_over_d: float, distance_d: float = 12.0,
+                     gauge_every_d: float = 2.0, progress: bool = False) -> dict:
+    """Height loss of a solitary wave on a flat bed, per depth travelled (issue 14: low-dissipation
+    propagation).  An initial solitary wave (:func:`initial_solitary`, crest at acosh(sqrt 500) d/gamma
+    from the offshore wall) runs over a flat bed; gauges every ``gauge_every_d`` depths record its
+    peak; the loss is minus the slope of a straight line through peak/H against distance/d (theory,
+    Boussinesq's permanent form: 0).  Returns the fit, the peaks and the run's cost."""
+    from reference.solitary import celerity
+
+    H = H_over_d * depth
+    gamma = math.sqrt(0.75 * H_over_d)
+    xc = depth * math.acosh(math.sqrt(500.0)) / gamma
+    length = 2.0 * xc + (distance_d + 2.0) * depth   # the wave's front half fits before the end wall
+    xs = xc + depth * np.arange(gauge_every_d, distance_d + 1e-9, gauge_every_d)
+    spec = FlumeSpec(bed=np.array([[0.0, 0.0], [length, 0.0]]), level=depth, solitary=(H, xc),
+                     gauges={f"g{k}": float(x) for k, x in enumerate(xs)}, wall_height=2.0 * depth,
+                     speed=math.sqrt(cfg.g * depth) * (1.0 + H_over_d))
+    c = celerity(H, depth, cfg.g)
+    t_end = (xs[-1] - xc + 2.0 * depth) / c
+    res = run_flume(spec, cfg, t_end, 0.02 * depth / c * 10, progress=progress, desc="flat-decay")
+    peaks = np.array([peak(res.history.t, res.history[n])[0] for n in spec.gauges]) / H
+    dist = (xs - xc) / depth
+    slope, icpt = np.polyfit(dist, peaks, 1)
+    return {"height_loss_per_depth": float(-slope), "peak_first_over_H": float(peaks[0]),
+            "peak_last_over_H": float(peaks[-1]), "distance_d": dist.tolist(), "peaks_over_H": peaks.tolist(),
+            "n_particles": res.sim.pa.n, "n_steps": res.outcome.n_steps, "wall_time_s": res.outcome.wall_time_s,
+            "status": res.outcome.status}

@@ -24,20 +24,23 @@ with c0 = c_factor (sqrt(g depth) + piston_speed) (the bore's speed plus the pis
 plus Monaghan's (1994) short-range wall repulsion (sph/terms/wall_repulsion.py, fused into the force pass: zero at rest,
 it keeps the thin sheets over the crest out of the wall lattice); hydrostatic start.
 
+Since issue 14 the scene is a configuration of the shared flume (cases/_flume.py): the ground
+outline below is its bathymetry (bed rows along it, not a lattice staircase, unless
+``bed_particles=lattice``), the piston its ramp wave maker (:class:`cases._flume.RampPiston`).
+
 Measurements, at every output (``output_every``):
-  * gauge elevation eta_N(t) at x_N = (0.25, 0.5, 0.75, 0.95) basin_length: the highest fluid
-    particle with |x - x_N| <= dx, plus dx/2 (the top particle's half spacing), minus the
-    still-water level (0 at rest); NaN where the window holds no fluid.  wave_height_gauge_N
-    is its maximum up to the moment of maximum run-up (the incident wave, before the
-    reflection from the wall returns);
-  * overtopped_volume [m^2, 2D]: dx^2 times the number of fluid particles that have passed
-    the barrier's seaward crest edge (been at x > x_face, which only water over the crest
-    or behind the barrier can be), counted once each, so it never decreases in time;
-    landed_volume: dx^2 times the fluid behind the barrier (x > x_back) at the output;
-  * run-up: the highest fluid particle within 2h seaward of the barrier face or on its
-    crest, plus dx/2, minus the still-water level;
-  * penetration: how deep a fluid centre lies inside a wall particle's lattice cell (0 when
-    none does; see :func:`penetration`).
+  * gauge elevation eta_N(t) at x_N = (0.25, 0.5, 0.75, 0.95) basin_length: the free surface of the
+    colour-function level set (cases/_flume.surface_elevation) minus the still-water level; NaN
+    where the column is dry.  wave_height_gauge_N is its maximum up to the moment of maximum run-up
+    (the incident wave, before the reflection from the wall returns); ``wave_height_rel_error_theory``
+    compares gauge 1 with long-wave piston theory, eta = U h / sqrt(g h) (reference/solitary.py);
+  * overtopped_volume [m^2, 2D]: the volume of the fluid particles that have passed the barrier's
+    seaward crest edge (been at x > x_face), counted once each, so it never decreases in time;
+    landed_volume: the fluid behind the barrier (x > x_back) at the output;
+  * run-up: the highest fluid within 2h seaward of the barrier face or on its crest, plus half a
+    spacing, minus the still-water level (cases/_flume.wall_runup);
+  * penetration: how deep a fluid centre lies inside a wall particle's cell (0 when none does;
+    see :func:`penetration`).
 """
 from __future__ import annotations
 
@@ -47,15 +50,13 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from reference.analytic import hydrostatic_pressure
-from sph.boundary import above_ground, polyline_walls, wall_layers
+from reference.solitary import long_wave_piston_height
+from sph.boundary import wall_layers
 from sph.case import CaseResult, config_params
-from sph.config import ConfigError, StepConfig, check_memory, param
-from sph.particles import FLUID, WALL, Particles, lattice
-from sph.simulation import MovingWall, Physics, Simulation
-from sph.terms.eos import density_from_pressure
+from sph.config import ConfigError, check_memory, param
+from sph.particles import FLUID, Particles
 
-from ._common import run_simulation
+from . import _flume as fl
 
 NAME = "tsunami-bowl"
 DESCRIPTION = "piston-made tsunami vs a sea wall: flat seabed holds, sloping seabed overtops (paper Fig. 11)"
@@ -65,7 +66,7 @@ GAUGE_FRACTIONS = (0.25, 0.5, 0.75, 0.95)   # gauge x / basin_length (the piston
 
 
 @dataclass(frozen=True)
-class Config(StepConfig):
+class Config(fl.FlumeNumerics):
     depth: float = param(0.4, positive=True, help="still-water depth over the flat seabed [m]")
     basin_length: float = param(3.0, positive=True, help="piston's rest face to the barrier face [m]")
     piston_speed: float = param(0.7, positive=True, help="piston speed on its plateau [m/s]")
@@ -127,46 +128,29 @@ class Config(StepConfig):
 # ---------------------------------------------------------------------------- piston motion
 def piston_velocity(t: float, speed: float, stroke: float, ramp: float) -> float:
     """u(t): sin^2 rise over ``ramp``, plateau, cos^2 fall over ``ramp``; integral = stroke."""
-    t_plateau = stroke / speed - ramp
-    t2 = ramp + t_plateau
-    if t <= 0.0 or t >= t2 + ramp:
-        return 0.0
-    if t < ramp:
-        return speed * math.sin(0.5 * math.pi * t / ramp) ** 2
-    if t < t2:
-        return speed
-    return speed * math.cos(0.5 * math.pi * (t - t2) / ramp) ** 2
+    return fl.RampPiston(speed, stroke, ramp).velocity(t)
 
 
 def piston_acceleration(t: float, speed: float, stroke: float, ramp: float) -> float:
     """du/dt of :func:`piston_velocity` (continuous, zero at the ends of each ramp)."""
-    t2 = stroke / speed
-    if t <= 0.0 or t >= t2 + ramp:
-        return 0.0
-    if t < ramp:
-        return speed * 0.5 * math.pi / ramp * math.sin(math.pi * t / ramp)
-    if t < t2:
-        return 0.0
-    return -speed * 0.5 * math.pi / ramp * math.sin(math.pi * (t - t2) / ramp)
+    return fl.RampPiston(speed, stroke, ramp).acceleration(t)
 
 
 # ---------------------------------------------------------------------------- geometry
 @dataclass(frozen=True)
 class Geometry:
-    """The scene's dimensions [m].  The still-water level, the barrier's faces and the land are
-    snapped to the fluid lattice (multiples of dx from the floor and the piston face), so each
-    straight wall surface lies half a spacing outside its outer wall row and the fluid fills the
-    basin without gaps; the barrier is a block of wall particles on its own lattice, aligned to
-    its crest, so the freeboard ``crest - level`` equals barrier_height at every dx; the sloping
-    seabed is a staircase of lattice points below the exact line (sph.boundary.polyline_walls)."""
+    """The scene's dimensions [m].  The barrier's faces and the land are snapped to the fluid
+    lattice (multiples of dx from the piston face), so the water fills the basin without gaps; the
+    still-water level is the depth exactly (the flume's rows are depth / round(depth / dx) apart), so
+    the freeboard ``crest - level`` equals barrier_height at every dx."""
 
-    level: float      # still-water level (the depth over the flat seabed, snapped)
+    level: float      # still-water level (= depth over the flat seabed)
     x_face: float     # barrier's seaward face
     x_back: float     # barrier's landward face
     x_end: float      # end wall of the land
     crest: float      # barrier crest elevation = level + barrier_height
     shelf: float      # seabed height at the barrier's foot (0 when flat)
-    x_slope: float    # where the slope leaves the floor (the slope itself is a staircase at any dx)
+    x_slope: float    # where the slope leaves the floor
     wall_top: float   # top of the end wall
     nl: int           # wall layers
 
@@ -177,7 +161,7 @@ class Geometry:
         def snap(v):
             return round(v / dx) * dx
 
-        level = snap(cfg.depth)
+        level = cfg.depth
         x_face = snap(cfg.basin_length)
         x_back = x_face + snap(cfg.barrier_width)
         slope = cfg.topography == "slope"
@@ -186,65 +170,49 @@ class Geometry:
                    crest=crest,
                    shelf=cfg.slope_rise * cfg.depth if slope else 0.0,
                    x_slope=cfg.slope_start if slope else x_face,
-                   wall_top=snap(crest + cfg.depth), nl=wall_layers(cfg.h, dx))
+                   wall_top=crest + cfg.depth, nl=wall_layers(cfg.h, dx))
 
 
 def ground_polyline(cfg: Config) -> np.ndarray:
     """The solid outline (M, 2), x non-decreasing, left to right: floor (from behind the piston's
     rest position), seabed, barrier, land, end wall; a vertical face is a pair of vertices at one x."""
+    return spec_of(cfg).resolve(cfg.dx, cfg.h).bed
+
+
+def spec_of(cfg: Config) -> fl.FlumeSpec:
+    """The flume of this scene: the seabed, the barrier, the land; the ramp piston at x = 0."""
     ge = Geometry.of(cfg)
-    pts = [(-2 * ge.nl * cfg.dx, 0.0)]
+    pts = [(0.0, 0.0)]
     if ge.shelf > 0.0:
         pts += [(ge.x_slope, 0.0)]
     pts += [(ge.x_face, ge.shelf), (ge.x_face, ge.crest), (ge.x_back, ge.crest), (ge.x_back, ge.level),
-            (ge.x_end, ge.level), (ge.x_end, ge.wall_top)]
-    return np.array(pts, dtype=float)
+            (ge.x_end, ge.level)]
+    return fl.FlumeSpec(bed=np.array(pts, dtype=float), level=ge.level, x_paddle=0.0,
+                        wave=fl.RampPiston(cfg.piston_speed, cfg.piston_stroke, cfg.piston_ramp),
+                        gauges={f"eta_gauge_{k + 1}": x for k, x in enumerate(cfg.gauges)}, wall_x=ge.x_face,
+                        wall_window=(ge.x_face - 2.0 * cfg.h, ge.x_back),
+                        crest=(ge.x_face, ge.x_back), wall_height=ge.wall_top - ge.level,
+                        speed=math.sqrt(cfg.g * cfg.depth) + cfg.piston_speed)
 
 
-def domain(cfg: Config):
-    """NeighborGrid box: the piston's whole stroke, the walls, and head room for splashes."""
-    ge = Geometry.of(cfg)
-    nl_dx = ge.nl * cfg.dx
-    lo = (-2 * nl_dx - cfg.dx, -nl_dx - 2 * cfg.dx)
-    hi = (ge.x_end + nl_dx + 2 * cfg.dx, ge.crest + 3.0 * ge.level)
-    return lo, hi
+def scene_preview(cfg: Config) -> dict:
+    """The t = 0 geometry (bed, walls, water polygon, gauge x) without running (for the GUI)."""
+    return fl.scene_preview(spec_of(cfg), cfg.dx, cfg.h)
 
 
 def build(cfg: Config) -> tuple[Particles, np.ndarray]:
     """Fluid (hydrostatic), ground walls, barrier and piston; returns the particles and the piston mask."""
-    dx = cfg.dx
-    ge = Geometry.of(cfg)
-    nl = ge.nl
-    poly = ground_polyline(cfg)
-    fluid = lattice((0.0, 0.0), (ge.x_face, ge.level), dx)
-    fluid = fluid[above_ground(fluid, poly, 0.5 * dx * (1.0 - 1e-9))]
-    p = hydrostatic_pressure(ge.level - fluid[:, 1], cfg.rho0, cfg.g)
-    rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
-    # floor, seabed, land and end wall: the band below the outline, on the fluid lattice
-    ground = polyline_walls(poly, (poly[0, 0], -nl * dx), (poly[-1, 0] + nl * dx, poly[-1, 1]), dx, nl)
-    ground = ground[(ground[:, 0] < ge.x_face) | (ground[:, 0] > ge.x_back)]
-    # the barrier: a solid block from its crest down to nl layers below the seabed at its foot
-    n_rows = int(math.ceil((ge.crest - ge.shelf) / dx - 1e-9)) + nl
-    barrier = lattice((ge.x_face, ge.crest - n_rows * dx), (ge.x_back, ge.crest), dx)
-    # piston: nl layers behind its face at x = 0, from the floor to twice the depth
-    piston = lattice((-nl * dx, 0.0), (0.0, 2.0 * ge.level), dx)
-    fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * dx**2, rho=rho, kind=FLUID, p=p)
-    walls = np.concatenate([ground, barrier, piston])
-    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * dx**2, rho=cfg.rho0, kind=WALL)
-    pa = Particles.concat(fl, wa)
-    mask = np.zeros(pa.n, dtype=bool)
-    mask[pa.n - piston.shape[0]:] = True
-    return pa, mask
+    sc = fl.build(spec_of(cfg), cfg)
+    return sc.pa, sc.paddle
 
 
 def penetration(x_fluid: np.ndarray, x_wall: np.ndarray, dx: float) -> float:
     """Deepest a fluid centre got inside a wall [m].
 
-    A wall is the union of its particles' lattice cells (squares of side dx centred on the
-    wall particles, moving with the piston), so its surface lies half a spacing outside the
-    outer wall row, as for the straight walls of the other cases, and follows the
-    staircase of a sloping seabed.  Depth = dx/2 - (Chebyshev distance to the nearest wall
-    particle); 0 when no fluid centre lies in a wall cell.
+    A wall is the union of its particles' cells (squares of side dx centred on the wall particles,
+    moving with the piston), so its surface lies half a spacing outside the outer wall row.
+    Depth = dx/2 - (Chebyshev distance to the nearest wall particle); 0 when no fluid centre lies in
+    a wall cell.
     """
     from scipy.spatial import cKDTree
 
@@ -254,86 +222,52 @@ def penetration(x_fluid: np.ndarray, x_wall: np.ndarray, dx: float) -> float:
 
 
 # ---------------------------------------------------------------------------- run
-def make_simulation(cfg: Config) -> Simulation:
+def make_simulation(cfg: Config):
     """The scene, its physics and the piston as a moving wall (also used by sph bench and tests)."""
-    pa, piston = build(cfg)
-    dx, h = cfg.dx, cfg.h
-    args = (cfg.piston_speed, cfg.piston_stroke, cfg.piston_ramp)
-    wall = MovingWall(piston,
-                      velocity=lambda t: np.array([piston_velocity(t, *args), 0.0]),
-                      acceleration=lambda t: np.array([piston_acceleration(t, *args), 0.0]))
-    ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
-                 gravity=(0.0, -cfg.g), v_limit=0.5 * cfg.c0,
-                 # Monaghan's (1994) wall repulsion, D = 5 g depth: zero at rest, keeps thin films out of walls
-                 wall_repulsion=((cfg.repulsion_range * dx, 5.0 * cfg.g * cfg.depth)
-                                 if cfg.repulsion_range > 0 else ()))
-    lo, hi = domain(cfg)
-    return Simulation(pa, ph, lo, hi, moving_walls=[wall], cfl=cfg.cfl, dt=cfg.dt)
+    return fl.make_simulation(spec_of(cfg), cfg)[0]
 
 
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
-    sim = make_simulation(cfg)
-    pa, dx, h = sim.pa, cfg.dx, cfg.h
-    piston = sim.moving_walls[0].mask
-    poly = ground_polyline(cfg)
+    spec = spec_of(cfg)
+    dx = cfg.dx
+    def pen(s, sc):
+        f = s.pa.kind == FLUID
+        return {"penetration": penetration(s.pa.x[f], s.pa.x[~f], dx)}
+
+    res = fl.run_flume(spec, cfg, cfg.t_end, cfg.output_every or 0.02, out_dir, vtk, progress, desc=NAME,
+                       runup_key="wall", extra_row=pen)
+    sim, sc = res.sim, res.scene
+    pa = sim.pa
     fluid = pa.kind == FLUID
-    n_fluid = int(fluid.sum())
-    m0 = sim.fluid_mass()
-    gauges = np.array(cfg.gauges)
-    ge = Geometry.of(cfg)
-    x_face, x_back = ge.x_face, ge.x_back
-    cols = [f"eta_gauge_{k + 1}" for k in range(len(gauges))]
-    hist = {"t": [], **{c: [] for c in cols}, "overtopped_volume": [], "landed_volume": [], "runup": [],
-            "piston_x": [], "max_speed": [], "penetration": [], "kinetic_energy": []}
-    crossed = np.zeros(n_fluid, dtype=bool)  # fluid that has ever been landward of the barrier's seaward face
-    best = {"runup": -math.inf, "t": 0.0, "state": None}
-
-    def top_elevation(x, sel):
-        return float(x[sel, 1].max()) + 0.5 * dx - ge.level if sel.any() else math.nan
-
-    def record(s):
-        x = s.pa.x[fluid]
-        face = float(s.pa.x[piston, 0].max()) + 0.5 * dx
-        hist["t"].append(s.t)
-        for c, xg in zip(cols, gauges):
-            hist[c].append(top_elevation(x, np.abs(x[:, 0] - xg) <= dx))
-        crossed[x[:, 0] > x_face] = True
-        hist["overtopped_volume"].append(float(np.count_nonzero(crossed)) * dx**2)
-        hist["landed_volume"].append(float(np.count_nonzero(x[:, 0] > x_back)) * dx**2)
-        runup = top_elevation(x, (x[:, 0] >= x_face - 2.0 * h) & (x[:, 0] <= x_back))
-        hist["runup"].append(runup)
-        hist["piston_x"].append(face)
-        hist["max_speed"].append(float(np.linalg.norm(s.pa.v[fluid], axis=1).max()))
-        hist["penetration"].append(penetration(x, s.pa.x[~fluid], dx))
-        hist["kinetic_energy"].append(s.kinetic_energy())
-        if runup > best["runup"]:  # keep the state at the highest run-up for the picture
-            state = Particles(**{k: a.copy() for k, a in s.pa.arrays().items()})
-            best.update(runup=runup, t=s.t, state=state)
-
-    out = run_simulation(sim, cfg.t_end, cfg.output_every or 0.02, record, out_dir, vtk, progress, desc=NAME)
-    g = pd.DataFrame(hist)
+    g = res.history.rename(columns={"wall": "runup", "paddle_x": "piston_x"})
+    cols = list(spec.gauges)
+    t_best = res.best[0] if res.best else 0.0
+    m0 = float(np.sum(pa.m[fluid]))
     metrics = {"overtopped_volume": float(g.overtopped_volume.iloc[-1]),
                "landed_volume": float(g.landed_volume.iloc[-1]),
                "max_runup": float(np.nanmax(g.runup)) if g.runup.notna().any() else math.nan,
-               "t_max_runup": float(best["t"]),
+               "t_max_runup": float(t_best),
                "max_penetration": float(g.penetration.max()),
                "mass_drift": abs(sim.fluid_mass() - m0) / m0,
                "max_speed": float(g.max_speed.max()),
                "c0": cfg.c0, "c0_over_max_speed": cfg.c0 / max(float(g.max_speed.max()), 1e-12),
                "piston_travel": float(g.piston_x.iloc[-1] - g.piston_x.iloc[0])}
-    incident = g[g.t <= best["t"]]  # up to the highest run-up: the incident wave, before its reflection
+    incident = g[g.t <= t_best]  # up to the highest run-up: the incident wave, before its reflection
     for k, c in enumerate(cols):
         eta = incident[c]
         metrics[f"wave_height_gauge_{k + 1}"] = float(np.nanmax(eta)) if eta.notna().any() else math.nan
+    theory = long_wave_piston_height(cfg.piston_speed, cfg.depth, cfg.g)
+    metrics["wave_height_theory"] = theory
+    metrics["wave_height_rel_error_theory"] = abs(metrics["wave_height_gauge_1"] - theory) / theory
     gauges_df = g[["t", *cols, "overtopped_volume"]]
-    res = CaseResult(NAME, out.status, config_params(cfg, h=h, c0=cfg.c0, gauges_x=list(gauges)), pa.n,
-                     out.n_steps, out.wall_time_s, metrics,
-                     {"gauges.csv": gauges_df, "history.csv": g}, out.reason,
-                     extra={"max_runup_state": (best["t"], best["state"]), "polyline": poly,
-                            "n_fluid": n_fluid})
+    result = CaseResult(NAME, res.outcome.status, config_params(cfg, h=cfg.h, c0=cfg.c0, gauges_x=list(cfg.gauges)),
+                        pa.n, res.outcome.n_steps, res.outcome.wall_time_s, metrics,
+                        {"gauges.csv": gauges_df, "history.csv": g}, res.outcome.reason,
+                        extra={"max_runup_state": res.best or (0.0, None), "polyline": sc.spec.bed,
+                               "n_fluid": int(fluid.sum())})
     if out_dir is not None:
-        res.write(out_dir)
-    return res
+        result.write(out_dir)
+    return result
 
 
 # ---------------------------------------------------------------------------- report

@@ -1,5 +1,8 @@
 """tsunami-bowl (issue 6, paper Fig. 11): a piston-made wave against a sea wall over two seabeds.
 
+Since issue 14 the scene is a configuration of the wave flume (cases/_flume.py): bed rows along the
+outline, colour-function gauges, and the gauge-1 wave height bounded against long-wave piston theory.
+
 Bounds come from reports/thresholds.toml: the default case (flat seabed) under ``tsunami-bowl``,
 the sloping seabed under ``tsunami-bowl[topography=slope]``, the piston-speed sweep under
 ``tsunami-bowl[piston_speed sweep]``.  CI runs the quick spacing (dx = 0.025 m, about 90 s);
@@ -138,6 +141,30 @@ def test_flat_holds_slope_overtops(quick_runs):
     assert slope.metrics["max_runup"] > flat.metrics["max_runup"]
 
 
+def test_wave_height_against_piston_theory(quick_runs):
+    """Gauge 1 (x = 0.75 m, flat seabed on both topographies) against eta = U h / sqrt(g h)."""
+    from reference.solitary import long_wave_piston_height
+
+    for r in quick_runs.values():
+        theory = long_wave_piston_height(r.params["piston_speed"], r.params["depth"], r.params["g"])
+        assert r.metrics["wave_height_theory"] == pytest.approx(theory)
+        assert_bounds(f"{tb.NAME}[piston theory]", {"wave_height_rel_error_theory":
+                                                     r.metrics["wave_height_rel_error_theory"]})
+
+
+def test_polyline_bed_against_lattice_staircase():
+    """The sloping seabed as rows along the outline (default) and as a lattice staircase
+    (bed_particles=lattice) hold the same water: both start a spacing clear of the fluid."""
+    from scipy.spatial import cKDTree
+
+    for bed in ("polyline", "lattice"):
+        cfg = dataclasses.replace(tb.Config.quick(), topography="slope", bed_particles=bed)
+        pa, _ = tb.build(cfg)
+        f = pa.kind == FLUID
+        d, _ = cKDTree(pa.x[~f]).query(pa.x[f])
+        assert d.min() >= cfg.dx * (1 - 1e-9), bed
+
+
 def test_mass_walls_and_piston(quick_runs):
     """Mass exact, no fluid in a wall at any output, the piston travels its stroke."""
     for r in quick_runs.values():
@@ -155,8 +182,9 @@ def test_gauges_csv(quick_runs):
         eta = [c for c in df.columns if c.startswith("eta_gauge_")]
         assert len(eta) >= 3
         assert np.all(np.diff(df.t) > 0)
-        # still water at t = 0: the top particle's half spacing makes the elevation 0
-        assert np.allclose(df.loc[0, eta].to_numpy(dtype=float), 0.0, atol=1e-9)
+        # still water at t = 0: the colour-function gauge reads the still-water level (issue 14)
+        err = float(np.max(np.abs(df.loc[0, eta].to_numpy(dtype=float)))) / r.params["dx"]
+        assert_bounds("flume-gauge", {"surface_error_over_dx": err}, "both")
         # the overtopped volume counts fluid that has ever passed the barrier face: it never decreases
         assert np.all(np.diff(df.overtopped_volume) >= 0.0)
         for k in range(1, len(eta) + 1):

@@ -1,0 +1,30 @@
+"""Solitary-wave height loss per depth travelled on a flat bed, for the flume's dissipation options (issue 14).
+
+    PYTHONPATH=. NUMBA_NUM_THREADS=1 python benchmarks/flume_decay.py [--dx 0.015] [--depth 0.15] [--H 0.3]
+
+Prints one line per option: alpha, viscosity (Monaghan alpha only; the flume uses no physical viscosity),
+shifting, and the loss of peak/H per depth travelled (cases/_flume.propagation_loss; Boussinesq theory: 0).
+"""
+import argparse
+import dataclasses
+import json
+
+from cases import _flume as fl
+from cases.solitary_beach import Config
+
+OPTIONS = [dict(alpha=0.02), dict(alpha=0.01), dict(alpha=0.05), dict(alpha=0.02, shifting=0.05),
+           dict(alpha=0.02, delta=0.0)]
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dx", type=float, default=0.015)
+    ap.add_argument("--depth", type=float, default=0.15)
+    ap.add_argument("--H", type=float, default=0.3, help="H/d")
+    ap.add_argument("--distance", type=float, default=12.0, help="depths travelled")
+    a = ap.parse_args()
+    for opt in OPTIONS:
+        cfg = dataclasses.replace(Config(), dx=a.dx, depth=a.depth, **opt)
+        r = fl.propagation_loss(cfg, a.depth, a.H, a.distance)
+        print(json.dumps({**opt, "dx": a.dx, "H_over_d": a.H, **{k: r[k] for k in (
+            "height_loss_per_depth", "peak_first_over_H", "peak_last_over_H", "n_particles", "n_steps",
+            "wall_time_s", "status")}}), flush=True)

@@ -1,0 +1,253 @@
+"""NTHMP benchmark 5: a solitary wave over a composite beach against a vertical wall (CHL 1995), on the flume
+of cases/_flume.py, or a user's own site and wave.
+
+Geometry: the lab's bed (reference/data/nthmp/bp5_geometry.csv: flat, then 1:53, 1:150, 1:13 to the wall at
+x = 23.23 m, still water z = 0.218 m) unless ``bathymetry`` (CSV x,z [m]; last x = the end wall) and
+``water_level`` are given.  Wave: the paddle trajectory of the lab's case A (H/d = 0.039) or B (0.264), or
+the user's ``paddle`` file (CSV t,x: the face's absolute position on the file's clock) for ``case=custom``.
+The run starts at the file's first row and ends at ``t_end`` on that clock (0: the paddle's start plus 1.1 x
+the long-wave travel time to the wall and back past the first gauge seaward of the slopes).
+
+Gauges: the lab's G4A, G4B, G4C (the incident gauge's position in cases A, B, C), G5..G10, or the user's
+``gauges`` (comma-separated x [m], columns x_<value>); each the free-surface elevation above still water from
+the colour-function level set (cases/_flume.surface_elevation), and ``wall``, the waterline at the wall face
+(the highest fluid within 2 dx of it, cases/_flume.wall_runup).
+
+Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], and for A and B against the lab records
+(reference/data/nthmp/bp5_gauges_*.csv, bp5_runup.csv): ``runup_rel_error`` (|R_sph - R_lab| / R_lab),
+``gauge_peak_rel_error_mean`` (mean over G5..G10 of |peak_sph - peak_lab| / peak_lab) and
+``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10), the peaks taken over the
+common time window.  c0 = c_factor sqrt(g d) (1 + H/d), H/d the lab's measured wave (custom: the long-wave
+piston height of the file's fastest stroke, U d / sqrt(g d)).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from importlib import resources
+
+import numpy as np
+import pandas as pd
+
+from reference.solitary import bp5_gauge_positions, bp5_runup, load
+from sph.case import CaseResult, config_params
+from sph.config import ConfigError, check_memory, param
+
+from . import _flume as fl
+
+NAME = "composite-beach"
+DESCRIPTION = "NTHMP BP5: solitary wave over a composite beach, run-up on a vertical wall (CHL lab, cases A/B)"
+EQUATIONS = "(4), (5), (9)"
+
+LAB_GAUGES = ("G5", "G6", "G7", "G8", "G9", "G10")   # the gauges the lab comparison averages over
+BACK_GAUGE = "G5"
+
+
+def _lab_file(name: str) -> str:
+    return str(resources.files("reference").joinpath("data", "nthmp", name))
+
+
+@dataclass(frozen=True)
+class Config(fl.FlumeNumerics):
+    case: str = param("B", choices=("A", "B", "custom"),
+                      help="lab case A (H/d 0.039) or B (0.264), or custom (your own paddle file)")
+    paddle: str = param("", help="paddle trajectory CSV (columns t,x: face position [m] vs time [s] on the "
+                                 "file's clock); required for custom, the lab's file for A and B")
+    bathymetry: str = param("", help="bed CSV (columns x,z [m], x increasing; last x = the vertical end wall); "
+                                     "empty = the lab's composite beach")
+    water_level: float = param(0.218, help="still-water level z [m] in the bathymetry's frame (lab: 0.218)")
+    gauges: str = param("", help="gauge x positions [m], comma-separated (columns x_<value>); empty = the lab's")
+    dx: float = param(0.025, positive=True, help="particle spacing [m]")
+    h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    t_end: float = param(0.0, nonnegative=True,
+                         help="end time on the paddle file's clock [s] (0 = run-up on the wall and the "
+                              "reflection back past the first gauge)")
+    output_every: float = param(0.05, nonnegative=True, help="gauge interval [s] (the lab's: 0.05)")
+
+    def check(self):
+        setup(self)
+
+    @classmethod
+    def quick(cls):
+        return cls(dx=0.04, t_end=279.0)   # CI: to just after the run-up on the wall (lab clock)
+
+    def paddle_file(self) -> str:
+        if self.case == "custom":
+            if not self.paddle:
+                raise ConfigError("parameter 'paddle' is required for case=custom (CSV with columns t,x)")
+            return self.paddle
+        return self.paddle or _lab_file(f"bp5_paddle_{self.case}.csv")
+
+
+def travel_time(bed: np.ndarray, level: float, x0: float, x1: float, g: float) -> float:
+    """Long-wave travel time int dx / sqrt(g h(x)) from x0 to x1 (h clipped at 1 mm)."""
+    xs = np.linspace(x0, x1, 2001)
+    h = np.maximum(level - np.interp(xs, bed[:, 0], bed[:, 1]), 1e-3)
+    return float(np.trapezoid(1.0 / np.sqrt(g * h), xs))
+
+
+@dataclass
+class Setup:
+    spec: fl.FlumeSpec
+    t_end: float           # the run's clock (0 = the paddle file's first row)
+    lab: bool              # lab geometry and gauges
+    H_over_d: float
+
+
+def setup(cfg: Config) -> Setup:
+    """Read and check every input (bathymetry, paddle, gauges), before any computing."""
+    if cfg.bathymetry:
+        bed = fl.read_bathymetry(cfg.bathymetry)
+        level = cfg.water_level
+    else:
+        bed = load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
+        level = cfg.water_level
+    t, x, where = fl.read_paddle(cfg.paddle_file())
+    x_paddle = float(x[0])
+    fl.check_water(bed, level, x_paddle)
+    if x_paddle >= bed[-1, 0]:
+        raise ConfigError(f"parameter 'paddle': its first x ({x_paddle:g} m) lies beyond the end wall "
+                          f"({bed[-1, 0]:g} m)")
+    lab_geom = not cfg.bathymetry
+    if cfg.gauges:
+        try:
+            xs = [float(v) for v in cfg.gauges.split(",") if v.strip()]
+        except ValueError:
+            raise ConfigError(f"parameter 'gauges' must be comma-separated numbers, got {cfg.gauges!r}") from None
+        gauges = {f"x_{v:g}": v for v in xs}
+    elif lab_geom:
+        gauges = bp5_gauge_positions()
+    else:
+        raise ConfigError("parameter 'gauges' is required with your own bathymetry (comma-separated x [m])")
+    for name, xg in gauges.items():
+        if not x_paddle < xg < bed[-1, 0]:
+            raise ConfigError(f"parameter 'gauges': {name} at x = {xg:g} m lies outside the flume "
+                              f"({x_paddle:g} .. {bed[-1, 0]:g} m)")
+    first = min(gauges.values())
+    k = int(np.argmax(x))
+    if x[k] >= first - 2.0 * cfg.dx:
+        raise ConfigError(f"parameter 'paddle': {cfg.paddle_file()} line {where[k]}: the stroke reaches "
+                          f"x = {x[k]:g} m, at or past the first gauge ({first:g} m, less 2 dx)")
+    depth = level - float(np.interp(x_paddle, bed[:, 0], bed[:, 1]))
+    if depth < 5 * cfg.dx:
+        raise ConfigError(f"parameter 'dx' ({cfg.dx:g} m) must be at most depth/5 ({depth / 5:g} m)")
+    wave = fl.TrajectoryPaddle(t, x)
+    if cfg.case in ("A", "B") and not cfg.paddle:
+        H_over_d = float(bp5_runup(cfg.case)["actual_H_over_d"])
+    else:
+        tt = np.linspace(0.0, wave.t_stop, 8 * len(t))
+        u = max(float(np.max(np.abs([wave.velocity(s) for s in tt]))), 1e-6)
+        H_over_d = u / math.sqrt(cfg.g * depth)
+    moving = np.flatnonzero(np.abs(x - x[0]) > 1e-9)
+    t_move = float(t[moving[0]] - t[0]) if moving.size else 0.0
+    x_wall = float(bed[-1, 0])
+    back = gauges.get(BACK_GAUGE, first)
+    t_wall = travel_time(bed, level, x_paddle, x_wall, cfg.g)
+    if cfg.t_end > 0:
+        if cfg.t_end <= t[0]:
+            raise ConfigError(f"parameter 't_end' ({cfg.t_end:g} s) must come after the paddle file's first "
+                              f"row (t = {t[0]:g} s)")
+        t_end = cfg.t_end - t[0]
+    else:
+        t_end = t_move + 1.1 * (t_wall + travel_time(bed, level, back, x_wall, cfg.g))
+    spec = fl.FlumeSpec(bed=bed, level=level, x_paddle=x_paddle, wave=wave, gauges=gauges, wall_x=x_wall,
+                        speed=math.sqrt(cfg.g * depth) * (1.0 + H_over_d), t_clock=float(t[0]))
+    L = x_wall - x_paddle
+    check_memory(L * depth * 2.0 / cfg.dx**2, 2)
+    return Setup(spec, t_end, lab_geom and not cfg.gauges, H_over_d)
+
+
+def scene_preview(cfg: Config) -> dict:
+    """The t = 0 geometry (bed, walls, water polygon, gauge x) without running (for the GUI)."""
+    return fl.scene_preview(setup(cfg).spec, cfg.dx, cfg.h)
+
+
+def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
+    """Metrics against the lab records of case A or B, and the lab records on the lab clock."""
+    lab = load(f"bp5_gauges_{case}.csv")
+    t0, t1 = max(lab.t.iloc[0], g.t_clock.iloc[0]), min(lab.t.iloc[-1], g.t_clock.iloc[-1])
+    ls, ss = lab[(lab.t >= t0) & (lab.t <= t1)], g[(g.t_clock >= t0) & (g.t_clock <= t1)]
+    rel, arr = [], []
+    out = {}
+    for name in LAB_GAUGES:
+        p_lab, t_lab = fl.peak(ls.t, ls[name])
+        p_sph, t_sph = fl.peak(ss.t_clock, ss[name])
+        rel.append(abs(p_sph - p_lab) / p_lab)
+        arr.append(abs(t_sph - t_lab))
+        out[f"gauge_peak_rel_error_{name}"] = rel[-1]
+        out[f"gauge_arrival_error_{name}"] = arr[-1]
+    out["gauge_peak_rel_error_mean"] = float(np.mean(rel))
+    out["gauge_arrival_error_max"] = float(np.max(arr))
+    r_lab = float(bp5_runup(case)["R"])
+    out["wall_runup_lab"] = r_lab
+    out["runup_rel_error"] = abs(float(np.nanmax(g.wall)) - r_lab) / r_lab
+    return out, lab
+
+
+def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+    st = setup(cfg)
+    spec = st.spec
+    res = fl.run_flume(spec, cfg, st.t_end, cfg.output_every or 0.05, out_dir, vtk, progress, desc=NAME,
+                       runup_key="wall")
+    h = res.history
+    names = list(spec.gauges)
+    gauges = pd.concat([h[["t_clock"]].rename(columns={"t_clock": "t"}), h[names], h[["wall"]]], axis=1)
+    metrics = {"wall_runup_max": float(np.nanmax(h.wall)), "H_over_d": st.H_over_d,
+               "max_speed": float(h.max_speed.max()),
+               "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12)}
+    for name in names:
+        metrics[f"gauge_peak_{name}"] = fl.peak(h.t_clock, h[name])[0]
+    lab = None
+    if st.lab and cfg.case in ("A", "B") and not cfg.paddle:
+        more, lab = lab_comparison(cfg.case, h)
+        metrics.update(more)
+    m = res.sim.pa.m[res.sim.pa.fluid]
+    metrics["mass_drift"] = abs(res.sim.fluid_mass() - float(np.sum(m))) / float(np.sum(m))
+    result = CaseResult(NAME, res.outcome.status,
+                        config_params(cfg, h=cfg.h, c0=cfg.c_factor * spec.speed, t_start=spec.t_clock,
+                                      t_stop=spec.t_clock + st.t_end, gauges_x=dict(spec.gauges)),
+                        res.sim.pa.n, res.outcome.n_steps, res.outcome.wall_time_s, metrics,
+                        {"gauges.csv": gauges, "history.csv": h}, res.outcome.reason,
+                        extra={"max_runup_state": res.best, "lab": lab})
+    if out_dir is not None:
+        result.write(out_dir)
+    return result
+
+
+# ---------------------------------------------------------------------------- report
+def plot(result: CaseResult):
+    """SPH gauges over the lab records (G5..G10 and the wall), and the scene at the highest run-up."""
+    import matplotlib.pyplot as plt
+
+    from .solitary_beach import _picture
+
+    g = result.series["gauges.csv"]
+    lab = result.extra.get("lab")
+    cols = [c for c in g.columns if c not in ("t", "G4A", "G4B", "G4C")]
+    fig, axes = plt.subplots(len(cols), 1, figsize=(9, 1.5 * len(cols)), sharex=True)
+    for ax, c in zip(np.atleast_1d(axes), cols):
+        ax.plot(g.t, g[c], "b-", lw=1, label="SPH")
+        if lab is not None and c in lab:
+            ax.plot(lab.t, lab[c], "k-", lw=0.7, alpha=0.7, label="lab (CHL 1995)")
+        if c == "wall" and "wall_runup_lab" in result.metrics:
+            ax.axhline(result.metrics["wall_runup_lab"], color="k", ls=":", lw=0.8, label="lab max run-up")
+        ax.set_ylabel(f"{c} [m]", fontsize=8)
+    np.atleast_1d(axes)[0].legend(fontsize=7)
+    np.atleast_1d(axes)[-1].set_xlabel("t [s] (paddle file's clock)")
+    fig.tight_layout()
+    figs = [fig]
+    pic = _picture(result)
+    if pic is not None:
+        figs.append(pic)
+    return figs
+
+
+MEDIA = True
+SWEEP = dict(metric="runup_rel_error", dx=(0.04, 0.03, 0.025), quick_dx=(0.05, 0.04), order=None)
+
+
+if __name__ == "__main__":
+    r = run(Config())
+    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
+    for k, v in r.metrics.items():
+        print(f"    {k:28s} {v:.6g}")

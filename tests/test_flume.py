@@ -1,0 +1,266 @@
+"""The wave flume (cases/_flume.py) and the NTHMP cases solitary-beach (BP4) and composite-beach (BP5), issue 14.
+
+Bounds come from reports/thresholds.toml (the issue-14 block): the quick configurations run here
+(CI), the default spacing in the slow tests and in `sph verify`.
+"""
+import dataclasses
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from cases import _flume as fl
+from cases import composite_beach as cb
+from cases import solitary_beach as sb
+from cases import tsunami_bowl as tb
+from reference.solitary import GoringPiston, bp5_water_level, celerity, solitary_eta, wave_number
+from reports.thresholds import check, failures
+from sph.config import ConfigError, validate
+
+
+def assert_bounds(name, metrics, mode="quick"):
+    verdicts = check(name, metrics, mode)
+    assert verdicts, f"no bounds for {name} in mode {mode}"
+    bad = failures(verdicts)
+    assert not bad, "; ".join(v.line() for v in bad)
+
+
+def write(tmp_path, name, text):
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+# ---------------------------------------------------------------------------- bad input (issue item 7)
+BATHY_OK = "x,z\n0,0\n10,0\n12,0.3\n"
+
+
+@pytest.mark.parametrize("text, line", [
+    ("x,z\n0,0\n10,0\n9,0.1\n12,0.3\n", 4),        # x not increasing
+    ("x,z\n0,0\n10,nan\n12,0.3\n", 3),             # NaN
+    ("x,z\n0,0\n10,0\n10,0.2\n", 4),               # repeated x
+])
+def test_bad_bathymetry_names_parameter_and_line(tmp_path, text, line):
+    cfg = cb.Config(case="custom", paddle=write(tmp_path, "p.csv", "t,x\n0,0\n1,0.1\n"),
+                    bathymetry=write(tmp_path, "b.csv", text), water_level=0.2, gauges="5")
+    with pytest.raises(ConfigError, match=rf"'bathymetry'.*line {line}\b"):
+        validate(cfg)
+
+
+def test_bathymetry_that_leaves_no_water(tmp_path):
+    cfg = cb.Config(case="custom", paddle=write(tmp_path, "p.csv", "t,x\n0,0\n1,0.1\n"),
+                    bathymetry=write(tmp_path, "b.csv", BATHY_OK), water_level=-0.1, gauges="5")
+    with pytest.raises(ConfigError, match="'water_level'.*leaves no water"):
+        validate(cfg)
+
+
+@pytest.mark.parametrize("text, line, what", [
+    ("t,x\n0,0\n1,0.1\n1,0.2\n", 4, "does not increase"),
+    ("t,x\n0,0\n1,0.1\n0.5,0.2\n", 4, "does not increase"),
+    ("t,x\n0,0\n1,4.97\n2,4.97\n", 3, "reaches"),           # stroke to the gauge at 5 m
+])
+def test_bad_paddle_names_parameter_and_line(tmp_path, text, line, what):
+    cfg = cb.Config(case="custom", paddle=write(tmp_path, "p.csv", text),
+                    bathymetry=write(tmp_path, "b.csv", BATHY_OK), water_level=0.2, gauges="5")
+    with pytest.raises(ConfigError, match=rf"'paddle'.*line {line}\b.*{what}"):
+        validate(cfg)
+
+
+@pytest.mark.parametrize("value", [0.0, -0.1, 0.81, 2.0])
+def test_h_over_d_outside_range(value):
+    with pytest.raises(ConfigError, match="'H_over_d'"):
+        validate(sb.Config(H_over_d=value))
+
+
+def test_custom_needs_paddle():
+    with pytest.raises(ConfigError, match="'paddle'"):
+        validate(cb.Config(case="custom"))
+
+
+def test_cli_refuses_bad_file_with_exit_2(tmp_path):
+    bad = write(tmp_path, "b.csv", "x,z\n0,0\n10,0\n9,0.1\n")
+    proc = subprocess.run([sys.executable, "-m", "sph", "run", "composite-beach", "--set", f"bathymetry={bad}",
+                           "--out", str(tmp_path / "out")], capture_output=True, text=True)
+    assert proc.returncode == 2
+    lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "bathymetry" in lines[0] and "line 4" in lines[0]
+    assert not (tmp_path / "out" / "metrics.json").exists()
+
+
+def test_defaults_validate():
+    for mod in (sb, cb, tb):
+        validate(mod.Config())
+        validate(mod.Config.quick())
+    assert cb.Config().water_level == pytest.approx(bp5_water_level())
+
+
+# ---------------------------------------------------------------------------- wave makers
+def test_goring_piston_follows_its_formula():
+    """dX/dt = c eta / (d + eta) with eta = H sech^2(k (c (t - t0) - X)) (Goring 1978), stroke 2H/(kd),
+    at rest before the start and after the stop; acceleration = d(velocity)/dt."""
+    H, d, g = 0.06, 0.2, 9.81
+    p = GoringPiston(H, d, g)
+    k, c = wave_number(H, d), celerity(H, d, g)
+    assert p.stroke == pytest.approx(2 * H / (k * d))
+    t = np.linspace(0.0, p.duration, 4001)
+    X = np.array([p.position(s) for s in t])
+    U = np.array([p.velocity(s) for s in t])
+    A = np.array([p.acceleration(s) for s in t])
+    eta = H / np.cosh(k * (c * (t - p.t0) - (X + p.x_start))) ** 2
+    np.testing.assert_allclose(U[1:-1], (c * eta / (d + eta))[1:-1], rtol=1e-10, atol=1e-12)
+    inner = slice(5, -5)
+    np.testing.assert_allclose(np.gradient(X, t)[inner], U[inner], atol=2e-5 * U.max())
+    np.testing.assert_allclose(np.gradient(U, t)[inner], A[inner], atol=2e-4 * np.abs(A).max())
+    assert X[-1] == pytest.approx(p.stroke - 2 * p.x_start, rel=1e-9)
+    assert p.velocity(-1.0) == 0.0 and p.velocity(p.duration + 1.0) == 0.0
+
+
+def test_trajectory_paddle_passes_its_rows_and_rests_outside():
+    t = np.array([10.0, 10.5, 11.0, 11.5, 12.0])
+    x = np.array([1.0, 1.0, 1.2, 1.3, 1.3])
+    w = fl.TrajectoryPaddle(t, x)
+    for ti, xi in zip(t, x):
+        assert w.position(ti - 10.0) == pytest.approx(xi - 1.0, abs=1e-12)
+    assert w.velocity(-0.1) == 0.0 and w.velocity(2.1) == 0.0 and w.position(5.0) == pytest.approx(0.3)
+    assert w.velocity(0.0 + 1e-9) == pytest.approx(0.0, abs=1e-6)   # clamped spline: starts at rest
+
+
+def test_ramp_piston_position_is_the_integral_of_its_velocity():
+    w = fl.RampPiston(0.7, 0.5, 0.1)
+    t = np.linspace(0.0, w.t_stop + 0.1, 20001)
+    u = np.array([w.velocity(s) for s in t])
+    x = np.concatenate([[0.0], np.cumsum(0.5 * (u[1:] + u[:-1]) * np.diff(t))])
+    np.testing.assert_allclose([w.position(s) for s in t[::500]], x[::500], atol=1e-7)
+    assert w.position(w.t_stop + 1.0) == pytest.approx(0.5)
+
+
+# ---------------------------------------------------------------------------- geometry and gauges
+def test_bed_rows_follow_a_slope():
+    """Wall particles lie (k + 1/2) dx inside the outline, dx apart along it; the water starts a
+    spacing from them (no staircase: distances are exact on the slope too)."""
+    cfg = sb.Config(dx=0.02)
+    spec, _ = sb.spec_of(cfg)
+    sc = fl.build(spec, cfg)
+    bed = ~(sc.pa.kind == 0) & ~sc.paddle
+    xb = sc.pa.x[bed]
+    on_slope = (xb[:, 0] > cfg.geometry()["x_toe"] + 0.2) & (xb[:, 0] < cfg.geometry()["x_end"] - 0.2)
+    dist = fl.polyline_distance(xb[on_slope], sc.spec.bed) / cfg.dx
+    np.testing.assert_allclose(dist, np.round(dist - 0.5) + 0.5, atol=1e-9)
+    from scipy.spatial import cKDTree
+
+    nn, _ = cKDTree(xb[on_slope]).query(xb[on_slope], k=2)
+    assert np.median(nn[:, 1]) == pytest.approx(cfg.dx, rel=1e-6)
+    d, _ = cKDTree(sc.pa.x[~(sc.pa.kind == 0)]).query(sc.pa.x[sc.pa.kind == 0])
+    assert d.min() >= cfg.dx * (1 - 1e-9)
+
+
+def wave_lattice(dx, level, amp, wavelength, length):
+    """Columns of a lattice filled up to level + amp sin(2 pi x / wavelength) (top particle dz/2 below)."""
+    pts, vols = [], []
+    for x in (np.arange(int(length / dx)) + 0.5) * dx:
+        top = level + amp * math.sin(2 * math.pi * x / wavelength)
+        n = int(round(top / dx))
+        dz = top / n
+        z = (np.arange(n) + 0.5) * dz
+        pts.append(np.stack([np.full(n, x), z], axis=1))
+        vols.append(np.full(n, dx * dz))
+    return np.vstack(pts), np.concatenate(vols)
+
+
+@pytest.mark.parametrize("amp", [0.0, 0.03])
+def test_surface_elevation_of_a_known_surface(amp):
+    """The colour-function level set recovers a known free surface (still, and a sine wave of
+    wavelength 40 dx) to the bound in thresholds.toml (flume gauge), measured at h = 1.5 dx."""
+    dx, level, lam = 0.01, 0.2, 0.4
+    x, vol = wave_lattice(dx, level, amp, lam, 1.2)
+    h = 1.5 * dx
+    xs = np.linspace(0.3, 0.9, 25)
+    eta = np.array([fl.surface_elevation(xg, x, vol, h, 0.0, 0.5, level) for xg in xs])
+    exact = amp * np.sin(2 * np.pi * xs / lam)
+    err = float(np.max(np.abs(eta - exact)) / dx)
+    print("max |eta - exact| / dx:", err)
+    assert_bounds("flume-gauge", {"surface_error_over_dx": err}, "both")
+    assert math.isnan(fl.surface_elevation(5.0, x, vol, h, 0.0, 0.5, level))   # no water there
+
+
+def test_initial_solitary_wave():
+    """BP4's initial condition: the gauges read H sech^2(k (x - x_c)) and the particles carry
+    u = eta sqrt(g/d) (long-wave velocity) toward the beach."""
+    cfg = sb.Config(dx=0.01)
+    spec, _ = sb.spec_of(cfg)
+    sc = fl.build(spec, cfg)
+    f = sc.pa.kind == 0
+    x, vol = sc.pa.x[f], sc.pa.m[f] / sc.pa.rho[f]
+    H, xc = spec.solitary
+    xs = xc + np.linspace(-0.6, 0.6, 13)
+    eta = np.array([fl.surface_elevation(xg, x, vol, cfg.h, 0.0, 0.6, cfg.depth) for xg in xs])
+    exact = solitary_eta(xs, 0.0, H, cfg.depth, xc)
+    err = float(np.max(np.abs(eta - exact)) / cfg.dx)
+    assert_bounds("flume-gauge", {"surface_error_over_dx": err}, "both")
+    u_exact = solitary_eta(x[:, 0], 0.0, H, cfg.depth, xc) * math.sqrt(cfg.g / cfg.depth)
+    np.testing.assert_allclose(sc.pa.v[f, 0], u_exact, rtol=1e-12)
+    # the water's volume is the still water plus the wave's, integral of eta = 2 H / k
+    dry = fl.build(dataclasses.replace(spec, solitary=None, depth=None), cfg).pa
+    extra = vol.sum() - float(np.sum(dry.m[dry.kind == 0] / dry.rho[dry.kind == 0]))
+    assert extra == pytest.approx(2 * H / wave_number(H, cfg.depth), rel=0.02)
+
+
+def test_scene_preview_without_running():
+    for mod in (sb, cb, tb):
+        pv = mod.scene_preview(mod.Config())
+        assert {"bed", "level", "water", "gauges", "paddle_x", "wall_x"} <= set(pv)
+        bed = np.array(pv["bed"])
+        assert np.all(np.diff(bed[:, 0]) >= 0)
+        water = np.array(pv["water"])
+        assert water[:, 1].max() == pytest.approx(pv["level"])
+
+
+# ---------------------------------------------------------------------------- quick runs (CI)
+@pytest.fixture(scope="module")
+def bp4_quick():
+    return sb.run(sb.Config.quick(), progress=False)
+
+
+@pytest.fixture(scope="module")
+def bp5_quick():
+    return cb.run(cb.Config.quick(), progress=False)
+
+
+def test_solitary_beach_quick(bp4_quick):
+    r = bp4_quick
+    assert r.status == "ok", r.reason
+    assert_bounds(sb.NAME, r.metrics)
+    prof, shore = r.series["profiles.csv"], r.series["shoreline.csv"]
+    assert list(prof.columns[:3]) == ["t_over_T", "x_over_d", "eta_over_d"]
+    assert list(shore.columns[:3]) == ["t_over_T", "x_over_d", "runup_over_d"]
+    assert {15.0, 20.0, 25.0, 30.0} <= set(prof.t_over_T)
+    assert shore.runup_over_d.iloc[0] == 0.0   # run-up is measured from the rest shoreline
+
+
+def test_composite_beach_quick(bp5_quick):
+    r = bp5_quick
+    assert r.status == "ok", r.reason
+    assert_bounds(cb.NAME, r.metrics)
+    g = r.series["gauges.csv"]
+    assert list(g.columns) == ["t", "G4A", "G4B", "G4C", "G5", "G6", "G7", "G8", "G9", "G10", "wall"]
+    assert g.t.iloc[0] == pytest.approx(258.0)   # the paddle file's clock
+    # still water at the start: every gauge reads the level
+    assert np.nanmax(np.abs(g.iloc[0, 1:-1].to_numpy(dtype=float))) < 0.25 * r.params["dx"]
+
+
+# ---------------------------------------------------------------------------- default spacing (slow)
+@pytest.mark.slow
+def test_solitary_beach_default():
+    r = sb.run(sb.Config(), progress=False)
+    assert r.status == "ok", r.reason
+    assert_bounds(sb.NAME, r.metrics, "full")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["A", "B"])
+def test_composite_beach_default(case):
+    r = cb.run(cb.Config(case=case), progress=False)
+    assert r.status == "ok", r.reason
+    assert_bounds(cb.NAME if case == "B" else f"{cb.NAME}[case=A]", r.metrics, "full")
