@@ -651,3 +651,34 @@ def propagation_loss(cfg: FlumeNumerics, depth: float, H_over_d: float, distance
             "peak_last_over_H": float(peaks[-1]), "distance_d": dist.tolist(), "peaks_over_H": peaks.tolist(),
             "n_particles": res.sim.pa.n, "n_steps": res.outcome.n_steps, "wall_time_s": res.outcome.wall_time_s,
             "status": res.outcome.status}
+
+
+# ---------------------------------------------------------------------------- report helpers
+def max_runup_picture(result):
+    """Particles coloured by speed at the moment of maximum run-up (None if no state was kept)."""
+    import tempfile
+
+    import matplotlib.pyplot as plt
+
+    if result.extra.get("max_runup_state") is None:
+        return None
+    try:  # a picture is a convenience: the numbers stand without it
+        from sph.render import render_frame
+
+        with tempfile.TemporaryDirectory() as tmp:
+            img = plt.imread(render_frame(result.extra["max_runup_state"], f"{tmp}/max_runup.png", "speed",
+                                          title=f"{result.case}: maximum run-up", backend="auto"))
+        fig, ax = plt.subplots(figsize=(10, 4.2))
+        ax.imshow(img)
+        ax.set_axis_off()
+        fig.tight_layout()
+        return fig
+    except Exception:  # noqa: BLE001
+        return None
+
+
+def print_result(r) -> None:
+    """A run's status, cost and metrics, one per line (the cases' __main__)."""
+    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
+    for k, v in r.metrics.items():
+        print(f"    {k:28s} {v:.6g}")

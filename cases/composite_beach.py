@@ -129,8 +129,8 @@ def setup(cfg: Config) -> Setup:
         raise ConfigError(f"parameter 'paddle': {cfg.paddle_file()} line {where[k]}: the stroke reaches "
                           f"x = {x[k]:g} m, at or past the first gauge ({first:g} m, less 2 dx)")
     depth = level - float(np.interp(x_paddle, bed[:, 0], bed[:, 1]))
-    if depth < 5 * cfg.dx:
-        raise ConfigError(f"parameter 'dx' ({cfg.dx:g} m) must be at most depth/5 ({depth / 5:g} m)")
+    if depth < 4 * cfg.dx:
+        raise ConfigError(f"parameter 'dx' ({cfg.dx:g} m) must be at most depth/4 ({depth / 4:g} m)")
     wave = fl.TrajectoryPaddle(t, x)
     if cfg.case in ("A", "B") and not cfg.paddle:
         H_over_d = float(bp5_runup(cfg.case)["actual_H_over_d"])
@@ -219,8 +219,6 @@ def plot(result: CaseResult):
     """SPH gauges over the lab records (G5..G10 and the wall), and the scene at the highest run-up."""
     import matplotlib.pyplot as plt
 
-    from .solitary_beach import _picture
-
     g = result.series["gauges.csv"]
     lab = result.extra.get("lab")
     cols = [c for c in g.columns if c not in ("t", "G4A", "G4B", "G4C")]
@@ -236,7 +234,7 @@ def plot(result: CaseResult):
     np.atleast_1d(axes)[-1].set_xlabel("t [s] (paddle file's clock)")
     fig.tight_layout()
     figs = [fig]
-    pic = _picture(result)
+    pic = fl.max_runup_picture(result)
     if pic is not None:
         figs.append(pic)
     return figs
@@ -247,7 +245,4 @@ SWEEP = dict(metric="runup_rel_error", dx=(0.04, 0.03, 0.025), quick_dx=(0.05, 0
 
 
 if __name__ == "__main__":
-    r = run(Config())
-    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
-    for k, v in r.metrics.items():
-        print(f"    {k:28s} {v:.6g}")
+    fl.print_result(run(Config()))

@@ -34,7 +34,6 @@ import numpy as np
 import pandas as pd
 
 from reference.solitary import (
-    BP4_LAB_H_OVER_D,
     bp4_profiles,
     celerity,
     synolakis_runup,
@@ -80,7 +79,7 @@ class Config(fl.FlumeNumerics):
 
     @classmethod
     def quick(cls):
-        return cls(dx=0.015, t_end=35 * math.sqrt(0.15 / 9.81))
+        return cls(dx=0.02)
 
     @property
     def T(self) -> float:
@@ -227,42 +226,16 @@ def plot(result: CaseResult):
     ax.legend(fontsize=7)
     fig.tight_layout()
     figs = [fig]
-    pic = _picture(result)
+    pic = fl.max_runup_picture(result)
     if pic is not None:
         figs.append(pic)
     return figs
 
 
-def _picture(result: CaseResult):
-    """Particles coloured by speed at the moment of maximum run-up (None if no state was kept)."""
-    import tempfile
-
-    import matplotlib.pyplot as plt
-
-    if result.extra.get("max_runup_state") is None:
-        return None
-    try:  # a picture is a convenience: the numbers stand without it
-        from sph.render import render_frame
-
-        with tempfile.TemporaryDirectory() as tmp:
-            img = plt.imread(render_frame(result.extra["max_runup_state"], f"{tmp}/max_runup.png", "speed",
-                                          title=f"{result.case}: maximum run-up", backend="auto"))
-        fig, ax = plt.subplots(figsize=(10, 4.2))
-        ax.imshow(img)
-        ax.set_axis_off()
-        fig.tight_layout()
-        return fig
-    except Exception:  # noqa: BLE001
-        return None
-
-
 MEDIA = True
 # run-up over spacings at H/d = 0.3 (lab R/d 0.55)
-SWEEP = dict(metric="runup_rel_error_lab", dx=(0.015, 0.01, 0.0075), quick_dx=(0.02, 0.015), order=None)
+SWEEP = dict(metric="runup_rel_error_lab", dx=(0.02, 0.015, 0.01), quick_dx=(0.025, 0.02), order=None)
 
 
 if __name__ == "__main__":
-    r = run(Config())
-    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
-    for k, v in r.metrics.items():
-        print(f"    {k:28s} {v:.6g}")
+    fl.print_result(run(Config()))

@@ -25,8 +25,11 @@ plus Monaghan's (1994) short-range wall repulsion (sph/terms/wall_repulsion.py, 
 it keeps the thin sheets over the crest out of the wall lattice); hydrostatic start.
 
 Since issue 14 the scene is a configuration of the shared flume (cases/_flume.py): the ground
-outline below is its bathymetry (bed rows along it, not a lattice staircase, unless
-``bed_particles=lattice``), the piston its ramp wave maker (:class:`cases._flume.RampPiston`).
+outline below is its bathymetry, the piston its ramp wave maker (:class:`cases._flume.RampPiston`).
+The bed stays a lattice staircase by default (``bed_particles=lattice``: the scene issue 6 measured
+its bounds on); ``bed_particles=polyline`` puts it in rows along the outline, as the NTHMP cases do:
+at dx = 0.025 the slope then overtops 0.0019 m^2 instead of 0.0063 (the staircase's roughness
+steepens the shoaling wave), see reports/thresholds.toml, tsunami-bowl[bed_particles=polyline].
 
 Measurements, at every output (``output_every``):
   * gauge elevation eta_N(t) at x_N = (0.25, 0.5, 0.75, 0.95) basin_length: the free surface of the
@@ -48,7 +51,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 
 from reference.solitary import long_wave_piston_height
 from sph.boundary import wall_layers
@@ -85,6 +87,9 @@ class Config(fl.FlumeNumerics):
     delta: float = param(0.1, nonnegative=True, max=1.0, help="delta-SPH coefficient")
     repulsion_range: float = param(0.75, nonnegative=True, max=1.0,
                                    help="Monaghan (1994) wall repulsion range r0 / dx (0 = off)")
+    bed_particles: str = param("lattice", choices=("polyline", "lattice"),
+                               help="bed wall particles: a lattice staircase (issue 6's scene, whose measured "
+                                    "bounds hold) or rows along the outline (the flume's default)")
     dx: float = param(0.02, positive=True, help="particle spacing [m]")
     t_end: float = param(2.5, positive=True, help="end time [s]")
     output_every: float = param(0.02, nonnegative=True, help="output and gauge interval [s] (0 = 0.02)")

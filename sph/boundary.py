@@ -139,14 +139,9 @@ def polyline_layers(poly, dx: float, n_layers: int) -> np.ndarray:
     pts = np.vstack(rows)
     inside = solid_mask(pts, poly) & (polyline_distance(pts, poly) <= n_layers * dx + 1e-9)
     pts = pts[inside]
-    tree = cKDTree(pts)
-    taken = np.zeros(pts.shape[0], dtype=bool)
     dropped = np.zeros(pts.shape[0], dtype=bool)
-    for i in range(pts.shape[0]):  # greedy thinning, row by row (inner rows first)
-        if dropped[i]:
-            continue
-        taken[i] = True
-        for j in tree.query_ball_point(pts[i], 0.5 * dx):
-            if j > i:
-                dropped[j] = True
+    for i, j in sorted(cKDTree(pts).query_pairs(0.5 * dx)):  # greedy thinning: the earlier point stays
+        if not dropped[i]:
+            dropped[j] = True
+    taken = ~dropped
     return pts[taken]
