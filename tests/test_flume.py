@@ -172,7 +172,7 @@ def wave_lattice(dx, level, amp, wavelength, length):
 @pytest.mark.parametrize("amp", [0.0, 0.03])
 def test_surface_elevation_of_a_known_surface(amp):
     """The colour-function level set recovers a known free surface (still, and a sine wave of
-    wavelength 40 dx) to the bound in thresholds.toml (flume gauge), measured at h = 1.5 dx."""
+    wavelength 40 dx) to the bound in thresholds.toml (solitary-beach/gauge), measured at h = 1.5 dx."""
     dx, level, lam = 0.01, 0.2, 0.4
     x, vol = wave_lattice(dx, level, amp, lam, 1.2)
     h = 1.5 * dx
@@ -181,7 +181,7 @@ def test_surface_elevation_of_a_known_surface(amp):
     exact = amp * np.sin(2 * np.pi * xs / lam)
     err = float(np.max(np.abs(eta - exact)) / dx)
     print("max |eta - exact| / dx:", err)
-    assert_bounds("flume-gauge", {"surface_error_over_dx": err}, "both")
+    assert_bounds("solitary-beach/gauge", {"surface_error_over_dx": err}, "both")
     assert math.isnan(fl.surface_elevation(5.0, x, vol, h, 0.0, 0.5, level))   # no water there
 
 
@@ -198,7 +198,7 @@ def test_initial_solitary_wave():
     eta = np.array([fl.surface_elevation(xg, x, vol, cfg.h, 0.0, 0.6, cfg.depth) for xg in xs])
     exact = solitary_eta(xs, 0.0, H, cfg.depth, xc)
     err = float(np.max(np.abs(eta - exact)) / cfg.dx)
-    assert_bounds("flume-gauge", {"surface_error_over_dx": err}, "both")
+    assert_bounds("solitary-beach/gauge", {"surface_error_over_dx": err}, "both")
     u_exact = solitary_eta(x[:, 0], 0.0, H, cfg.depth, xc) * math.sqrt(cfg.g / cfg.depth)
     np.testing.assert_allclose(sc.pa.v[f, 0], u_exact, rtol=1e-12)
     # the water's volume is the still water plus the wave's, integral of eta = 2 H / k
@@ -264,3 +264,32 @@ def test_composite_beach_default(case):
     r = cb.run(cb.Config(case=case), progress=False)
     assert r.status == "ok", r.reason
     assert_bounds(cb.NAME if case == "B" else f"{cb.NAME}[case=A]", r.metrics, "full")
+
+
+# ---------------------------------------------------------------------------- particle shifting
+def test_shifting_row_restores_order_and_spares_the_surface():
+    """Lind et al. (2012) shifting, dr = -A h^2 grad C: zero in a perfect lattice, pointing a displaced
+    particle back toward its site, and with no normal part at the free surface (top row)."""
+    from sph.kernels import get_kernel
+    from sph.neighbors import NeighborGrid
+    from sph.terms.shifting import shifting_pass
+
+    dx, h = 0.01, 0.015
+    x = fl.lattice((0.0, 0.0), (0.2, 0.1), dx)
+    mid = int(np.argmin(np.linalg.norm(x - [0.105, 0.045], axis=1)))
+    kick = np.array([0.2 * dx, 0.1 * dx])
+    x[mid] += kick
+    kern = get_kernel("wendland")
+    grid = NeighborGrid((-0.05, -0.05), (0.25, 0.15), 2.0 * h)
+    start, nbr, _ = grid.build(x)
+    n = x.shape[0]
+    m, rho, kind = np.full(n, 1000.0 * dx * dx), np.full(n, 1000.0), np.zeros(n, dtype=np.int8)
+    out = np.zeros_like(x)
+    shifting_pass(np.arange(n), 2, x, m, rho, kind, start, nbr, grid.box_len, h, kern.norm_w(h, 2),
+                  kern.norm_grad(h, 2), kern.norm_w(h, 2) * kern.w(dx / h), 0.1 * h * h, out)
+    assert out[mid] @ kick < 0.0
+    far = np.linalg.norm(x - x[mid], axis=1) > 2.5 * h
+    interior = far & (x[:, 0] > 2.5 * h) & (x[:, 0] < 0.2 - 2.5 * h) & (x[:, 1] > 2.5 * h) & (x[:, 1] < 0.1 - 2.5 * h)
+    assert np.abs(out[interior]).max() < 1e-12 * dx
+    top = far & (x[:, 1] > 0.1 - dx) & (x[:, 0] > 2.5 * h) & (x[:, 0] < 0.2 - 2.5 * h)
+    assert np.abs(out[top, 1]).max() < 1e-12 * dx    # no shift out of (or into) the free surface

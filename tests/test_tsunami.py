@@ -184,7 +184,7 @@ def test_gauges_csv(quick_runs):
         assert np.all(np.diff(df.t) > 0)
         # still water at t = 0: the colour-function gauge reads the still-water level (issue 14)
         err = float(np.max(np.abs(df.loc[0, eta].to_numpy(dtype=float)))) / r.params["dx"]
-        assert_bounds("flume-gauge", {"surface_error_over_dx": err}, "both")
+        assert_bounds("solitary-beach/gauge", {"surface_error_over_dx": err}, "both")
         # the overtopped volume counts fluid that has ever passed the barrier face: it never decreases
         assert np.all(np.diff(df.overtopped_volume) >= 0.0)
         for k in range(1, len(eta) + 1):
@@ -213,6 +213,14 @@ def test_overtopping_never_decreases_with_piston_speed(quick_runs):
         vols.append(r.metrics["overtopped_volume"])
     print("overtopped volume by piston speed [m^2]:", dict(zip(SWEEP_SPEEDS, vols)))
     assert_bounds(SWEEP_CASE, sweep_metrics(vols, base.dx))
+
+
+@pytest.mark.slow
+def test_slope_overtops_with_the_polyline_bed():
+    cfg = dataclasses.replace(tb.Config.quick(), topography="slope", bed_particles="polyline")
+    r = tb.run(cfg, progress=False)
+    assert r.status == "ok", r.reason
+    assert_bounds(f"{tb.NAME}[bed_particles=polyline]", r.metrics)
 
 
 # ---------------------------------------------------------------------------- default spacing (slow)
