@@ -57,7 +57,7 @@ class Config(fl.FlumeNumerics):
                                      "empty = the lab's composite beach")
     water_level: float = param(0.218, help="still-water level z [m] in the bathymetry's frame (lab: 0.218)")
     gauges: str = param("", help="gauge x positions [m], comma-separated (columns x_<value>); empty = the lab's")
-    dx: float = param(0.025, positive=True, help="particle spacing [m]")
+    dx: float = param(0.03, positive=True, help="particle spacing [m]")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
     t_end: float = param(0.0, nonnegative=True,
                          help="end time on the paddle file's clock [s] (0 = run-up on the wall and the "
@@ -241,7 +241,7 @@ def plot(result: CaseResult):
 
 
 MEDIA = True
-SWEEP = dict(metric="runup_rel_error", dx=(0.04, 0.03, 0.025), quick_dx=(0.05, 0.04), order=None)
+SWEEP = dict(metric="runup_rel_error", dx=(0.05, 0.04, 0.03), quick_dx=(0.05, 0.04), order=None)
 
 
 if __name__ == "__main__":
