@@ -449,24 +449,32 @@ def colour(points: np.ndarray, x: np.ndarray, vol: np.ndarray, h: float, kernel:
 
 
 def surface_elevation(xg: float, x: np.ndarray, vol: np.ndarray, h: float, z_bed: float, z_top: float,
-                      level: float, kernel: str = "wendland") -> float:
+                      level: float, kernel: str = "wendland", x_solid: np.ndarray = None,
+                      vol_solid: np.ndarray = None) -> float:
     """Free-surface elevation above still water at x = xg: the highest z where the colour function
     C(xg, z) crosses SURFACE_COLOUR, linear between samples dz = h/8 apart; NaN when dry.
 
     Why a colour-function level set and not a kernel-weighted height: C is a partition-of-unity
     sum that a lone droplet cannot lift past 1/2 (its peak is V W(0) ~ 0.14 at h = 2 dx), it
     needs no window width, and on still water it puts the surface half a spacing above the top
-    row, where the particle volumes end (:func:`tests.test_flume` checks it on a known wave)."""
+    row, where the particle volumes end (:func:`tests.test_flume` checks it on a known wave).
+
+    ``x_solid``, ``vol_solid``: wall particles whose volume counts as filled (not air), so that in
+    water shallower than the kernel support the bed does not pull the level set down; on a dry
+    bed the level set then lies on the bed's surface."""
     near = np.abs(x[:, 0] - xg) < 2.0 * h
     if not near.any():
         return math.nan
-    # the highest crossing lies within the support of the highest particle over the gauge
+    # the highest crossing lies within the support of the highest fluid particle over the gauge
     z_hi = min(float(x[near & (np.abs(x[:, 0] - xg) < h), -1].max(initial=z_bed)) + 2.0 * h, z_top)
     zs = np.arange(max(z_bed, z_hi - 5.0 * h), z_hi + h / 16, h / 8)
     pts = np.zeros((zs.size, x.shape[1]))
     pts[:, 0] = xg
     pts[:, -1] = zs
     c = colour(pts, x[near], vol[near], h, kernel)
+    if x_solid is not None:
+        ns = np.abs(x_solid[:, 0] - xg) < 2.0 * h
+        c += colour(pts, x_solid[ns], vol_solid[ns], h, kernel)
     wet = np.flatnonzero(c >= SURFACE_COLOUR)
     if wet.size == 0:
         return math.nan
@@ -541,7 +549,8 @@ class Probe:
         out = {"t": s.t, "t_clock": s.t + spec.t_clock}
         for name, xg in spec.gauges.items():
             zb = float(ground_profile(spec.bed, np.array([xg]))[0])
-            out[name] = surface_elevation(xg, x, vol, h, zb, self.z_top, self.level, cfg.kernel)
+            out[name] = surface_elevation(xg, x, vol, h, zb, self.z_top, self.level, cfg.kernel, self.x_wall,
+                                          self.vol_wall)
         if spec.wall_x is not None:
             lo, hi = spec.wall_window or (spec.wall_x - 2.0 * dx, spec.wall_x + dx)
             out["wall"] = wall_runup(x, lo, hi, self.sc.dz) - self.level

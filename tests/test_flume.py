@@ -272,7 +272,7 @@ def test_shifting_row_restores_order_and_spares_the_surface():
     particle back toward its site, and with no normal part at the free surface (top row)."""
     from sph.kernels import get_kernel
     from sph.neighbors import NeighborGrid
-    from sph.terms.shifting import shifting_pass
+    from sph.terms.shifting import DIV_SURFACE, shifting_pass
 
     dx, h = 0.01, 0.015
     x = fl.lattice((0.0, 0.0), (0.2, 0.1), dx)
@@ -286,7 +286,7 @@ def test_shifting_row_restores_order_and_spares_the_surface():
     m, rho, kind = np.full(n, 1000.0 * dx * dx), np.full(n, 1000.0), np.zeros(n, dtype=np.int8)
     out = np.zeros_like(x)
     shifting_pass(np.arange(n), 2, x, m, rho, kind, start, nbr, grid.box_len, h, kern.norm_w(h, 2),
-                  kern.norm_grad(h, 2), kern.norm_w(h, 2) * kern.w(dx / h), 0.1 * h * h, out)
+                  kern.norm_grad(h, 2), kern.norm_w(h, 2) * kern.w(dx / h), 0.1 * h * h, DIV_SURFACE, out)
     assert out[mid] @ kick < 0.0
     far = np.linalg.norm(x - x[mid], axis=1) > 2.5 * h
     interior = far & (x[:, 0] > 2.5 * h) & (x[:, 0] < 0.2 - 2.5 * h) & (x[:, 1] > 2.5 * h) & (x[:, 1] < 0.1 - 2.5 * h)

@@ -38,8 +38,9 @@ def shifting_pair(vol_j, dw_over_r, w_over_wdx):
 
 
 @njit(cache=True, inline="always")
-def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, out):
-    """out[i] = -coef grad C_i, tangential only at a free surface, capped at CAP h (Wendland C2)."""
+def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, div_s, out):
+    """out[i] = -coef grad C_i, tangential only where div r < div_s (the free surface), capped at CAP h
+    (Wendland C2)."""
     out[i, 0] = 0.0
     out[i, 1] = 0.0
     if dim == 3:
@@ -74,7 +75,7 @@ def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, 
     s0 = -coef * g0
     s1 = -coef * g1
     s2 = -coef * g2
-    if div < DIV_SURFACE:
+    if div < div_s:
         gn = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
         if gn > 0.0:
             n0, n1, n2 = g0 / gn, g1 / gn, g2 / gn
@@ -95,13 +96,14 @@ def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, 
 
 
 @njit(cache=True, parallel=True)
-def shifting_pass(idx, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, out):
+def shifting_pass(idx, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, div_s, out):
     for k in prange(idx.shape[0]):
-        shifting_row(idx[k], dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, out)
+        shifting_row(idx[k], dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, div_s, out)
 
 
-def shifting_hook(A: float, dx: float):
-    """A force hook that shifts the fluid by -A h^2 grad C after each force evaluation (Wendland C2)."""
+def shifting_hook(A: float, dx: float, div_surface: float = DIV_SURFACE):
+    """A force hook that shifts the fluid by -A h^2 grad C after each force evaluation (Wendland C2);
+    particles with div r < div_surface move only along the surface."""
     from ..kernels import get_kernel
 
     def hook(sim):
@@ -117,7 +119,7 @@ def shifting_hook(A: float, dx: float):
             out = sim._shift_out = np.zeros_like(pa.x)
         start, nbr = sim.neighbours
         shifting_pass(sim._idx["fluid"], dim, pa.x, pa.m, pa.rho, pa.kind, start, nbr, sim.grid.box_len, h, nw,
-                      ng, w_dx, A * h * h, out)
+                      ng, w_dx, A * h * h, div_surface, out)
         pa.x += out
 
     return hook
