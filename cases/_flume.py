@@ -22,6 +22,14 @@ tsunami-bowl (the paper's sea wall):
 Scheme: weakly compressible SPH as tsunami-bowl (continuity density with delta-SPH, Tait EOS,
 Monaghan artificial viscosity, gravity, Adami dummy walls with a moving piston, Monaghan's wall
 repulsion), plus optional particle shifting (:mod:`sph.terms.shifting`, Lind et al. 2012).
+Measured (2026-12-15, benchmarks/flume_decay.py: H/d = 0.3 over 12 d of flat bed, d = 0.15 m, h = 1.5 dx):
+the solitary wave loses 0.0198 H per depth travelled at d/dx = 7.5 and 0.0140 at d/dx = 10, the same
+with alpha = 0.02 and 0 (0.0202): the loss is the spacing's, not the artificial viscosity's; without
+delta-SPH it doubles (0.037, noisy); particle shifting (A = 0.05, surface threshold div r < 1.5) makes the
+crest grow instead (+0.022 H per depth), so it stays off by default.  Bed rows along the outline against a
+lattice staircase (tsunami-bowl's slope, dx = 0.025): overtopping 0.0019 against 0.0063 m^2, the
+staircase's roughness steepens the shoaling bore.
+
 Nothing here assumes 2D where it costs nothing: positions are (N, d) and the vertical is the last
 axis; the outline and the colour function are the 2D parts.
 """

@@ -211,6 +211,7 @@ def plot(result: CaseResult):
         xb = np.linspace(-DRY_BEACH * p["beach_cot"], 0, 2)
         ax.plot(xb, -xb / p["beach_cot"], "0.5", lw=0.8)
         ax.set_xlim(-8, 20)
+        ax.set_ylim(-0.25 * max(p["H_over_d"], 0.2), 1.6 * max(p["H_over_d"], 0.05))
         ax.set_title(f"t/T = {tt:g}")
         ax.set_xlabel("x/d (from the shoreline)")
     axes[0].set_ylabel("eta/d")
