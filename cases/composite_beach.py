@@ -11,7 +11,9 @@ the long-wave travel time to the wall and back past the first gauge seaward of t
 Gauges: the lab's G4A, G4B, G4C (the incident gauge's position in cases A, B, C), G5..G10, or the user's
 ``gauges`` (comma-separated x [m], columns x_<value>); each the free-surface elevation above still water from
 the colour-function level set (cases/_flume.surface_elevation), and ``wall``, the waterline at the wall face
-(the highest fluid within 2 dx of it, cases/_flume.wall_runup).
+(the highest fluid within 2 dx of it, cases/_flume.wall_runup; NaN while no water is there).  Where a
+user's bed reaches the still-water level before the wall, the wet contact line on that beach is tracked
+too (``beach_runup_max`` [m], from its rest position, as in solitary-beach).
 
 Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], and for A and B against the lab records
 (reference/data/nthmp/bp5_gauges_*.csv, bp5_runup.csv): ``runup_rel_error`` (|R_sph - R_lab| / R_lab),
@@ -150,8 +152,16 @@ def setup(cfg: Config) -> Setup:
         t_end = cfg.t_end - t[0]
     else:
         t_end = t_move + 1.1 * (t_wall + travel_time(bed, level, back, x_wall, cfg.g))
+    # a user's bed may reach the still-water level before the wall: then the run-up is the wet contact
+    # line on that beach, tracked from where the water is 3 dx deep (always wet) up to the wall
+    shore = fl.wet_end(bed, level, x_paddle)
+    beach = None
+    if shore < x_wall - cfg.dx:
+        xs = np.linspace(x_paddle, shore, 2001)
+        deep = xs[level - np.interp(xs, bed[:, 0], bed[:, 1]) >= 3.0 * cfg.dx]
+        beach = (float(deep[-1]) if deep.size else x_paddle + cfg.dx, x_wall)
     spec = fl.FlumeSpec(bed=bed, level=level, x_paddle=x_paddle, wave=wave, gauges=gauges, wall_x=x_wall,
-                        speed=math.sqrt(cfg.g * depth) * (1.0 + H_over_d), t_clock=float(t[0]))
+                        beach=beach, speed=math.sqrt(cfg.g * depth) * (1.0 + H_over_d), t_clock=float(t[0]))
     L = x_wall - x_paddle
     check_memory(L * depth * 2.0 / cfg.dx**2, 2)
     return Setup(spec, t_end, lab_geom and not cfg.gauges, H_over_d)
@@ -192,11 +202,15 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     h = res.history
     names = list(spec.gauges)
     gauges = pd.concat([h[["t_clock"]].rename(columns={"t_clock": "t"}), h[names], h[["wall"]]], axis=1)
-    metrics = {"wall_runup_max": float(np.nanmax(h.wall)), "H_over_d": st.H_over_d,
+    wall = h.wall.to_numpy(dtype=float)
+    metrics = {"wall_runup_max": float(np.nanmax(wall)) if np.isfinite(wall).any() else math.nan,
+               "H_over_d": st.H_over_d,
                "max_speed": float(h.max_speed.max()),
                "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12)}
     for name in names:
         metrics[f"gauge_peak_{name}"] = fl.peak(h.t_clock, h[name])[0]
+    if spec.beach is not None:  # the water's edge on a beach before the wall (NaN wall run-up if dry)
+        metrics["beach_runup_max"] = float(np.nanmax(h.runup))
     lab = None
     if st.lab and cfg.case in ("A", "B") and not cfg.paddle:
         more, lab = lab_comparison(cfg.case, h)
