@@ -25,8 +25,11 @@ repulsion), plus optional particle shifting (:mod:`sph.terms.shifting`, Lind et 
 Measured (2026-12-15, benchmarks/flume_decay.py: H/d = 0.3 over 12 d of flat bed, d = 0.15 m, h = 1.5 dx):
 the solitary wave loses 0.0198 H per depth travelled at d/dx = 7.5 and 0.0140 at d/dx = 10, the same
 with alpha = 0.02 and 0 (0.0202): the loss is the spacing's, not the artificial viscosity's; without
-delta-SPH it doubles (0.037, noisy); particle shifting (A = 0.05, surface threshold div r < 1.5) makes the
-crest grow instead (+0.022 H per depth), so it stays off by default.  Bed rows along the outline against a
+delta-SPH it doubles (0.037, noisy); particle shifting (A = 0.05) made the crest grow (+0.022 H per depth)
+with Lind et al.'s surface threshold div r < 1.5 and gives 0.022 with the band div r < 1.9: no gain for
+propagation at this spacing, so it stays off by default (``shifting``).  The same H/d and d/dx over a
+deeper flume (d = 0.3 m, Goring piston, dx = 0.04) runs up to R/d = 0.21 against 0.26 for the initial
+wave at d = 0.15 m, with the same profile error (0.076 d against 0.074 d).  Bed rows along the outline against a
 lattice staircase (tsunami-bowl's slope, dx = 0.025): overtopping 0.0019 against 0.0063 m^2, the
 staircase's roughness steepens the shoaling bore.
 

@@ -9,7 +9,7 @@ Lind et al. use it), so the particles keep a near-uniform spacing without a net 
 surface grad C points out of the water for want of neighbours, not of disorder: there the shift
 keeps only its part tangent to the surface, dr - (dr . n) n with n = grad C / |grad C|, and a
 particle whose position divergence div r_i = -sum_j V_j x_ij . grad_i W_ij is below
-DIV_SURFACE (full support gives the dimension, d) is a surface particle and is not shifted
+DIV_SURFACE (full support gives the dimension, d) lies in the surface band and is not shifted
 normally.  The shift is capped at CAP h a step (Lind et al. cap it at a fraction of the spacing).
 
 The pair function and the row are scalars only (no allocation), the shape of the rows in
@@ -27,7 +27,11 @@ from ..neighbors import minimum_image
 
 R_ANTICLUMP = 0.2      # Monaghan (2000) tensile-correction strength, as Lind et al. (2012)
 N_ANTICLUMP = 4
-DIV_SURFACE = 1.5      # div r below this (2D: 2 in the bulk): a free-surface particle (Lind et al. 2012)
+# div r below this (2D: 2 in the bulk) marks the free-surface band, shifted only along the surface.  Lind
+# et al.'s 1.5 marks only the outermost row: on a solitary wave (benchmarks/flume_decay.py, dx = d/7.5) the
+# rows beneath it were then pushed up and the crest grew by 2.2 % of H per depth travelled; 1.9 takes the
+# band about 2 rows deep and keeps the crest from growing (loss 0.022 H per depth, 0.020 without shifting)
+DIV_SURFACE = 1.9
 CAP = 0.05             # the largest shift in a step, in units of h
 
 
