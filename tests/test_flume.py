@@ -265,3 +265,32 @@ def test_composite_beach_default():
     r = cb.run(cb.Config(), progress=False)
     assert r.status == "ok", r.reason
     assert_bounds(cb.NAME, r.metrics, "full")
+
+
+# ---------------------------------------------------------------------------- particle shifting
+def test_shifting_row_restores_order_and_spares_the_surface():
+    """Lind et al. (2012) shifting, dr = -A h^2 grad C: zero in a perfect lattice, pointing a displaced
+    particle back toward its site, and with no normal part at the free surface (top row)."""
+    from sph.kernels import get_kernel
+    from sph.neighbors import NeighborGrid
+    from sph.terms.shifting import DIV_SURFACE, shifting_pass
+
+    dx, h = 0.01, 0.015
+    x = fl.lattice((0.0, 0.0), (0.2, 0.1), dx)
+    mid = int(np.argmin(np.linalg.norm(x - [0.105, 0.045], axis=1)))
+    kick = np.array([0.2 * dx, 0.1 * dx])
+    x[mid] += kick
+    kern = get_kernel("wendland")
+    grid = NeighborGrid((-0.05, -0.05), (0.25, 0.15), 2.0 * h)
+    start, nbr, _ = grid.build(x)
+    n = x.shape[0]
+    m, rho, kind = np.full(n, 1000.0 * dx * dx), np.full(n, 1000.0), np.zeros(n, dtype=np.int8)
+    out = np.zeros_like(x)
+    shifting_pass(np.arange(n), 2, x, m, rho, kind, start, nbr, grid.box_len, h, kern.norm_w(h, 2),
+                  kern.norm_grad(h, 2), kern.norm_w(h, 2) * kern.w(dx / h), 0.1 * h * h, DIV_SURFACE, out)
+    assert out[mid] @ kick < 0.0
+    far = np.linalg.norm(x - x[mid], axis=1) > 2.5 * h
+    interior = far & (x[:, 0] > 2.5 * h) & (x[:, 0] < 0.2 - 2.5 * h) & (x[:, 1] > 2.5 * h) & (x[:, 1] < 0.1 - 2.5 * h)
+    assert np.abs(out[interior]).max() < 1e-12 * dx
+    top = far & (x[:, 1] > 0.1 - dx) & (x[:, 0] > 2.5 * h) & (x[:, 0] < 0.2 - 2.5 * h)
+    assert np.abs(out[top, 1]).max() < 1e-12 * dx    # no shift out of (or into) the free surface
