@@ -526,15 +526,17 @@ def wall_runup(x: np.ndarray, x_lo: float, x_hi: float, dz: float) -> float:
 
 class Overtopping:
     """Volume [m^2 in 2D] of the fluid that has ever passed a crest's seaward edge x_face (each
-    particle counted once, so it never decreases), and the fluid behind x_back now."""
+    particle counted once with its volume at rest m/rho0, so it never decreases), and the fluid
+    behind x_back now."""
 
-    def __init__(self, n_fluid: int, x_face: float, x_back: float):
-        self.crossed = np.zeros(n_fluid, dtype=bool)
+    def __init__(self, vol0: np.ndarray, x_face: float, x_back: float):
+        self.vol0 = vol0
+        self.crossed = np.zeros(vol0.shape[0], dtype=bool)
         self.x_face, self.x_back = x_face, x_back
 
-    def __call__(self, x: np.ndarray, vol: np.ndarray) -> tuple[float, float]:
+    def __call__(self, x: np.ndarray) -> tuple[float, float]:
         self.crossed |= x[:, 0] > self.x_face
-        return float(vol[self.crossed].sum()), float(vol[x[:, 0] > self.x_back].sum())
+        return float(self.vol0[self.crossed].sum()), float(self.vol0[x[:, 0] > self.x_back].sum())
 
 
 # ---------------------------------------------------------------------------- measuring a run
@@ -546,7 +548,8 @@ class Probe:
         self.fluid = sim.pa.kind == FLUID
         self.level = sc.spec.level
         spec = sc.spec
-        self.over = Overtopping(int(self.fluid.sum()), *spec.crest) if spec.crest else None
+        vol0 = sim.pa.m[self.fluid] / cfg.rho0
+        self.over = Overtopping(vol0, *spec.crest) if spec.crest else None
         self.z_top = float(spec.bed[-1, 1])
         self.z_shore = None
         near_bed = ~self.fluid & ~sc.paddle
@@ -573,7 +576,7 @@ class Probe:
                 self.z_shore = zc
             out["shore_x"], out["runup"] = xc, zc - self.z_shore
         if self.over is not None:
-            out["overtopped_volume"], out["landed_volume"] = self.over(x, vol)
+            out["overtopped_volume"], out["landed_volume"] = self.over(x)
         paddle = self.sc.paddle
         out["paddle_x"] = float(s.pa.x[paddle, 0].max()) + 0.5 * dx if paddle.any() else math.nan
         speed = np.linalg.norm(s.pa.v[self.fluid], axis=1)
