@@ -700,6 +700,12 @@ def max_runup_picture(result):
         return None
 
 
+def with_picture(fig, result) -> list:
+    """[fig] plus the picture at the highest run-up when one can be drawn."""
+    pic = max_runup_picture(result)
+    return [fig] if pic is None else [fig, pic]
+
+
 def print_result(r) -> None:
     """A run's status, cost and metrics, one per line (the cases' __main__)."""
     print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")

@@ -247,11 +247,7 @@ def plot(result: CaseResult):
     np.atleast_1d(axes)[0].legend(fontsize=7)
     np.atleast_1d(axes)[-1].set_xlabel("t [s] (paddle file's clock)")
     fig.tight_layout()
-    figs = [fig]
-    pic = fl.max_runup_picture(result)
-    if pic is not None:
-        figs.append(pic)
-    return figs
+    return fl.with_picture(fig, result)
 
 
 MEDIA = True

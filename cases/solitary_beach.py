@@ -226,11 +226,7 @@ def plot(result: CaseResult):
     ax.set_ylabel("R/d")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    figs = [fig]
-    pic = fl.max_runup_picture(result)
-    if pic is not None:
-        figs.append(pic)
-    return figs
+    return fl.with_picture(fig, result)
 
 
 MEDIA = True
