@@ -43,6 +43,7 @@ EQUATIONS = "(4), (5), (9)"
 
 LAB_GAUGES = ("G5", "G6", "G7", "G8", "G9", "G10")   # the gauges the lab comparison averages over
 BACK_GAUGE = "G5"
+WALL_RUNUP_TIME = 2.5   # s after the long-wave arrival at the wall: the lab's run-up peaks 0.5 s after G10's
 
 
 def _lab_file(name: str) -> str:
@@ -65,13 +66,16 @@ class Config(fl.FlumeNumerics):
                          help="end time on the paddle file's clock [s] (0 = run-up on the wall and the "
                               "reflection back past the first gauge)")
     output_every: float = param(0.05, nonnegative=True, help="gauge interval [s] (the lab's: 0.05)")
+    stop: str = param("reflection", choices=("reflection", "wall"),
+                      help="with t_end = 0: stop after the reflection passes back the first gauge, or "
+                           "2.5 s after the long-wave arrival at the wall (the run-up)")
 
     def check(self):
         setup(self)
 
     @classmethod
     def quick(cls):
-        return cls(dx=0.04, t_end=279.0)   # CI: to just after the run-up on the wall (lab clock)
+        return cls(dx=0.04, stop="wall")   # CI: to just after the run-up on the wall (lab: t = 279 s)
 
     def paddle_file(self) -> str:
         if self.case == "custom":
@@ -150,6 +154,8 @@ def setup(cfg: Config) -> Setup:
             raise ConfigError(f"parameter 't_end' ({cfg.t_end:g} s) must come after the paddle file's first "
                               f"row (t = {t[0]:g} s)")
         t_end = cfg.t_end - t[0]
+    elif cfg.stop == "wall":
+        t_end = t_move + t_wall + WALL_RUNUP_TIME
     else:
         t_end = t_move + 1.1 * (t_wall + travel_time(bed, level, back, x_wall, cfg.g))
     # a user's bed may reach the still-water level before the wall: then the run-up is the wet contact
