@@ -97,6 +97,22 @@ def cmd_bench(args) -> int:
     return bench_main(args)
 
 
+# ---------------------------------------------------------------- sph gui (issue 15)
+def cmd_gui(args) -> int:
+    from sph.gui import serve
+
+    return serve(port=args.port, runs_dir=args.runs, open_browser=not args.no_browser)
+
+
+def add_gui_parser(sub) -> None:
+    g = sub.add_parser("gui", help="browser GUI: set up, run and post-process cases (127.0.0.1 only)")
+    g.add_argument("--port", type=int, default=8765, help="port on 127.0.0.1 (default 8765)")
+    g.add_argument("--runs", default="out/gui", metavar="DIR", help="runs folder (default out/gui)")
+    g.add_argument("--no-browser", action="store_true", help="do not open a browser")
+    g.set_defaults(func=cmd_gui)
+# ---------------------------------------------------------------- end sph gui
+
+
 def make_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="sph", description="SPH verification workbench")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -138,6 +154,7 @@ def make_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.add_argument("--scaling", action="store_true", help="also sweep N over 1e4..1e6 and threads 1..max")
     b.set_defaults(func=cmd_bench)
+    add_gui_parser(sub)
     return p
 
 

@@ -12,7 +12,9 @@ on one Verlet neighbour list, rebuilt when a particle has moved half the skin.
 """
 from __future__ import annotations
 
+import json
 import math
+import os
 import time
 from dataclasses import dataclass, field
 from typing import Callable
@@ -64,6 +66,29 @@ def set_default_backend(name: str) -> None:
     if name not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {name!r}")
     _DEFAULT_BACKEND[0] = name
+
+
+class _ProgressFile:
+    """Progress of a run for another process (the GUI, issue 15): when the environment variable
+    ``SPH_PROGRESS_FILE`` names a file, the run loop writes ``{"t", "t_end", "step", "elapsed_s"}``
+    there as JSON, atomically (temporary file + rename), at most every 0.5 s of wall time."""
+
+    def __init__(self, t_end: float, t_wall: float):
+        self.path = os.environ.get("SPH_PROGRESS_FILE")
+        self.t_end, self.t_wall, self.last = t_end, t_wall, -math.inf
+
+    def __call__(self, t: float, step: int, force: bool = False) -> None:
+        now = time.perf_counter()
+        if not self.path or (not force and now - self.last < 0.5):
+            return
+        self.last = now
+        tmp = f"{self.path}.{os.getpid()}.tmp"
+        try:
+            with open(tmp, "w") as f:
+                json.dump({"t": t, "t_end": self.t_end, "step": step, "elapsed_s": now - self.t_wall}, f)
+            os.replace(tmp, self.path)
+        except OSError:  # progress is a convenience: never fail a run over it
+            pass
 
 
 class SimulationDiverged(RuntimeError):
@@ -433,6 +458,7 @@ class Simulation:
         from tqdm import tqdm
 
         t_wall = time.perf_counter()
+        note = _ProgressFile(t_end, t_wall)  # the GUI's progress channel (issue 15)
         try:
             if self.step_no == 0:
                 self.evaluate()
@@ -475,10 +501,12 @@ class Simulation:
                         on_output(self)
                         self._timed("output", t0)
                 bar.update(dt)
+                note(self.t, self.step_no)
                 if self.step_no % 200 == 0:
                     bar.set_postfix_str(f"step {self.step_no}, dt {dt:.2e}", refresh=False)
         finally:
             bar.close()
+            note(self.t, self.step_no, force=True)
             self.stats.n_steps = self.step_no
             self.stats.t = self.t
             self.stats.wall_time_s += time.perf_counter() - t_wall
