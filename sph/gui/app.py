@@ -124,7 +124,7 @@ class App:
     def _init_state(self):
         s = self.state
         names = list(self.cases)
-        first = "pressure-gradient" if "pressure-gradient" in names else names[0]
+        first = names[0]
         s.gui_cases = names
         s.gui_case = first
         s.gui_case_info = {}
@@ -329,9 +329,11 @@ class App:
         self.state.gui_selected = name
         self.refresh_runs()
 
-    def on_cancel(self):
-        if self.state.gui_selected:
-            self.manager.cancel(self.state.gui_selected)
+    def on_cancel(self, name=None):
+        """Cancel the run the clicking tab showed (named by the click, not by the shared state)."""
+        name = name or self.state.gui_selected
+        if name:
+            self.manager.cancel(name)
             self.manager.poll()
             self.refresh_runs()
 
@@ -468,6 +470,7 @@ class App:
 
         with SinglePageLayout(self.server, full_height=True) as layout:
             layout.title.set_text("SPH verification workbench")
+            layout.footer.hide()
             with layout.toolbar:
                 v3.VSpacer()
                 html.A("verification report", href=("gui_report_url",), target="_blank",
@@ -538,26 +541,28 @@ class App:
                     with v3.VCol(cols=12, sm=5):
                         html.Div("no runs yet in this folder", v_if="gui_runs.length === 0", classes="text-caption")
                         with v3.VList(density="compact", max_height=260, classes="overflow-y-auto",
-                                      aria_label="runs"):
+                                      raw_attrs=['aria-label="runs"']):
                             with v3.VListItem(v_for="r in gui_runs", key="r.name", value=("r.name",),
-                                              active=("r.name === gui_selected",), click="gui_selected = r.name"):
+                                              active=("r.name === gui_selected",), click="gui_selected = r.name",
+                                              raw_attrs=[':data-run="r.name"']):
                                 html.Div("{{ r.name }}", classes="text-body-2")
                                 html.Div("{{ r.status }} {{ r.status === 'running' ? r.progress + ' %' : '' }}"
                                          " {{ r.sets }}", classes="text-caption")
-                    with v3.VCol(cols=12, sm=7):
-                        html.Div("{{ gui_sel.name }}", classes="text-subtitle-1")
+                    with v3.VCol(cols=12, sm=7, v_show="gui_sel.name"):
+                        html.Div("{{ gui_sel.name }}", classes="text-subtitle-1", raw_attrs=['id="gui-sel-name"'])
                         html.Div("{{ gui_sel.case }}: {{ gui_sel.sets }}", v_if="gui_sel.name", classes="text-caption")
                         with html.Div(classes="my-2"):
                             html.Span("status: ", classes="text-body-2")
-                            html.Span("{{ gui_sel.status }}", id="gui-status", role="status",
+                            html.Span("{{ gui_sel.status }}", raw_attrs=['id="gui-status"', 'role="status"'],
                                       classes=("{'text-success': gui_sel.status === 'ok', 'text-error': "
                                                "['diverged', 'error'].includes(gui_sel.status), 'font-weight-bold': true}",))
                         v3.VProgressLinear(model_value=("gui_sel.progress",), height=18, color="primary",
-                                           aria_label="run progress", striped=("gui_sel.status === 'running'",))
-                        html.Div("{{ gui_sel.progress }} %   {{ gui_sel.detail }}", classes="text-caption")
+                                           raw_attrs=['aria-label="run progress"'], striped=("gui_sel.status === 'running'",))
+                        html.Div("{{ gui_sel.progress }} %   {{ gui_sel.detail }}", classes="text-caption",
+                                 raw_attrs=['id="gui-sel-detail"'])
                         html.Div("{{ gui_sel.message }}", v_if="gui_sel.message", classes="text-body-2 mt-1",
-                                 style="white-space: pre-wrap")
-                        v3.VBtn("Cancel", click=self.ctrl.gui_cancel, disabled=("!gui_sel.can_cancel",),
+                                 style="white-space: pre-wrap", raw_attrs=['id="gui-sel-message"'])
+                        v3.VBtn("Cancel", click=(self.ctrl.gui_cancel, "[gui_sel.name]"), disabled=("!gui_sel.can_cancel",),
                                 color="error", variant="tonal", classes="mt-2")
 
     def _post_card(self, v3, html):
@@ -566,8 +571,8 @@ class App:
                 v3.VSelect(label="Compare with", v_model=("gui_compare",), items=("gui_compare_items",),
                            clearable=True, density="compact", hint="another finished run: metrics, series and "
                            "plots side by side", persistent_hint=True, classes="mb-3")
-                html.Div("Metrics", classes="text-subtitle-1")
-                with v3.VTable(density="compact", aria_label="metrics"):
+                with v3.VTable(density="compact"):
+                    html.Caption("Metrics", classes="text-subtitle-1 text-left")
                     with html.Thead():
                         with html.Tr():
                             html.Th("metric")
