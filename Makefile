@@ -32,3 +32,8 @@ bench: $(STAMP)
 
 clean:
 	rm -rf reports/build out .pytest_cache $${XDG_CACHE_HOME:-$$HOME/.cache}/sph-workbench
+
+# ---------------------------------------------------------------- browser GUI (issue 15)
+.PHONY: gui
+gui: $(STAMP)               ## browser GUI on http://127.0.0.1:8765 (set up, run, post-process)
+	$(PY) -m sph gui

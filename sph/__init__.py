@@ -21,6 +21,8 @@ def _source_hash() -> str:
     h = hashlib.sha1()
     for folder in (root, root.parent / "cases"):
         for p in sorted(folder.rglob("*.py")) if folder.is_dir() else ():
+            if folder == root and p.relative_to(root).parts[0] == "gui":
+                continue   # the browser GUI (sph/gui) holds no compiled code: editing it keeps the cache
             h.update(p.relative_to(folder.parent).as_posix().encode())
             h.update(p.read_bytes())
     return h.hexdigest()[:12]

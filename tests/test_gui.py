@@ -121,6 +121,29 @@ def test_metric_rows_carry_bounds_and_verdicts():
     assert {r["name"] for r in rows} == {"rel_error_interior", "force_reference"}
 
 
+def test_scene_preview_draws_the_case_scene(tmp_path):
+    """The t = 0 picture: the case's scene_preview(cfg) when it has one, else its build(cfg) particles."""
+    from types import SimpleNamespace
+
+    import matplotlib.pyplot as plt
+
+    from cases import get_case
+    from sph.gui.figures import scene_preview
+    from sph.render import image_stats
+
+    mod = get_case("hydrostatic-bowl")
+    png = scene_preview(mod, mod.Config.quick(), tmp_path / "built.png")
+    assert image_stats(png)["drawn_fraction"] > 0.05
+
+    def own_preview(cfg):
+        fig, ax = plt.subplots()
+        ax.fill_between([0, cfg.width], [0, 0], [cfg.depth, cfg.depth])
+        return fig
+    fake = SimpleNamespace(NAME="fake-flume", scene_preview=own_preview, build=None)
+    png = scene_preview(fake, SimpleNamespace(width=2.0, depth=0.5), tmp_path / "own.png")
+    assert image_stats(png)["drawn_fraction"] > 0.05
+
+
 # ---------------------------------------------------------------------------- run manager
 def _wait(manager, names, timeout=30.0):
     t0 = time.monotonic()

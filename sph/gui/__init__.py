@@ -8,6 +8,15 @@ from __future__ import annotations
 
 
 def serve(port: int = 8765, runs_dir="out/gui", open_browser: bool = True, report_dir="reports/build") -> int:
+    import sys
+
+    try:
+        import trame  # noqa: F401
+        import trame_vuetify  # noqa: F401
+    except ImportError as e:
+        print(f"sph: error: sph gui needs trame and trame-vuetify ({e.name} is missing): "
+              "pip install -e '.[gui]'", file=sys.stderr)
+        return 2
     from .app import serve as _serve
 
     return _serve(port, runs_dir, open_browser, report_dir)

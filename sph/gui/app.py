@@ -566,12 +566,14 @@ class App:
                                 color="error", variant="tonal", classes="mt-2")
 
     def _post_card(self, v3, html):
-        with v3.VCard(title="Results", v_if="gui_sel.name"):
+        with v3.VCard(title="Results", v_if="gui_sel.name && !['queued', 'running'].includes(gui_sel.status)"):
             with v3.VCardText():
+                html.Div("this run wrote no metrics.json (it stopped before the end); its files are listed "
+                         "below", v_if="gui_metrics.length === 0", classes="text-body-2 mb-2")
                 v3.VSelect(label="Compare with", v_model=("gui_compare",), items=("gui_compare_items",),
                            clearable=True, density="compact", hint="another finished run: metrics, series and "
                            "plots side by side", persistent_hint=True, classes="mb-3")
-                with v3.VTable(density="compact"):
+                with v3.VTable(density="compact", v_if="gui_metrics.length"):
                     html.Caption("Metrics", classes="text-subtitle-1 text-left")
                     with html.Thead():
                         with html.Tr():
@@ -611,6 +613,7 @@ class App:
                         html.Img(src=("gui_series_src",), v_if="gui_series_src", alt="series",
                                  style="max-width: 100%")
                 html.Div("Downloads", classes="text-subtitle-1 mt-2")
+                html.Div("(no files)", v_if="gui_files.length === 0", classes="text-caption")
                 with html.Ul():
                     with html.Li(v_for="f in gui_files", key="f.name"):
                         html.A("{{ f.name }}", href=("f.url",), download=("f.name",))
@@ -633,6 +636,7 @@ def serve(port: int = 8765, runs_dir="out/gui", open_browser: bool = True, repor
     import socket
 
     with socket.socket() as probe:   # a clear one-line error instead of a traceback deep in aiohttp
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)   # as aiohttp binds (TIME_WAIT is fine)
         try:
             probe.bind(("127.0.0.1", port))
         except OSError as e:

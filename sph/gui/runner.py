@@ -77,6 +77,7 @@ class RunManager:
         self._lock = threading.RLock()
         self._procs: dict[str, subprocess.Popen] = {}
         self._term_sent: dict[str, float] = {}
+        self._first_progress: dict[str, tuple[float, float]] = {}
         self.meta: dict[str, dict] = {}
         self._load()
 
@@ -264,10 +265,14 @@ class RunManager:
             frac = 1.0
         started, finished = m.get("started"), m.get("finished")
         elapsed = ((finished or time.time()) - started) if started else 0.0
+        # the rate since the first progress seen after step 0, so that JIT compilation (in the
+        # first step) does not inflate the estimate
         eta = None
-        run_s = float(prog.get("elapsed_s", 0.0))
-        if status == "running" and 0.0 < frac < 1.0 and run_s > 0:
-            eta = run_s * (1.0 - frac) / frac
+        if status == "running" and prog.get("step") and prog.get("t_end"):
+            first = self._first_progress.setdefault(name, (float(prog["t"]), float(prog["elapsed_s"])))
+            dt_sim, dt_wall = float(prog["t"]) - first[0], float(prog["elapsed_s"]) - first[1]
+            if dt_sim > 0 and dt_wall > 0:
+                eta = dt_wall / dt_sim * (float(prog["t_end"]) - float(prog["t"]))
         return {"fraction": frac, "t": prog.get("t"), "t_end": prog.get("t_end"), "step": prog.get("step"),
                 "elapsed_s": elapsed, "eta_s": eta}
 
