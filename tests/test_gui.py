@@ -322,7 +322,6 @@ def test_gui_end_to_end(browser, tmp_path):
         case.click(force=True)
         page.get_by_role("option", name="hydrostatic-bowl", exact=True).click()
         expect(page.get_by_label("t_end", exact=True)).to_have_value("3.0")
-        page.get_by_label("write VTK frames and pictures (--vtk)").uncheck()
         run.click()
         expect(status).to_have_text("running", timeout=20_000)
         long_run = page.locator("#gui-sel-name").inner_text()
@@ -345,6 +344,13 @@ def test_gui_end_to_end(browser, tmp_path):
         page.locator(f'[data-run="{queued_run}"]').click()
         expect(status).to_have_text("diverged", timeout=120_000)
         expect(page.locator("#gui-sel-message")).to_contain_text("diverged at step")
+        # what it wrote stays: the VTK frames (t = 0 and the state that failed) coloured by a chosen field
+        frame = page.get_by_role("img", name="particles", exact=True)
+        expect(frame).to_be_visible(timeout=60_000)
+        before = frame.get_attribute("src")
+        page.get_by_label("colour by").click(force=True)
+        page.get_by_role("option", name="pressure", exact=True).click()
+        expect(frame).not_to_have_attribute("src", before, timeout=60_000)
         page.screenshot(path=SHOTS / "06-diverged.png", full_page=True)
 
         # 4. downloads stay inside DIR
@@ -365,6 +371,20 @@ def test_gui_end_to_end(browser, tmp_path):
             page.locator(f'[data-run="{name}"]').click()
             expect(status).to_have_text(st, timeout=30_000)
         page.screenshot(path=SHOTS / "08-after-restart.png", full_page=True)
+
+        # 6. two spacings side by side
+        case.click(force=True)
+        page.get_by_role("option", name="pressure-gradient", exact=True).click()
+        page.get_by_label("dx", exact=True).fill("0.3")
+        run.click()
+        expect(status).to_have_text("ok", timeout=120_000)
+        second = page.locator("#gui-sel-name").inner_text()
+        page.get_by_label("Compare with", exact=True).click(force=True)
+        page.get_by_role("option", name=ok_run, exact=True).click()
+        heads = page.locator("table thead th")
+        expect(heads).to_have_text(["metric", second, ok_run, "bound", "result"], timeout=20_000)
+        expect(page.get_by_role("img", name=f"agreement plot of {ok_run}")).to_be_visible(timeout=60_000)
+        page.screenshot(path=SHOTS / "09-compare.png", full_page=True)
         assert not outside, f"the page asked for outside resources: {outside}"
     finally:
         _stop_server(server)

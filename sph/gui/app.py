@@ -415,6 +415,8 @@ class App:
             if mod is not None and m.get("status") == "ok":
                 jobs.append((label, mod, folder, self.cache / label / "plot.png"))
 
+        key = self._shown.get("key")
+
         async def go():
             srcs = []
             for label, mod, folder, path in jobs:
@@ -422,7 +424,8 @@ class App:
                 if out:
                     srcs.append({"label": label, "src": self.url(out)})
             with self.state:
-                self.state.gui_plot_srcs = srcs
+                if self._shown.get("key") == key:       # not a stale answer for an earlier selection
+                    self.state.gui_plot_srcs = srcs
         asyncio.get_event_loop().create_task(go())
 
     def on_series(self):
@@ -440,7 +443,8 @@ class App:
         async def go():
             out = await self._draw(figures.time_series, runs, file, path)
             with self.state:
-                self.state.gui_series_src = self.url(out) if out else ""
+                if (self.state.gui_selected, self.state.gui_series_file) == (name, file):  # not a stale answer
+                    self.state.gui_series_src = self.url(out) if out else ""
         asyncio.get_event_loop().create_task(go())
 
     def on_frame(self):

@@ -90,7 +90,8 @@ def time_series(runs: list[tuple[str, Path]], file: str, path: Path) -> Path | N
         for c in df.columns:
             if c == x or not pd.api.types.is_numeric_dtype(df[c]):
                 continue
-            ax.plot(df[x], df[c], styles[k % len(styles)], lw=1.2, label=f"{c} ({label})" if len(runs) > 1 else c)
+            ax.plot(df[x], df[c], styles[k % len(styles)], lw=1.2, marker="." if len(df) <= 30 else None,
+                    label=f"{c} ({label})" if len(runs) > 1 else c)
             drawn += 1
     if not drawn:
         plt.close(fig)
