@@ -10,6 +10,7 @@ from __future__ import annotations
 import http.client
 import json
 import os
+import re
 import shutil
 import signal
 import socket
@@ -390,6 +391,53 @@ def test_gui_end_to_end(browser, tmp_path):
         _stop_server(server)
     log_text = log.read_text()
     assert "Traceback" not in log_text, log_text[-3000:]
+
+
+def _csv_case():
+    """A case with a bathymetry/paddle CSV parameter (the flume scenes), or None while there is none."""
+    from cases import case_names, get_case
+
+    for name in case_names():
+        if any(f.kind == "csv" for f in form_spec(get_case(name))):
+            return name
+    return None
+
+
+@pytest.mark.skipif(_csv_case() is None,
+                    reason="no case has a bathymetry/paddle CSV parameter yet (the flume scenes, issue 14)")
+def test_gui_csv_upload_inline_error(browser, tmp_path):
+    """A malformed bathymetry upload shows the row inline and disables Run; a good one clears it."""
+    from playwright.sync_api import expect
+
+    from cases import get_case
+
+    case_name = _csv_case()
+    field = next(f for f in form_spec(get_case(case_name)) if f.kind == "csv")
+    cols = {"bathymetry": ("x", "z"), "paddle": ("t", "x")}.get(field.name, ("x", "z"))
+    bad, good = tmp_path / "bad.csv", tmp_path / "good.csv"
+    bad.write_text(f"{cols[0]},{cols[1]}\n0,0\n1,abc\n")
+    good.write_text(f"{cols[0]},{cols[1]}\n0,0\n1,0.1\n2,0.2\n")
+    port, log = _free_port(), tmp_path / "server.log"
+    server = _start_server(tmp_path / "runs", port, log)
+    try:
+        page = browser.new_page(viewport={"width": 1500, "height": 1100})
+        page.goto(f"http://127.0.0.1:{port}/")
+        case = page.get_by_label("Case")
+        case.wait_for(timeout=30_000)
+        case.click(force=True)
+        page.get_by_role("option", name=case_name, exact=True).click()
+        upload = page.get_by_label(f"upload {field.name} CSV", exact=True)
+        upload.set_input_files(str(bad))
+        expect(page.get_by_text("line 3, column ")).to_be_visible(timeout=20_000)
+        expect(page.get_by_role("button", name="Run", exact=True)).to_be_disabled()
+        page.screenshot(path=SHOTS / "10-bad-upload.png", full_page=True)
+        upload.set_input_files(str(good))
+        expect(page.get_by_text("line 3, column ")).to_have_count(0, timeout=20_000)
+        expect(page.get_by_label(field.name, exact=True)).to_have_value(re.compile(r"\.gui/uploads/"), timeout=20_000)
+        assert list((tmp_path / "runs" / ".gui" / "uploads").glob(f"{case_name}-{field.name}-*.csv"))
+        page.screenshot(path=SHOTS / "11-good-upload.png", full_page=True)
+    finally:
+        _stop_server(server)
 
 
 def test_gui_refuses_a_busy_port():
