@@ -143,6 +143,12 @@ def test_scene_preview_draws_the_case_scene(tmp_path):
     fake = SimpleNamespace(NAME="fake-flume", scene_preview=own_preview, build=None)
     png = scene_preview(fake, SimpleNamespace(width=2.0, depth=0.5), tmp_path / "own.png")
     assert image_stats(png)["drawn_fraction"] > 0.05
+    # the flume scenes describe their geometry as a dict (bed, water polygon, paddle, gauges)
+    geometry = {"bed": [[0, 0], [2, 0], [5, 0.3]], "level": 0.2, "water": [[0, 0.2], [0, 0], [2, 0], [4, 0.2]],
+                "paddle_x": 0.0, "paddle_travel": [0.0, 0.3], "gauges": {"G1": 1.0, "G2": 3.0}, "wall_x": 5.0}
+    fake = SimpleNamespace(NAME="fake-flume", scene_preview=lambda cfg: geometry)
+    png = scene_preview(fake, None, tmp_path / "dict.png")
+    assert image_stats(png)["drawn_fraction"] > 0.05
 
 
 # ---------------------------------------------------------------------------- run manager

@@ -54,9 +54,46 @@ def scene_preview(mod, cfg, path: Path) -> Path:
         raise ValueError(f"case {mod.NAME} has neither scene_preview(cfg) nor build(cfg)")
     if hasattr(out, "savefig"):
         return save_figure(out, path)
+    if isinstance(out, dict):
+        return save_figure(scene_figure(out, f"{mod.NAME} at t = 0"), path)
     particles = out[0] if isinstance(out, tuple) else out
     return render_frame(particles, path, "pressure", title=f"{mod.NAME} at t = 0 (walls grey)",
                         window_size=(720, 480))
+
+
+def scene_figure(scene: dict, title: str):
+    """A flume geometry as the case describes it (``scene_preview(cfg)`` returning a dict): ``bed``
+    [[x, z], ...], ``water`` polygon, ``level``, ``paddle_x`` and ``paddle_travel``, ``wall_x``,
+    ``gauges`` {name: x}; keys that are absent are not drawn."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    if scene.get("water"):
+        w = np.asarray(scene["water"], dtype=float)
+        ax.fill(w[:, 0], w[:, 1], color="tab:blue", alpha=0.35, lw=0, label="water")
+    if scene.get("bed"):
+        b = np.asarray(scene["bed"], dtype=float)
+        ax.fill_between(b[:, 0], b[:, 1], b[:, 1].min() - 0.05 * max(np.ptp(b[:, 1]), 0.1), color="0.6",
+                        label="bed")
+        ax.plot(b[:, 0], b[:, 1], "k-", lw=1)
+    top = scene.get("level") or 0.0
+    if scene.get("paddle_x") is not None:
+        ax.axvline(scene["paddle_x"], color="tab:red", lw=2, label="paddle")
+        if scene.get("paddle_travel"):
+            lo, hi = scene["paddle_travel"]
+            ax.axvspan(lo, hi, color="tab:red", alpha=0.12, label="paddle travel")
+    if scene.get("wall_x") is not None:
+        ax.axvline(scene["wall_x"], color="k", lw=2)
+    for name, x in (scene.get("gauges") or {}).items():
+        ax.axvline(x, color="tab:green", ls="--", lw=0.8)
+        ax.text(x, top, f" {name}", rotation=90, va="bottom", fontsize=7, color="tab:green")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("z [m]")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    return fig
 
 
 def particle_frame(folder: Path, color_by: str, time: float, path: Path) -> Path:

@@ -127,6 +127,8 @@ def validate_form(mod, values: dict[str, str], case_name: str = ""):
     errors, good = {}, {}
     for name in known:
         raw = values.get(name, value_text(getattr(base, name)))
+        if raw == value_text(getattr(base, name)):
+            continue        # the default itself (may be "" for an optional file): nothing to override
         try:
             apply_overrides(base, [f"{name}={raw}"], case_name)
             good[name] = raw
@@ -146,7 +148,7 @@ def validate_form(mod, values: dict[str, str], case_name: str = ""):
             cfg = dataclasses.replace(cfg, **{name: getattr(base, name)})
     if errors:
         return errors, None, []
-    sets = [f"{k}={good[k]}" for k in known if getattr(cfg, k) != getattr(base, k)]
+    sets = [f"{k}={good[k]}" for k in known if k in good and getattr(cfg, k) != getattr(base, k)]
     return {}, cfg, sets
 
 
