@@ -257,6 +257,22 @@ def _stop_server(p: subprocess.Popen) -> None:
             p.wait()
 
 
+def _listening_addresses(port: int) -> set[str]:
+    """Local addresses (hex, as /proc/net/tcp{,6} write them) listening on ``port``."""
+    out = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            rows = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        for row in rows:
+            local, state = row.split()[1], row.split()[3]
+            addr, p = local.split(":")
+            if int(p, 16) == port and state == "0A":
+                out.add(addr)
+    return out
+
+
 def _get(port: int, raw_path: str) -> int:
     c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
     c.request("GET", raw_path)
@@ -284,6 +300,8 @@ def test_gui_end_to_end(browser, tmp_path):
     SHOTS.mkdir(parents=True, exist_ok=True)
     runs, port, log = tmp_path / "runs", _free_port(), tmp_path / "server.log"
     server = _start_server(runs, port, log)
+    if Path("/proc/net/tcp").exists():
+        assert _listening_addresses(port) == {"0100007F"}, "sph gui must listen on 127.0.0.1 only"
     outside = []
     try:
         page = browser.new_page(viewport={"width": 1500, "height": 1100})
