@@ -206,6 +206,17 @@ def test_runs_are_read_back_after_a_restart(tmp_path):
     assert again.meta[queued]["started"] is not None
 
 
+def test_a_run_the_cli_refuses_shows_its_one_line_error(tmp_path):
+    """The worker is the real CLI: bad input that reaches it comes back as status error with its message."""
+    m = RunManager(tmp_path, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    name = m.submit("pressure-gradient", ["dx=-1"], vtk=False)
+    _wait(m, [name], timeout=120)
+    run = {r["name"]: r for r in m.runs()}[name]
+    assert run["status"] == "error" and run["returncode"] == 2
+    assert run["message"] == "sph: error: parameter 'dx' must be > 0, got -1"
+    assert (tmp_path / name).is_dir()
+
+
 def test_progress_file_of_the_run_loop(tmp_path, monkeypatch):
     from sph.simulation import _ProgressFile
 
