@@ -144,7 +144,8 @@ def test_scene_preview_draws_the_case_scene(tmp_path):
     png = scene_preview(fake, SimpleNamespace(width=2.0, depth=0.5), tmp_path / "own.png")
     assert image_stats(png)["drawn_fraction"] > 0.05
     # the flume scenes describe their geometry as a dict (bed, water polygon, paddle, gauges)
-    geometry = {"bed": [[0, 0], [2, 0], [5, 0.3]], "level": 0.2, "water": [[0, 0.2], [0, 0], [2, 0], [4, 0.2]],
+    geometry = {"bed": [[0, 0], [2, 0], [5, 0.3]], "level": 0.2, "water": [[0, 0.2], [0, 0], [2, 0], [4,
+                                                                                                      0.2]],
                 "paddle_x": 0.0, "paddle_travel": [0.0, 0.3], "gauges": {"G1": 1.0, "G2": 3.0}, "wall_x": 5.0}
     fake = SimpleNamespace(NAME="fake-flume", scene_preview=lambda cfg: geometry)
     png = scene_preview(fake, None, tmp_path / "dict.png")
@@ -195,7 +196,8 @@ def test_runs_are_read_back_after_a_restart(tmp_path):
                reason="diverged at step 2, t = 0.04 s: speed beyond bound").write(tmp_path / done)
     m.meta[queued].update(status="queued")
     m._save(queued)
-    CaseResult("pressure-gradient", "ok", {}, 5, 0, 0.1, {"rel_error_interior": 1e-9}).write(tmp_path / "by-cli")
+    CaseResult("pressure-gradient", "ok", {}, 5, 0, 0.1,
+               {"rel_error_interior": 1e-9}).write(tmp_path / "by-cli")
 
     again = RunManager(tmp_path, max_parallel=1, python=true)
     runs = {r["name"]: r for r in again.runs()}
@@ -244,7 +246,8 @@ def _start_server(runs: Path, port: int, log: Path) -> subprocess.Popen:
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""),
                NUMBA_NUM_THREADS=os.environ.get("NUMBA_NUM_THREADS", "1"))
     p = subprocess.Popen([sys.executable, "-m", "sph", "gui", "--port", str(port), "--runs", str(runs),
-                          "--no-browser"], cwd=ROOT, env=env, stdout=open(log, "ab"), stderr=subprocess.STDOUT)
+                          "--no-browser"], cwd=ROOT, env=env, stdout=open(log, "ab"),
+                         stderr=subprocess.STDOUT)
     t0 = time.monotonic()
     while time.monotonic() - t0 < 60:
         if p.poll() is not None:
@@ -295,7 +298,7 @@ def _get(port: int, raw_path: str) -> int:
 @pytest.fixture
 def browser():
     if not Path(CHROMIUM).exists():
-        pytest.skip(f"chromium not installed at {CHROMIUM} (.ci/run installs it with apt-get install chromium)")
+        pytest.skip(f"chromium not installed at {CHROMIUM} (.ci/run installs it: apt-get install chromium)")
     sync_api = pytest.importorskip("playwright.sync_api")
     with sync_api.sync_playwright() as pw:
         b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
@@ -347,7 +350,8 @@ def test_gui_end_to_end(browser, tmp_path):
         expect(first_col.first).to_have_text("rel_error_interior", timeout=20_000)
         row = page.locator("table tbody tr", has_text="rel_error_interior").first
         expect(row).to_contain_text("pass")
-        expect(page.get_by_role("img", name="agreement plot of pressure-gradient-", exact=False)).to_be_visible(
+        expect(page.get_by_role("img", name="agreement plot of pressure-gradient-",
+                                exact=False)).to_be_visible(
             timeout=60_000)
         page.screenshot(path=SHOTS / "03-run-ok.png", full_page=True)
         ok_run = page.locator("#gui-sel-name").inner_text()
@@ -468,7 +472,8 @@ def test_gui_csv_upload_inline_error(browser, tmp_path):
         page.screenshot(path=SHOTS / "10-bad-upload.png", full_page=True)
         upload.set_input_files(str(good))
         expect(page.get_by_text("line 3, column ")).to_have_count(0, timeout=20_000)
-        expect(page.get_by_label(field.name, exact=True)).to_have_value(re.compile(r"\.gui/uploads/"), timeout=20_000)
+        expect(page.get_by_label(field.name, exact=True)).to_have_value(re.compile(r"\.gui/uploads/"),
+                                                                        timeout=20_000)
         assert list((tmp_path / "runs" / ".gui" / "uploads").glob(f"{case_name}-{field.name}-*.csv"))
         page.screenshot(path=SHOTS / "11-good-upload.png", full_page=True)
     finally:

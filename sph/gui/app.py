@@ -70,8 +70,9 @@ class App:
     """One GUI server over one runs folder."""
 
     def __init__(self, runs_dir, report_dir=None, server_name: str = "sph-gui"):
-        from cases import case_names, get_case
         from trame.app import get_server
+
+        from cases import case_names, get_case
 
         self.root = Path(runs_dir).resolve()
         self.root.mkdir(parents=True, exist_ok=True)
@@ -145,7 +146,8 @@ class App:
         s.gui_preview_msg = ""
         s.gui_runs = []
         s.gui_selected = None
-        s.gui_sel = {"name": "", "status": "", "message": "", "progress": 0, "detail": "", "can_cancel": False}
+        s.gui_sel = {"name": "", "status": "", "message": "", "progress": 0, "detail": "",
+                     "can_cancel": False}
         s.gui_compare = None
         s.gui_compare_items = []
         s.gui_metrics = []
@@ -358,7 +360,8 @@ class App:
                   f"steps {sel['step']}" if sel.get("step") is not None else None,
                   f"elapsed {_duration(sel['elapsed_s'])}" if sel.get("started") else None,
                   f"about {_duration(sel['eta_s'])} left" if sel.get("eta_s") is not None else None]
-        info = {"name": sel["name"], "case": sel.get("case", ""), "status": st, "message": sel.get("message", ""),
+        info = {"name": sel["name"], "case": sel.get("case", ""), "status": st,
+                "message": sel.get("message", ""),
                 "progress": int(round(100 * sel["fraction"])), "detail": ", ".join(d for d in detail if d),
                 "can_cancel": st in ACTIVE, "sets": " ".join(sel.get("sets") or []) or "defaults"}
         if info != self.state.gui_sel:
@@ -443,7 +446,8 @@ class App:
         async def go():
             out = await self._draw(figures.time_series, runs, file, path)
             with self.state:
-                if (self.state.gui_selected, self.state.gui_series_file) == (name, file):  # not a stale answer
+                # not a stale answer for an earlier selection
+                if (self.state.gui_selected, self.state.gui_series_file) == (name, file):
                     self.state.gui_series_src = self.url(out) if out else ""
         asyncio.get_event_loop().create_task(go())
 
@@ -458,7 +462,8 @@ class App:
         path = self.cache / name / f"frame-{field}-{k:05d}.png"
 
         async def go():
-            out = path if path.exists() else await self._draw(figures.particle_frame, folder, field, times[k], path)
+            out = path if path.exists() else await self._draw(figures.particle_frame, folder, field,
+                                                              times[k], path)
             with self.state:
                 if self.state.gui_selected == name:
                     self.state.gui_frame_src = self.url(out) if out else ""
@@ -503,8 +508,10 @@ class App:
                     with html.Div(v_if=f"gui_case === '{case}'"):
                         for f in specs:
                             self._field(v3, html, mn, f)
-                html.Div("{{ gui_form_err }}", v_if="gui_form_err", role="alert", classes="text-error text-body-2")
-                v3.VCheckbox(label="write VTK frames and pictures (--vtk)", v_model=("gui_vtk",), density="compact",
+                html.Div("{{ gui_form_err }}", v_if="gui_form_err", role="alert",
+                         classes="text-error text-body-2")
+                v3.VCheckbox(label="write VTK frames and pictures (--vtk)", v_model=("gui_vtk",),
+                             density="compact",
                              hide_details=True)
                 with v3.VCardActions():
                     v3.VBtn("Run", click=self.ctrl.gui_run, disabled=("gui_invalid",), color="primary",
@@ -520,20 +527,25 @@ class App:
         var = _var(mn, f.name)
         err = f"gui_err['{f.name}'] || []"
         if f.kind == "choice":
-            v3.VSelect(label=f.name, v_model=(var,), items=(list(f.choices),), hint=f.hint, persistent_hint=True,
+            v3.VSelect(label=f.name, v_model=(var,), items=(list(f.choices),), hint=f.hint,
+                       persistent_hint=True,
                        error_messages=(err,), density="compact", classes="mb-2")
         elif f.kind == "bool":
-            v3.VCheckbox(label=f.name, v_model=(var,), hint=f.hint, persistent_hint=True, error_messages=(err,),
+            v3.VCheckbox(label=f.name, v_model=(var,), hint=f.hint, persistent_hint=True,
+                         error_messages=(err,),
                          density="compact", classes="mb-2")
         else:
-            v3.VTextField(label=f.name, v_model=(var,), hint=f.hint, persistent_hint=True, error_messages=(err,),
+            v3.VTextField(label=f.name, v_model=(var,), hint=f.hint, persistent_hint=True,
+                          error_messages=(err,),
                           suffix=f.unit or None, density="compact", classes="mb-2", spellcheck="false")
         if f.kind == "csv":
             up_err = f"gui_err['upload:{f.name}'] || []"
-            v3.VFileInput(label=f"upload {f.name} CSV", v_model=(_var(mn, f.name, "upload"),), accept=".csv,text/csv",
+            v3.VFileInput(label=f"upload {f.name} CSV", v_model=(_var(mn, f.name, "upload"),),
+                          accept=".csv,text/csv",
                           hint=("gui_upload_limit",), persistent_hint=True, error_messages=(up_err,),
                           density="compact", show_size=True)
-            v3.VTextarea(label=f"edit {f.name} CSV", v_model=(_var(mn, f.name, "text"),), rows=4, auto_grow=False,
+            v3.VTextarea(label=f"edit {f.name} CSV", v_model=(_var(mn, f.name, "text"),), rows=4,
+                         auto_grow=False,
                          density="compact", spellcheck="false", classes="mt-2")
             v3.VBtn(f"Apply {f.name}", click=(self.ctrl.gui_apply_csv, f"['{f.name}']"), size="small",
                     variant="tonal", classes="mb-3")
@@ -543,39 +555,49 @@ class App:
             with v3.VCardText():
                 with v3.VRow(dense=True):
                     with v3.VCol(cols=12, sm=5):
-                        html.Div("no runs yet in this folder", v_if="gui_runs.length === 0", classes="text-caption")
+                        html.Div("no runs yet in this folder", v_if="gui_runs.length === 0",
+                                 classes="text-caption")
                         with v3.VList(density="compact", max_height=260, classes="overflow-y-auto",
                                       raw_attrs=['aria-label="runs"']):
                             with v3.VListItem(v_for="r in gui_runs", key="r.name", value=("r.name",),
-                                              active=("r.name === gui_selected",), click="gui_selected = r.name",
+                                              active=("r.name === gui_selected",),
+                                              click="gui_selected = r.name",
                                               raw_attrs=[':data-run="r.name"']):
                                 html.Div("{{ r.name }}", classes="text-body-2")
-                                html.Div("{{ r.status }} {{ r.status === 'running' ? r.progress + ' %' : '' }}"
+                                html.Div("{{ r.status }} "
+                                         "{{ r.status === 'running' ? r.progress + ' %' : '' }}"
                                          " {{ r.sets }}", classes="text-caption")
                     with v3.VCol(cols=12, sm=7, v_show="gui_sel.name"):
-                        html.Div("{{ gui_sel.name }}", classes="text-subtitle-1", raw_attrs=['id="gui-sel-name"'])
-                        html.Div("{{ gui_sel.case }}: {{ gui_sel.sets }}", v_if="gui_sel.name", classes="text-caption")
+                        html.Div("{{ gui_sel.name }}", classes="text-subtitle-1",
+                                 raw_attrs=['id="gui-sel-name"'])
+                        html.Div("{{ gui_sel.case }}: {{ gui_sel.sets }}", v_if="gui_sel.name",
+                                 classes="text-caption")
                         with html.Div(classes="my-2"):
                             html.Span("status: ", classes="text-body-2")
                             html.Span("{{ gui_sel.status }}", raw_attrs=['id="gui-status"', 'role="status"'],
                                       classes=("{'text-success': gui_sel.status === 'ok', 'text-error': "
-                                               "['diverged', 'error'].includes(gui_sel.status), 'font-weight-bold': true}",))
+                                               "['diverged', 'error'].includes(gui_sel.status), "
+                                               "'font-weight-bold': true}",))
                         v3.VProgressLinear(model_value=("gui_sel.progress",), height=18, color="primary",
-                                           raw_attrs=['aria-label="run progress"'], striped=("gui_sel.status === 'running'",))
+                                           raw_attrs=['aria-label="run progress"'],
+                                           striped=("gui_sel.status === 'running'",))
                         html.Div("{{ gui_sel.progress }} %   {{ gui_sel.detail }}", classes="text-caption",
                                  raw_attrs=['id="gui-sel-detail"'])
                         html.Div("{{ gui_sel.message }}", v_if="gui_sel.message", classes="text-body-2 mt-1",
                                  style="white-space: pre-wrap", raw_attrs=['id="gui-sel-message"'])
-                        v3.VBtn("Cancel", click=(self.ctrl.gui_cancel, "[gui_sel.name]"), disabled=("!gui_sel.can_cancel",),
+                        v3.VBtn("Cancel", click=(self.ctrl.gui_cancel, "[gui_sel.name]"),
+                                disabled=("!gui_sel.can_cancel",),
                                 color="error", variant="tonal", classes="mt-2")
 
     def _post_card(self, v3, html):
-        with v3.VCard(title="Results", v_if="gui_sel.name && !['queued', 'running'].includes(gui_sel.status)"):
+        with v3.VCard(title="Results",
+                      v_if="gui_sel.name && !['queued', 'running'].includes(gui_sel.status)"):
             with v3.VCardText():
                 html.Div("this run wrote no metrics.json (it stopped before the end); its files are listed "
                          "below", v_if="gui_metrics.length === 0", classes="text-body-2 mb-2")
                 v3.VSelect(label="Compare with", v_model=("gui_compare",), items=("gui_compare_items",),
-                           clearable=True, density="compact", hint="another finished run: metrics, series and "
+                           clearable=True, density="compact",
+                           hint="another finished run: metrics, series and "
                            "plots side by side", persistent_hint=True, classes="mb-3")
                 with v3.VTable(density="compact", v_if="gui_metrics.length"):
                     html.Caption("Metrics", classes="text-subtitle-1 text-left")
@@ -598,7 +620,8 @@ class App:
                     with v3.VCol(v_for="p in gui_plot_srcs", key="p.label", cols=12,
                                  md=("gui_plot_srcs.length > 1 ? 6 : 12",)):
                         html.Div("{{ p.label }}: the case's agreement plot", classes="text-caption")
-                        html.Img(src=("p.src",), alt=("'agreement plot of ' + p.label",), style="max-width: 100%")
+                        html.Img(src=("p.src",), alt=("'agreement plot of ' + p.label",),
+                                 style="max-width: 100%")
                 with v3.VRow(classes="mt-2"):
                     with v3.VCol(cols=12, md=6, v_if="gui_frame_times.length"):
                         html.Div("Particles", classes="text-subtitle-1")
@@ -610,9 +633,11 @@ class App:
                         html.Div("t = {{ gui_frame_times[gui_frame] }} s", classes="text-caption")
                         html.Img(src=("gui_frame_src",), v_if="gui_frame_src", alt="particles",
                                  style="max-width: 100%")
-                    with v3.VCol(cols=12, md=("gui_frame_times.length ? 6 : 12",), v_if="gui_series_files.length"):
+                    with v3.VCol(cols=12, md=("gui_frame_times.length ? 6 : 12",),
+                                 v_if="gui_series_files.length"):
                         html.Div("Series", classes="text-subtitle-1")
-                        v3.VSelect(label="series file", v_model=("gui_series_file",), items=("gui_series_files",),
+                        v3.VSelect(label="series file", v_model=("gui_series_file",),
+                                   items=("gui_series_files",),
                                    density="compact")
                         html.Img(src=("gui_series_src",), v_if="gui_series_src", alt="series",
                                  style="max-width: 100%")
@@ -644,7 +669,8 @@ def serve(port: int = 8765, runs_dir="out/gui", open_browser: bool = True, repor
         try:
             probe.bind(("127.0.0.1", port))
         except OSError as e:
-            print(f"sph: error: --port {port}: cannot listen on 127.0.0.1:{port} ({e.strerror})", file=sys.stderr)
+            print(f"sph: error: --port {port}: cannot listen on 127.0.0.1:{port} ({e.strerror})",
+                  file=sys.stderr)
             return 2
     app = App(runs_dir, report_dir)
     print(f"sph gui: http://127.0.0.1:{port}/  (runs in {app.root}; Ctrl-C stops)", flush=True)

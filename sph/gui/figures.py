@@ -43,7 +43,8 @@ def case_plot(mod, folder: Path, path: Path) -> Path | None:
 
 
 def scene_preview(mod, cfg, path: Path) -> Path:
-    """The scene at t = 0: ``mod.scene_preview(cfg)`` (a matplotlib figure or particles) or ``mod.build(cfg)``."""
+    """The scene at t = 0: ``mod.scene_preview(cfg)`` (a matplotlib figure, particles or a geometry
+    dict) or ``mod.build(cfg)``."""
     from sph.render import render_frame
 
     if hasattr(mod, "scene_preview"):

@@ -166,7 +166,8 @@ def parse_csv_upload(content, name: str, columns=None) -> pd.DataFrame:
     """
     raw = content.encode() if isinstance(content, str) else bytes(content or b"")
     if len(raw) > MAX_UPLOAD_BYTES:
-        raise UploadError(f"{name}: file of {len(raw)} bytes is larger than the {MAX_UPLOAD_BYTES} byte limit")
+        raise UploadError(f"{name}: file of {len(raw)} bytes is larger than the "
+                          f"{MAX_UPLOAD_BYTES} byte limit")
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
@@ -179,7 +180,8 @@ def parse_csv_upload(content, name: str, columns=None) -> pd.DataFrame:
     except pd.errors.ParserError as e:
         m = re.search(r"Expected (\d+) fields in line (\d+), saw (\d+)", str(e))
         if m:
-            raise UploadError(f"{name}: line {m.group(2)}: expected {m.group(1)} values, saw {m.group(3)}") from None
+            raise UploadError(f"{name}: line {m.group(2)}: expected {m.group(1)} values, "
+                              f"saw {m.group(3)}") from None
         raise UploadError(f"{name}: not a CSV table ({str(e).splitlines()[0]})") from None
     df.columns = [str(c).strip() for c in df.columns]
     if columns:
@@ -287,7 +289,8 @@ def threshold_mode(mod, params: dict) -> str:
     return "quick"
 
 
-def metric_rows(metrics_list: list[dict | None], mode: str | None = None, mod=None, bounds=None) -> list[dict]:
+def metric_rows(metrics_list: list[dict | None], mode: str | None = None, mod=None,
+                bounds=None) -> list[dict]:
     """Rows of the metrics table for one run or several side by side (first one sets the bounds).
 
     Each row: ``name``, ``values`` (text per run), ``bound`` (text), ``verdicts`` (per run
@@ -306,7 +309,8 @@ def metric_rows(metrics_list: list[dict | None], mode: str | None = None, mod=No
         for k, v in (m or {}).items():
             if k not in RUN_KEYS and k not in names and (isinstance(v, (int, float)) or v is None):
                 names.append(k)
-    verdicts = [{v.bound.metric: v for v in check(case, m or {}, mode, bounds)} if m else {} for m in metrics_list]
+    verdicts = [{v.bound.metric: v for v in check(case, m or {}, mode,
+                                                  bounds)} if m else {} for m in metrics_list]
     bounded = [v.bound.metric for v in check(case, first, mode, bounds)]
     order = bounded + [n for n in names if n not in bounded]
     rows = []

@@ -113,7 +113,8 @@ class RunManager:
                 metrics = read_metrics(d)
                 if metrics is not None:
                     self.meta[d.name] = {"name": d.name, "case": metrics.get("case", ""), "sets": [],
-                                         "status": metrics.get("status", "error"), "message": metrics.get("reason", ""),
+                                         "status": metrics.get("status", "error"),
+                                         "message": metrics.get("reason", ""),
                                          "submitted": d.stat().st_mtime, "external": True}
 
     # ------------------------------------------------------------------ actions
@@ -128,7 +129,8 @@ class RunManager:
                     break
                 except FileExistsError:
                     continue
-            self.meta[name] = {"name": name, "case": case, "sets": list(sets), "vtk": bool(vtk), "status": "queued",
+            self.meta[name] = {"name": name, "case": case, "sets": list(sets), "vtk": bool(vtk),
+                               "status": "queued",
                                "message": "", "submitted": time.time(), "started": None, "finished": None,
                                "pid": None, "returncode": None, "cancel_requested": False}
             self._save(name)
