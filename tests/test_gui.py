@@ -425,6 +425,21 @@ def test_gui_end_to_end(browser, tmp_path):
         expect(heads).to_have_text(["metric", second, ok_run, "bound", "result"], timeout=20_000)
         expect(page.get_by_role("img", name=f"agreement plot of {ok_run}")).to_be_visible(timeout=60_000)
         page.screenshot(path=SHOTS / "09-compare.png", full_page=True)
+
+        # 7. two tabs pressing Run together: two runs, two folders, both complete
+        tab2 = browser.new_page(viewport={"width": 1500, "height": 1100})
+        tab2.goto(url)
+        tab2.get_by_label("Case").wait_for(timeout=30_000)
+        before = {p.name for p in runs.iterdir() if not p.name.startswith(".")}
+        run.click()
+        tab2.get_by_role("button", name="Run", exact=True).click()
+        expect(tab2.locator("[data-run]")).to_have_count(len(before) + 2, timeout=30_000)
+        new = sorted({p.name for p in runs.iterdir() if not p.name.startswith(".")} - before)
+        assert len(new) == 2
+        for name in new:
+            expect(page.locator(f'[data-run="{name}"]')).to_contain_text("ok", timeout=120_000)
+            assert json.loads((runs / name / "metrics.json").read_text())["status"] == "ok"
+        tab2.screenshot(path=SHOTS / "10-two-tabs.png", full_page=True)
         assert not outside, f"the page asked for outside resources: {outside}"
     finally:
         _stop_server(server)
@@ -469,13 +484,13 @@ def test_gui_csv_upload_inline_error(browser, tmp_path):
         upload.set_input_files(str(bad))
         expect(page.get_by_text("line 3, column ")).to_be_visible(timeout=20_000)
         expect(page.get_by_role("button", name="Run", exact=True)).to_be_disabled()
-        page.screenshot(path=SHOTS / "10-bad-upload.png", full_page=True)
+        page.screenshot(path=SHOTS / "11-bad-upload.png", full_page=True)
         upload.set_input_files(str(good))
         expect(page.get_by_text("line 3, column ")).to_have_count(0, timeout=20_000)
         expect(page.get_by_label(field.name, exact=True)).to_have_value(re.compile(r"\.gui/uploads/"),
                                                                         timeout=20_000)
         assert list((tmp_path / "runs" / ".gui" / "uploads").glob(f"{case_name}-{field.name}-*.csv"))
-        page.screenshot(path=SHOTS / "11-good-upload.png", full_page=True)
+        page.screenshot(path=SHOTS / "12-good-upload.png", full_page=True)
     finally:
         _stop_server(server)
 
