@@ -14,7 +14,6 @@ A case module may declare, besides ``run`` and ``plot``:
 """
 from __future__ import annotations
 
-import concurrent.futures as cf
 import dataclasses
 import html
 import math
@@ -44,18 +43,24 @@ pre{background:#f6f8fa;padding:.6em;overflow-x:auto;font-size:.85em;white-space:
 
 
 # ------------------------------------------------------------------------------ tasks
-def _run_task(task: dict) -> dict:
-    """Run one case configuration in a worker process; never raises."""
+def _task_config(task: dict):
+    """The case module and validated config of a task (raises ConfigError)."""
     from cases import get_case
     from sph.config import apply_overrides, validate
 
+    mod = get_case(task["case"])
+    cfg = mod.Config.quick() if task["quick"] else mod.Config()
+    sets = [f"{k}={v}" for k, v in task.get("overrides", {}).items()]
+    cfg = apply_overrides(cfg, sets, task["case"])
+    validate(cfg)
+    return mod, cfg
+
+
+def _run_task(task: dict) -> dict:
+    """Run one case configuration in a worker process; never raises."""
     t0 = time.perf_counter()
     try:
-        mod = get_case(task["case"])
-        cfg = mod.Config.quick() if task["quick"] else mod.Config()
-        sets = [f"{k}={v}" for k, v in task.get("overrides", {}).items()]
-        cfg = apply_overrides(cfg, sets, task["case"])
-        validate(cfg)
+        mod, cfg = _task_config(task)
         out_dir = task.get("out_dir")
         res = mod.run(cfg, out_dir=out_dir, vtk=task.get("vtk", False), progress=False)
         if out_dir is not None:
@@ -79,12 +84,6 @@ def _run_task(task: dict) -> dict:
     out["task"] = task
     out["elapsed_s"] = time.perf_counter() - t0
     return out
-
-
-def _worker_init():
-    # one Numba thread per process: the pool itself uses the cores
-    os.environ["NUMBA_NUM_THREADS"] = "1"
-    os.environ.setdefault("MPLBACKEND", "Agg")
 
 
 def _plan(names, quick, sweeps, maps, out_dir) -> list[dict]:
@@ -115,38 +114,75 @@ def _plan(names, quick, sweeps, maps, out_dir) -> list[dict]:
     return tasks
 
 
-def _execute(tasks, jobs, progress=True):
-    from tqdm import tqdm
+def _task_key(task: dict) -> str | None:
+    """A run's identity for reuse: case, validated config, code version, and what it writes
+    (None when the task's config is invalid: it is run, and fails, again)."""
+    from sph.sweep import run_key
 
-    results = []
-    if jobs <= 1:  # in this process: its Numba threads are whatever it already runs with
+    try:
+        _, cfg = _task_config(task)
+    except Exception:  # noqa: BLE001 - _run_task reports it
+        return None
+    return run_key(task["case"], cfg, vtk=bool(task.get("vtk")), out_dir=task.get("out_dir"),
+                   main=task["kind"] == "main")
+
+
+_FAILED = {"ok": False, "reason": None, "metrics": {}, "params": {}, "wall_time_s": 0.0, "n_particles": 0,
+           "n_steps": 0}
+
+
+def _execute(tasks, jobs, progress=True, scheduler=None, cache=None):
+    """Every task's result, in task order, and the number of workers that ran them.
+
+    Results in ``cache`` (a :class:`sph.sweep.RunCache`) with the task's key are reused; the
+    others run in this process (``jobs == 1`` and no scheduler) or on Dask (a LocalCluster of
+    ``jobs`` processes, one Numba thread each, or the scheduler at ``scheduler``), and each
+    finished one is put in the cache as it arrives, so an interrupted report resumes.
+    """
+    from sph.sweep import DONE, dask_client, map_runs
+
+    keys = [_task_key(t) for t in tasks] if cache is not None else [None] * len(tasks)
+    results = [None] * len(tasks)
+    for i, k in enumerate(keys):
+        r = cache.get(k) if k else None
+        files = tasks[i].get("out_dir")
+        if r and r.get("status") in DONE and (files is None or (Path(files) / "metrics.json").exists()):
+            results[i] = {**r, "task": tasks[i]}
+    todo = [i for i, r in enumerate(results) if r is None]
+    reused = len(tasks) - len(todo)
+    if cache is not None:
+        print(f"verify: {len(tasks)} runs, {reused} reused from {cache.folder} (same case, configuration and "
+              f"code version), {len(todo)} to compute")
+    for i in todo:  # a main run starts in a clean folder
+        if tasks[i].get("out_dir"):
+            shutil.rmtree(tasks[i]["out_dir"], ignore_errors=True)
+
+    def record(j, r):
+        i = todo[j]
+        results[i] = {**_FAILED, **r, "task": tasks[i]}
+        if keys[i] and r.get("status") in DONE:
+            cache.put(keys[i], results[i])
+
+    if not todo:
+        return results, 0
+    if jobs <= 1 and not scheduler:  # in this process: its Numba threads are whatever it already runs with
+        from tqdm import tqdm
+
         os.environ.setdefault("MPLBACKEND", "Agg")
-        bar = tqdm(total=len(tasks), desc="verify", disable=not progress)
-        for t in tasks:
-            bar.set_postfix_str(f"{t['case']} {t['kind']} {t.get('overrides', {})}"[:60])
-            results.append(_run_task(t))
+        bar = tqdm(total=len(tasks), initial=reused, desc="verify", disable=not progress)
+        for j, i in enumerate(todo):
+            bar.set_postfix_str(f"{tasks[i]['case']} {tasks[i]['kind']} {tasks[i].get('overrides', {})}"[:60])
+            record(j, _run_task(tasks[i]))
             bar.update()
         bar.close()
-        return results
-    # longest first (main runs and fine spacings), so the pool ends together
-    order = sorted(range(len(tasks)), key=lambda i: (tasks[i]["kind"] != "main", -len(str(tasks[i]))))
-    import multiprocessing as mp
-
-    # spawn, not fork: a forked Numba threading layer can deadlock, and the
-    # one-thread setting must precede the worker's first import of numba
-    with cf.ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init,
-                                mp_context=mp.get_context("spawn")) as pool:
-        futs = {pool.submit(_run_task, tasks[i]): i for i in order}
-        bar = tqdm(total=len(tasks), desc="verify", disable=not progress,
-                   bar_format="{desc}: {n}/{total} runs |{bar}| {elapsed}<{remaining} {postfix}")
-        for f in cf.as_completed(futs):
-            r = f.result()
-            t = r["task"]
-            bar.set_postfix_str(f"{t['case']} {t['kind']} {r['status']} {r['elapsed_s']:.0f}s"[:60])
-            bar.update()
-            results.append(r)
-        bar.close()
-    return results
+        return results, 1
+    # main runs and the longest configurations first, so the workers end together
+    priority = [(tasks[i]["kind"] == "main") * 10**6 + len(str(tasks[i])) for i in todo]
+    labels = [f"{tasks[i]['case']} {tasks[i]['kind']}" for i in todo]
+    with dask_client(scheduler, jobs) as (client, n_workers):
+        map_runs(client, _run_task, [tasks[i] for i in todo], labels, progress=progress, desc="verify",
+                 on_result=record, priority=priority, reused=reused)
+    return results, n_workers
 
 
 # ------------------------------------------------------------------------------ analysis
@@ -244,13 +280,20 @@ def _fmt(v):
 
 
 def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=None, jobs: int = 0,
-           thresholds=None, sweeps: bool = True, maps: bool = True, progress: bool = True) -> int:
-    """Run the report; returns 0 when every bound holds, 1 otherwise (2 on bad input)."""
+           thresholds=None, sweeps: bool = True, maps: bool = True, progress: bool = True,
+           scheduler: str | None = None, fresh: bool = False) -> int:
+    """Run the report; returns 0 when every bound holds, 1 otherwise (2 on bad input).
+
+    ``jobs``: worker processes (1: in this process); ``scheduler``: a Dask scheduler address
+    instead of a local cluster; the runs of ``out_dir/runs`` that finished with the same case,
+    configuration and code version are reused unless ``fresh``.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     from cases import case_names, get_case
     from sph.config import ConfigError
+    from sph.sweep import RunCache
 
     t_start = time.perf_counter()
     out_dir = Path(out_dir)
@@ -262,15 +305,21 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
     except (ConfigError, OSError, ValueError) as e:
         print(f"sph: error: {e}")
         return 2
-    if out_dir.exists():
-        shutil.rmtree(out_dir / "cases", ignore_errors=True)
-        shutil.rmtree(out_dir / "figures", ignore_errors=True)
+    shutil.rmtree(out_dir / "figures", ignore_errors=True)
     out_dir.mkdir(parents=True, exist_ok=True)
     fig_dir = out_dir / "figures"
     mode = "quick" if quick else "full"
     tasks = _plan(names, quick, sweeps, maps, out_dir)
     jobs = jobs or min(os.cpu_count() or 1, len(tasks))
-    results = _execute(tasks, jobs, progress)
+    cache = RunCache(out_dir / "runs")
+    if fresh:
+        cache.clear()
+    try:
+        results, used = _execute(tasks, jobs, progress, scheduler, cache)
+    except ConfigError as e:  # no scheduler at that address
+        print(f"sph: error: {e}")
+        return 2
+    jobs = used or jobs
 
     sections, summary_rows, metric_rows, failed_lines = [], [], [], []
     for name in names:

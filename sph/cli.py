@@ -87,8 +87,14 @@ def cmd_verify(args) -> int:
     from reports.build import verify
 
     cases = [c.strip() for c in args.cases.split(",")] if args.cases else None
-    return verify(out_dir=Path(args.out), quick=args.quick, cases=cases, jobs=args.jobs,
-                  thresholds=args.thresholds, sweeps=not args.no_sweeps, maps=not args.no_maps)
+    try:
+        return verify(out_dir=Path(args.out), quick=args.quick, cases=cases, jobs=args.jobs,
+                      thresholds=args.thresholds, sweeps=not args.no_sweeps, maps=not args.no_maps,
+                      scheduler=args.scheduler, fresh=args.fresh)
+    except KeyboardInterrupt:
+        print(f"sph verify: interrupted; the runs that finished are kept in {Path(args.out) / 'runs'}, "
+              "the same command resumes", file=sys.stderr)
+        return 130
 
 
 def cmd_bench(args) -> int:
@@ -121,11 +127,19 @@ def make_parser() -> argparse.ArgumentParser:
     v.add_argument("--quick", action="store_true", help="quick subset (coarse spacings)")
     v.add_argument("--out", default="reports/build", metavar="DIR")
     v.add_argument("--cases", metavar="A,B", help="only these cases")
-    v.add_argument("--jobs", type=int, default=0, help="parallel processes (default: cores)")
+    v.add_argument("--workers", "--jobs", dest="jobs", type=int, default=0,
+                   help="Dask worker processes of the local cluster (default: cores; 1: in this process, no "
+                        "Dask); with --scheduler, wait for this many workers")
+    v.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask scheduler (tcp://host:port or a "
+                   "scheduler file) instead of a local cluster")
+    v.add_argument("--fresh", action="store_true", help="recompute every run (default: reuse the runs of DIR/runs "
+                   "that finished with the same case, configuration and code version)")
     v.add_argument("--thresholds", metavar="FILE", help="thresholds file (default reports/thresholds.toml)")
     v.add_argument("--no-sweeps", action="store_true", help="skip the accuracy-against-cost sweeps")
     v.add_argument("--no-maps", action="store_true", help="skip the stability maps")
     v.set_defaults(func=cmd_verify)
+
+    _sweep_command(sub)
 
     b = sub.add_parser("bench", help="particle-steps per second, compile time excluded")
     b.add_argument("--case", default="dam-break-2d", choices=("dam-break-2d", "dam-break-3d"))
@@ -139,6 +153,67 @@ def make_parser() -> argparse.ArgumentParser:
     b.add_argument("--scaling", action="store_true", help="also sweep N over 1e4..1e6 and threads 1..max")
     b.set_defaults(func=cmd_bench)
     return p
+
+
+# ------------------------------------------------------------------------------ sph sweep (issue 18)
+def cmd_sweep(args) -> int:
+    """The grid's runs on Dask (sph/sweep.py); exit 0 when every run has a result (ok or
+    diverged), 1 when some failed, 2 on bad input, 130/143 when interrupted (the same command
+    then resumes)."""
+    import signal
+
+    from sph.config import ConfigError
+    from sph.sweep import sweep
+
+    class _Terminated(KeyboardInterrupt):
+        pass
+
+    def _on_term(signum, frame):
+        raise _Terminated()
+
+    previous = signal.signal(signal.SIGTERM, _on_term)
+    out = Path(args.out) if args.out else Path("out") / f"sweep-{args.case}"
+    try:
+        res = sweep(args.case, args.grid, args.set, out, quick=args.quick, scheduler=args.scheduler,
+                    workers=args.workers, threads=args.threads, retries=args.retries, fresh=args.fresh,
+                    progress=not args.no_progress, connect_timeout=args.connect_timeout)
+    except ConfigError as e:
+        return _fail(str(e))
+    except KeyboardInterrupt as e:
+        print(f"sph sweep: interrupted; the runs that finished are kept in {out} (sweep.csv, runs/), "
+              "the same command resumes", file=sys.stderr)
+        return 143 if isinstance(e, _Terminated) else 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    n = len(res["rows"])
+    print(f"sweep {args.case}: {n} runs ({res['reused']} reused, {res['computed']} computed, "
+          f"{res['failed']} failed) in {res['wall_s']:.1f} s -> {', '.join(str(p) for p in res['table'])}")
+    for r in res["rows"]:
+        if r["status"] != "ok":
+            print(f"  {r['run']}: {r['status']}: {r.get('reason')}", file=sys.stderr)
+    return 1 if res["failed"] else EXIT_OK
+
+
+def _sweep_command(sub) -> None:
+    w = sub.add_parser("sweep", help="the cartesian product of a parameter grid, each run as `sph run`, on Dask")
+    w.add_argument("case")
+    w.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...",
+                   help="a parameter and its values (repeat for more; ';' separates values holding commas)")
+    w.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a parameter fixed for every run")
+    w.add_argument("--quick", action="store_true", help="start from the case's coarse CI configuration")
+    w.add_argument("--out", metavar="DIR", help="output folder (default out/sweep-CASE): DIR/runs/<key=value,...>/, "
+                   "DIR/sweep.csv")
+    w.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:port or a scheduler file); "
+                   "default: a local cluster")
+    w.add_argument("--workers", type=int, default=0, help="local worker processes (default: cores); with "
+                   "--scheduler, wait for this many workers")
+    w.add_argument("--threads", type=int, default=1, help="Numba threads per run (default 1)")
+    w.add_argument("--retries", type=int, default=2, help="resubmissions of a run whose worker died (default 2)")
+    w.add_argument("--fresh", action="store_true", help="recompute every run instead of reusing finished ones")
+    w.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
+                   help="seconds to wait for --scheduler to answer (default 10)")
+    w.add_argument("--no-progress", action="store_true", help="no progress bar")
+    w.set_defaults(func=cmd_sweep)
 
 
 def main(argv=None) -> int:
