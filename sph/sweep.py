@@ -135,7 +135,7 @@ def expand(case: str, grid: dict[str, list[str]], sets=(), quick: bool = False) 
 
     sets = list(sets or ())
     set_keys = list(dict.fromkeys(s.split("=", 1)[0].strip() for s in sets if "=" in s))
-    both = sorted(set_keys & set(grid))
+    both = sorted(set(set_keys) & set(grid))
     if both:
         raise ConfigError(f"parameter '{both[0]}' is given by both --grid and --set")
     build_config(case, sets, quick)  # the unknown case or a bad --set is named once, not per run
@@ -313,6 +313,8 @@ def dask_client(scheduler: str | None = None, workers: int = 0, threads: int = 1
     # print says it all
     logging.getLogger("distributed").setLevel(logging.CRITICAL)
     if scheduler:
+        if "://" not in scheduler and not Path(scheduler).is_file():
+            scheduler = f"tcp://{scheduler}"  # host:port, as `dask worker` takes it
         try:
             if Path(scheduler).is_file():
                 client = Client(scheduler_file=scheduler, timeout=connect_timeout)
@@ -446,6 +448,23 @@ def map_runs(client, fn, tasks: list, labels: list[str], *, threads: int = 1, re
 
 
 # ------------------------------------------------------------------------------ the sweep
+def make_folders(folder: Path) -> list[Path]:
+    """mkdir -p that names the folder in a ConfigError when it cannot, and returns what it made
+    (so that a sweep refused a moment later leaves nothing behind)."""
+    made, p = [], Path(folder).absolute()
+    while not p.exists() and p != p.parent:
+        made.append(p)
+        p = p.parent
+    try:
+        Path(folder).mkdir(parents=True, exist_ok=True)
+        probe = Path(folder) / f".probe-{os.getpid()}"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as e:
+        raise ConfigError(f"--out {folder}: cannot write there ({e.strerror or e})") from None
+    return made
+
+
 def write_table(out: Path, rows: list[dict], first=()) -> list[Path]:
     """DIR/sweep.csv, and DIR/sweep.parquet when pyarrow is installed (both written atomically):
     the ``first`` columns (the parameters), status, reason, particles, steps, wall time,
@@ -487,13 +506,6 @@ def sweep(case: str, grid_items, sets=(), out: Path | None = None, quick: bool =
         raise ConfigError(f"--retries must be >= 0, got {retries}")
     out = Path(out) if out else Path("out") / f"sweep-{case}"
     runs_dir = out / "runs"
-    try:
-        runs_dir.mkdir(parents=True, exist_ok=True)
-        probe = runs_dir / f".probe-{os.getpid()}"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as e:
-        raise ConfigError(f"--out {out}: cannot write there ({e.strerror or e})") from None
     keys = list(runs[0].params) if runs else []
     rows: dict[int, dict] = {}
     todo = []
@@ -507,8 +519,8 @@ def sweep(case: str, grid_items, sets=(), out: Path | None = None, quick: bool =
                 continue
         todo.append(i)
     t0 = time.perf_counter()
-    log(f"sweep {case}: {len(runs)} runs, {len(rows)} reused from {runs_dir} (same case, configuration "
-        f"and code version), {len(todo)} to compute")
+    line = (f"sweep {case}: {len(runs)} runs, {len(rows)} reused from {runs_dir} (same case, configuration "
+            f"and code version), {len(todo)} to compute")
 
     def table():
         return [rows[i] for i in sorted(rows)]
@@ -518,12 +530,22 @@ def sweep(case: str, grid_items, sets=(), out: Path | None = None, quick: bool =
         rows[i] = {**runs[i].params, **{k: v for k, v in r.items() if k not in runs[i].params}, "run": runs[i].name}
         write_table(out, table(), keys)
 
+    made = make_folders(runs_dir)
     if todo:
         specs = [dict(case=case, quick=quick, sets=list(runs[i].sets), out=str((runs_dir / runs[i].name).resolve()),
                       key=runs[i].key, values=runs[i].params) for i in todo]
-        with dask_client(scheduler, workers, threads, connect_timeout, log) as (client, _):
-            map_runs(client, _sweep_task, specs, [runs[i].name for i in todo], threads=threads, retries=retries,
-                     progress=progress, desc=f"sweep {case}", on_result=record, reused=len(rows))
+        try:
+            with dask_client(scheduler, workers, threads, connect_timeout, log) as (client, _):
+                log(line)
+                map_runs(client, _sweep_task, specs, [runs[i].name for i in todo], threads=threads,
+                         retries=retries, progress=progress, desc=f"sweep {case}", on_result=record,
+                         reused=len(rows))
+        except SchedulerError:  # raised on connecting, before any run
+            for p in made:  # innermost first; nothing was written in them
+                p.rmdir()
+            raise
+    else:
+        log(line)
     paths = write_table(out, table(), keys)
     failed = sum(r["status"] == "failed" for r in rows.values())
     return dict(rows=table(), reused=len(runs) - len(todo), computed=len(todo), failed=failed,

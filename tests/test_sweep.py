@@ -1,0 +1,220 @@
+"""`sph sweep` and `sph verify` on Dask distributed, loopback only (issue 18; issue 17 item 3).
+
+The runs are cheap on purpose: pressure-gradient is one evaluation, conduction-2d --quick a
+few seconds; what is checked is the scheduling (every run, once, right), not the physics,
+which the cases' own tests check against their references.  The reference here is a plain
+`sph run` of the same configuration: same code, same single Numba thread, so its metrics
+must come back bit for bit.
+"""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from sph.cli import main
+from sph.sweep import STATE_FILE, code_version, expand, parse_grid, read_state, run_key
+
+ROOT = Path(__file__).resolve().parents[1]
+PG_GRID = ["--grid", "dx=0.3,0.2", "--grid", "kernel=wendland,cubic"]
+# four conduction runs of a few seconds each, all one compiled scene (only values change)
+COND_GRID = ["--quick", "--grid", "T_left=368,340", "--grid", "T_init=283,300"]
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A LocalCluster of 2 worker processes on 127.0.0.1, one Numba thread each; like the one
+    `sph sweep` starts itself, a dead worker fails its task at once (the sweep counts retries)."""
+    import dask
+    from distributed import LocalCluster
+
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        c = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                         dashboard_address=None, env={"NUMBA_NUM_THREADS": "1", "MPLBACKEND": "Agg"})
+    yield c.scheduler_address
+    c.close()
+
+
+def _sph(*args) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
+           "NUMBA_NUM_THREADS": "1"}
+    return subprocess.Popen([sys.executable, "-m", "sph", *args], cwd=ROOT, env=env, text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+
+def _states(out: Path) -> dict:
+    return {p.name: read_state(p) for p in (out / "runs").iterdir() if p.is_dir()}
+
+
+def _wait_for(cond, timeout: float, what: str):
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        v = cond()
+        if v:
+            return v
+        time.sleep(0.05)
+    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
+
+
+def _metrics(folder: Path) -> dict:
+    m = json.loads((folder / "metrics.json").read_text())
+    return {k: v for k, v in m.items() if k not in ("wall_time_s",)}
+
+
+def test_sweep_2x2_equals_single_runs(tmp_path, capsys):
+    out = tmp_path / "sw"
+    t0 = time.perf_counter()
+    assert main(["sweep", "pressure-gradient", *PG_GRID, "--out", str(out), "--workers", "2", "--no-progress"]) == 0
+    wall = time.perf_counter() - t0
+    log = capsys.readouterr()
+    assert "LocalCluster, 2 worker processes" in log.out and "dashboard" in log.out
+    table = pd.read_csv(out / "sweep.csv")
+    assert sorted(zip(table.dx, table.kernel)) == sorted((d, k) for d in (0.3, 0.2) for k in ("wendland", "cubic"))
+    assert list(table.columns[:3]) == ["dx", "kernel", "status"]
+    assert (table.status == "ok").all() and (table.attempts == 1).all()
+    assert table.worker.str.startswith("tcp://127.0.0.1:").all()
+    pq = pd.read_parquet(out / "sweep.parquet")
+    assert list(pq.columns) == list(table.columns) and list(pq.run) == list(table.run)
+    assert list(pq.rel_error_interior_plain) == pytest.approx(list(table.rel_error_interior_plain), rel=1e-9)
+    for row in table.itertuples():
+        single = tmp_path / f"single-{row.dx}-{row.kernel}"
+        assert main(["run", "pressure-gradient", "--set", f"dx={row.dx}", "--set", f"kernel={row.kernel}",
+                     "--out", str(single), "--no-progress"]) == 0
+        folder = out / "runs" / row.run
+        assert _metrics(folder) == _metrics(single)  # bit for bit: same code, one thread each
+        assert sorted(p.name for p in folder.iterdir()) == sorted(
+            [p.name for p in single.iterdir()] + [STATE_FILE, "run.log"])
+        m = _metrics(single)
+        for k in ("rel_error_interior", "rel_error_interior_plain", "n_interior"):
+            assert getattr(row, k) == pytest.approx(m[k], rel=1e-9, abs=1e-300)  # sweep.csv keeps 10 digits
+        assert row.n_particles == m["n_particles"] and row.n_steps == m["n_steps"]
+    print(f"2x2 pressure-gradient sweep on a fresh 2-process LocalCluster: {wall:.1f} s")
+
+
+def test_bad_combination_refused_before_anything(tmp_path, capsys):
+    out = tmp_path / "bad"
+    # dx = 3 leaves no interior in the 9 m box: refused by the case's own check, naming the run
+    assert main(["sweep", "pressure-gradient", "--grid", "dx=0.3,3", "--grid", "kernel=wendland,cubic",
+                 "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "dx=3" in err and "'dx'" in err, err
+    assert not out.exists()
+    for argv, word in ((["--grid", "nope=1,2"], "nope"), (["--grid", "dx=0.3,0.30"], "same run"),
+                       (["--grid", "dx=0.3", "--set", "dx=0.2"], "both"), (["--grid", "dx="], "empty"),
+                       (["--grid", "kernel=wendland,spline"], "kernel")):
+        assert main(["sweep", "pressure-gradient", *argv, "--out", str(out)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and word in err, err
+    assert not out.exists()
+
+
+def test_scheduler_that_does_not_answer(tmp_path, capsys):
+    with socket.socket() as s:  # a loopback port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    t0 = time.perf_counter()
+    rc = main(["sweep", "pressure-gradient", *PG_GRID, "--out", str(tmp_path / "x"),
+               "--scheduler", f"tcp://127.0.0.1:{port}", "--connect-timeout", "2"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and len(err.splitlines()) == 1 and f"127.0.0.1:{port}" in err, err
+    assert time.perf_counter() - t0 < 30
+    assert main(["sweep", "pressure-gradient", *PG_GRID, "--scheduler", "not an address", "--connect-timeout", "2",
+                 "--out", str(tmp_path / "x")]) == 2
+    assert not (tmp_path / "x").exists()
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_worker_killed_mid_run(tmp_path, cluster):
+    """SIGKILL the worker process in the middle of a run: the run is retried, the table complete."""
+    out = tmp_path / "kill"
+    proc = _sph("sweep", "conduction-2d", *COND_GRID, "--out", str(out), "--scheduler", cluster, "--no-progress")
+
+    def running():
+        if not (out / "runs").is_dir():
+            return None
+        return next(((n, s) for n, s in _states(out).items() if s and s["state"] == "running"), None)
+
+    name, state = _wait_for(running, 120, "a run to start")
+    os.kill(state["pid"], signal.SIGKILL)
+    stdout, stderr = proc.communicate(timeout=240)
+    assert proc.returncode == 0, stdout + stderr
+    table = pd.read_csv(out / "sweep.csv")
+    assert len(table) == 4 and (table.status == "ok").all(), table
+    killed = table.set_index("run").loc[name]
+    assert 2 <= killed.attempts <= 3 and killed.worker != state["worker"]
+    assert (table.attempts <= 3).all()
+    assert all(s["state"] == "done" for s in _states(out).values())
+    print(f"killed {state['worker']} (pid {state['pid']}) running {name}: retried, attempts "
+          f"{dict(zip(table.run, table.attempts))}")
+
+
+def test_resume_after_interruption(tmp_path, cluster, capsys):
+    out = tmp_path / "resume"
+    proc = _sph("sweep", "conduction-2d", *COND_GRID, "--out", str(out), "--workers", "1", "--no-progress")
+
+    def one_done():
+        return (out / "runs").is_dir() and any(s and s["state"] == "done" for s in _states(out).values())
+
+    _wait_for(one_done, 180, "the first run to finish")
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and "resumes" in stderr, stderr
+    done = {n for n, s in _states(out).items() if s and s["state"] == "done"}
+    assert 1 <= len(done) < 4
+    assert len(pd.read_csv(out / "sweep.csv")) >= len(done)  # the table kept what finished
+    stamps = {n: (out / "runs" / n / "metrics.json").stat().st_mtime_ns for n in done}
+    capsys.readouterr()
+    assert main(["sweep", "conduction-2d", *COND_GRID, "--out", str(out), "--scheduler", cluster,
+                 "--no-progress"]) == 0
+    log = capsys.readouterr().out
+    assert f"{len(done)} reused" in log and f"{4 - len(done)} to compute" in log, log
+    table = pd.read_csv(out / "sweep.csv")
+    assert len(table) == 4 and (table.status == "ok").all()
+    assert set(table.run[table.attempts == 0]) == done
+    assert {n: (out / "runs" / n / "metrics.json").stat().st_mtime_ns for n in done} == stamps  # never redone
+    print(f"resume: {len(done)} reused, {4 - len(done)} computed")
+
+
+def test_run_key_names_case_configuration_and_code(monkeypatch):
+    a, b = (expand("pressure-gradient", parse_grid(["dx=0.3,0.2"]))[i].key for i in (0, 1))
+    assert a != b
+    assert expand("pressure-gradient", parse_grid(["dx=0.30"]))[0].key == a  # the value, not its spelling
+    from cases import get_case
+
+    cfg = get_case("pressure-gradient").Config()
+    k = run_key("pressure-gradient", cfg)
+    monkeypatch.setattr("sph.sweep.code_version", lambda: code_version() + "-edited")
+    assert run_key("pressure-gradient", cfg) != k
+
+
+def test_verify_resumes(tmp_path, cluster, capsys):
+    """An interrupted report (some runs' results missing) re-run with the same --out reuses the
+    others, recomputes only the missing, says how many, and reports the same numbers."""
+    from reports.build import verify
+
+    out = tmp_path / "report"
+    kw = dict(out_dir=out, quick=True, cases=["pressure-gradient"], maps=False, progress=False,
+              scheduler=cluster)
+    assert verify(**kw) == 0
+    first = capsys.readouterr().out
+    saved = sorted((out / "runs").glob("*.pkl"))
+    n = len(saved)
+    assert f"{n} runs, 0 reused" in first and n >= 4
+    for p in saved[:3]:  # what an interrupted verify leaves: the results that had not arrived are missing
+        p.unlink()
+    before = pd.read_csv(out / "metrics.csv")
+    assert verify(**kw) == 0
+    second = capsys.readouterr().out
+    assert f"{n} runs, {n - 3} reused" in second and "3 to compute" in second, second
+    after = pd.read_csv(out / "metrics.csv")
+    pd.testing.assert_frame_equal(before.drop(columns="wall_time_s"), after.drop(columns="wall_time_s"))
+    assert len(list((out / "runs").glob("*.pkl"))) == n
+    assert "sweep" in (out / "index.html").read_text().lower()
