@@ -492,6 +492,19 @@ def write_table(out: Path, rows: list[dict], first=()) -> list[Path]:
     return written
 
 
+def finished_rows(runs: list[SweepRun], runs_dir: Path) -> dict[int, dict]:
+    """{index: table row} of the runs whose folder says done, with this run's key (case,
+    configuration, code version) and a result (ok or diverged)."""
+    rows = {}
+    for i, r in enumerate(runs):
+        st = read_state(runs_dir / r.name)
+        if st and st.get("state") == "done" and st.get("key") == r.key and st.get("status") in DONE:
+            row = row_from_folder(runs_dir / r.name, r.params, st.get("worker", ""))
+            if row["status"] in DONE:
+                rows[i] = {**row, "attempts": st.get("attempts")}
+    return rows
+
+
 def sweep(case: str, grid_items, sets=(), out: Path | None = None, quick: bool = False,
           scheduler: str | None = None, workers: int = 0, threads: int = 1, retries: int = 2,
           fresh: bool = False, progress: bool = True, connect_timeout: float = 10.0, log=print) -> dict:
@@ -507,17 +520,10 @@ def sweep(case: str, grid_items, sets=(), out: Path | None = None, quick: bool =
     out = Path(out) if out else Path("out") / f"sweep-{case}"
     runs_dir = out / "runs"
     keys = list(runs[0].params) if runs else []
-    rows: dict[int, dict] = {}
-    todo = []
-    for i, r in enumerate(runs):
-        st = read_state(runs_dir / r.name)
-        if not fresh and st and st.get("state") == "done" and st.get("key") == r.key and st.get("status") in DONE:
-            row = row_from_folder(runs_dir / r.name, r.params, st.get("worker", ""))
-            if row["status"] in DONE:
-                row["attempts"] = 0  # reused: not run this time
-                rows[i] = row
-                continue
-        todo.append(i)
+    rows = {} if fresh else finished_rows(runs, runs_dir)
+    for row in rows.values():
+        row["attempts"] = 0  # reused: not run this time
+    todo = [i for i in range(len(runs)) if i not in rows]
     t0 = time.perf_counter()
     line = (f"sweep {case}: {len(runs)} runs, {len(rows)} reused from {runs_dir} (same case, configuration "
             f"and code version), {len(todo)} to compute")
@@ -543,6 +549,10 @@ def sweep(case: str, grid_items, sets=(), out: Path | None = None, quick: bool =
         except SchedulerError:  # raised on connecting, before any run
             for p in made:  # innermost first; nothing was written in them
                 p.rmdir()
+            raise
+        except KeyboardInterrupt:  # the table gets every run that finished, its result received or not
+            rows.update({i: r for i, r in finished_rows(runs, runs_dir).items() if i not in rows})
+            write_table(out, table(), keys)
             raise
     else:
         log(line)

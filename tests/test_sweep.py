@@ -169,7 +169,7 @@ def test_resume_after_interruption(tmp_path, cluster, capsys):
     assert proc.returncode == 130 and "resumes" in stderr, stderr
     done = {n for n, s in _states(out).items() if s and s["state"] == "done"}
     assert 1 <= len(done) < 4
-    assert len(pd.read_csv(out / "sweep.csv")) >= len(done)  # the table kept what finished
+    assert set(pd.read_csv(out / "sweep.csv").run) == done  # the table has what finished
     stamps = {n: (out / "runs" / n / "metrics.json").stat().st_mtime_ns for n in done}
     capsys.readouterr()
     assert main(["sweep", "conduction-2d", *COND_GRID, "--out", str(out), "--scheduler", cluster,
