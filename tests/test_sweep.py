@@ -27,6 +27,8 @@ ROOT = Path(__file__).resolve().parents[1]
 PG_GRID = ["--grid", "dx=0.3,0.2", "--grid", "kernel=wendland,cubic"]
 # four conduction runs of a few seconds each, all one compiled scene (only values change)
 COND_GRID = ["--quick", "--grid", "T_left=368,340", "--grid", "T_init=283,300"]
+# two of them with a fixed step 30x the diffusive limit: they diverge at step 1 (a result, not a fault)
+COND_GRID_DIVERGING = ["--quick", "--grid", "T_left=368,340", "--grid", "dt=0,2"]
 
 
 @pytest.fixture(scope="module")
@@ -158,7 +160,8 @@ def test_worker_killed_mid_run(tmp_path, cluster):
 
 def test_resume_after_interruption(tmp_path, cluster, capsys):
     out = tmp_path / "resume"
-    proc = _sph("sweep", "conduction-2d", *COND_GRID, "--out", str(out), "--workers", "1", "--no-progress")
+    proc = _sph("sweep", "conduction-2d", *COND_GRID_DIVERGING, "--out", str(out), "--workers", "1",
+                "--no-progress")
 
     def one_done():
         return (out / "runs").is_dir() and any(s and s["state"] == "done" for s in _states(out).values())
@@ -172,13 +175,14 @@ def test_resume_after_interruption(tmp_path, cluster, capsys):
     assert set(pd.read_csv(out / "sweep.csv").run) == done  # the table has what finished
     stamps = {n: (out / "runs" / n / "metrics.json").stat().st_mtime_ns for n in done}
     capsys.readouterr()
-    assert main(["sweep", "conduction-2d", *COND_GRID, "--out", str(out), "--scheduler", cluster,
+    assert main(["sweep", "conduction-2d", *COND_GRID_DIVERGING, "--out", str(out), "--scheduler", cluster,
                  "--no-progress"]) == 0
     log = capsys.readouterr().out
     assert f"{len(done)} reused" in log and f"{4 - len(done)} to compute" in log, log
     table = pd.read_csv(out / "sweep.csv")
-    assert len(table) == 4 and (table.status == "ok").all()
-    assert set(table.run[table.attempts == 0]) == done
+    assert len(table) == 4 and list(table.status) == ["ok", "diverged", "ok", "diverged"], table
+    assert table.reason[table.status == "diverged"].str.contains("step 1").all()
+    assert set(table.run[table.attempts == 0]) == done and (table.attempts <= 1).all()  # diverged: not retried
     assert {n: (out / "runs" / n / "metrics.json").stat().st_mtime_ns for n in done} == stamps  # never redone
     print(f"resume: {len(done)} reused, {4 - len(done)} computed")
 
