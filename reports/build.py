@@ -293,7 +293,7 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
     matplotlib.use("Agg")
     from cases import case_names, get_case
     from sph.config import ConfigError
-    from sph.sweep import RunCache
+    from sph.sweep import RunCache, code_version
 
     t_start = time.perf_counter()
     out_dir = Path(out_dir)
@@ -311,9 +311,10 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
     mode = "quick" if quick else "full"
     tasks = _plan(names, quick, sweeps, maps, out_dir)
     jobs = jobs or min(os.cpu_count() or 1, len(tasks))
-    cache = RunCache(out_dir / "runs")
-    if fresh:
-        cache.clear()
+    cache = RunCache(out_dir / "runs" / code_version())
+    for old in (out_dir / "runs").glob("*"):  # results of other code versions can never be reused
+        if old != cache.folder or fresh:
+            shutil.rmtree(old, ignore_errors=True)
     try:
         results, used = _execute(tasks, jobs, progress, scheduler, cache)
     except ConfigError as e:  # no scheduler at that address

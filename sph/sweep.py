@@ -12,8 +12,9 @@ scheduler file) the user's cluster (``dask scheduler`` + ``dask worker``, dask-j
 SLURM, ...).  Workers must import this same code and see ``DIR`` (a shared file system).
 
 Faults.  A task whose worker dies (killed, out of memory, node lost) is resubmitted, at most
-``retries`` times, then recorded as failed with the reason; a run that raises is failed at
-once (it would raise again).  A diverged run is a result (status ``diverged``), not a
+``retries`` times, then recorded as failed with the reason (the local cluster fails such a
+task at once, ``allowed-failures`` 0, so that the count is ours; a user's scheduler first
+applies its own, 3 by default); a run that raises is failed at once (it would raise again).  A diverged run is a result (status ``diverged``), not a
 failure.  A finished run leaves ``sweep.json`` (``state: done`` and its key) in its folder, so
 the same command again reuses it and computes only what is missing or failed.  A run's key is
 a hash of the case, its validated configuration and the code version (:func:`code_version`,
@@ -178,7 +179,8 @@ def read_state(folder: Path) -> dict | None:
 
 
 class RunCache:
-    """Finished results of the report's runs, one pickle per run key (``DIR/runs/<key>.pkl``).
+    """Finished results of the report's runs, one pickle per run key
+    (``DIR/runs/<code version>/<key>.pkl``).
 
     A pickle, not JSON, because a main run carries its CaseResult (series, arrays) to the plots.
     Written by the client as each result arrives, so an interrupted report keeps what finished.
@@ -197,9 +199,6 @@ class RunCache:
     def put(self, key: str, obj) -> None:
         self.folder.mkdir(parents=True, exist_ok=True)
         _atomic_write(self.folder / f"{key}.pkl", pickle.dumps(obj))
-
-    def clear(self) -> None:
-        shutil.rmtree(self.folder, ignore_errors=True)
 
 
 # ------------------------------------------------------------------------------ workers

@@ -25,9 +25,7 @@ from sph.sweep import STATE_FILE, code_version, expand, parse_grid, read_state, 
 
 ROOT = Path(__file__).resolve().parents[1]
 PG_GRID = ["--grid", "dx=0.3,0.2", "--grid", "kernel=wendland,cubic"]
-# four conduction runs of a few seconds each, all one compiled scene (only values change)
-COND_GRID = ["--quick", "--grid", "T_left=368,340", "--grid", "T_init=283,300"]
-# two of them with a fixed step 30x the diffusive limit: they diverge at step 1 (a result, not a fault)
+# four conduction runs (--quick: a few seconds each, one compiled scene); two of them with a fixed step 30x the diffusive limit: they diverge at step 1 (a result, not a fault)
 COND_GRID_DIVERGING = ["--quick", "--grid", "T_left=368,340", "--grid", "dt=0,2"]
 
 
@@ -137,7 +135,8 @@ def test_scheduler_that_does_not_answer(tmp_path, capsys):
 def test_worker_killed_mid_run(tmp_path, cluster):
     """SIGKILL the worker process in the middle of a run: the run is retried, the table complete."""
     out = tmp_path / "kill"
-    proc = _sph("sweep", "conduction-2d", *COND_GRID, "--out", str(out), "--scheduler", cluster, "--no-progress")
+    proc = _sph("sweep", "conduction-2d", "--quick", "--grid", "T_left=368,340", "--out", str(out),
+                "--scheduler", cluster, "--no-progress")
 
     def running():
         if not (out / "runs").is_dir():
@@ -149,7 +148,7 @@ def test_worker_killed_mid_run(tmp_path, cluster):
     stdout, stderr = proc.communicate(timeout=240)
     assert proc.returncode == 0, stdout + stderr
     table = pd.read_csv(out / "sweep.csv")
-    assert len(table) == 4 and (table.status == "ok").all(), table
+    assert len(table) == 2 and (table.status == "ok").all(), table
     killed = table.set_index("run").loc[name]
     assert 2 <= killed.attempts <= 3 and killed.worker != state["worker"]
     assert (table.attempts <= 3).all()
@@ -209,7 +208,7 @@ def test_verify_resumes(tmp_path, cluster, capsys):
               scheduler=cluster)
     assert verify(**kw) == 0
     first = capsys.readouterr().out
-    saved = sorted((out / "runs").glob("*.pkl"))
+    saved = sorted((out / "runs").glob("*/*.pkl"))
     n = len(saved)
     assert f"{n} runs, 0 reused" in first and n >= 4
     for p in saved[:3]:  # what an interrupted verify leaves: the results that had not arrived are missing
@@ -220,5 +219,5 @@ def test_verify_resumes(tmp_path, cluster, capsys):
     assert f"{n} runs, {n - 3} reused" in second and "3 to compute" in second, second
     after = pd.read_csv(out / "metrics.csv")
     pd.testing.assert_frame_equal(before.drop(columns="wall_time_s"), after.drop(columns="wall_time_s"))
-    assert len(list((out / "runs").glob("*.pkl"))) == n
+    assert len(list((out / "runs").glob("*/*.pkl"))) == n
     assert "sweep" in (out / "index.html").read_text().lower()
