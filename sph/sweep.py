@@ -516,6 +516,10 @@ def sweep(case: str, grid_items, sets=(), out: Path | None = None, quick: bool =
         raise ConfigError(f"--threads must be >= 1, got {threads}")
     if retries < 0:
         raise ConfigError(f"--retries must be >= 0, got {retries}")
+    if workers < 0:
+        raise ConfigError(f"--workers must be >= 0, got {workers}")
+    if not connect_timeout > 0:
+        raise ConfigError(f"--connect-timeout must be > 0, got {connect_timeout:g}")
     out = Path(out) if out else Path("out") / f"sweep-{case}"
     runs_dir = out / "runs"
     keys = list(runs[0].params) if runs else []
