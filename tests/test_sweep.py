@@ -109,8 +109,8 @@ def test_bad_combination_refused_before_anything(tmp_path, capsys):
     assert not out.exists()
     for argv, word in ((["--grid", "nope=1,2"], "nope"), (["--grid", "dx=0.3,0.30"], "same run"),
                        (["--grid", "dx=0.3", "--set", "dx=0.2"], "both"), (["--grid", "dx="], "empty"),
-                       (["--grid", "kernel=wendland,spline"], "kernel"), (["--grid", "dx=0.3", "--workers", "-1"],
-                                                                            "--workers")):
+                       (["--grid", "kernel=wendland,spline"], "kernel"),
+                       (["--grid", "dx=0.3", "--workers", "-1"], "--workers")):
         assert main(["sweep", "pressure-gradient", *argv, "--out", str(out)]) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and word in err, err
