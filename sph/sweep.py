@@ -18,8 +18,8 @@ applies its own, 3 by default); a run that raises is failed at once (it would ra
 failure.  A finished run leaves ``sweep.json`` (``state: done`` and its key) in its folder, so
 the same command again reuses it and computes only what is missing or failed.  A run's key is
 a hash of the case, its validated configuration and the code version (:func:`code_version`,
-a hash of the sources and data of ``sph/``, ``cases/`` and ``reference/``): change any of
-them and the run is computed afresh.
+a hash of the sources and data of ``sph/``, ``cases/`` and ``reference/`` and of the
+numerical libraries' versions): change any of them and the run is computed afresh.
 """
 from __future__ import annotations
 
@@ -54,11 +54,20 @@ class SchedulerError(ConfigError):
 # ------------------------------------------------------------------------------ identity
 @lru_cache(maxsize=None)
 def code_version() -> str:
-    """sph version + a hash of every source and data file under sph/, cases/ and reference/."""
+    """sph version + a hash of every source and data file under sph/, cases/ and reference/,
+    and of the Python and numerical libraries' versions (a new numba may round differently)."""
+    import platform
+    from importlib import metadata
+
     from . import __version__
 
     root = Path(__file__).resolve().parent.parent
-    h = hashlib.sha1()
+    h = hashlib.sha1(platform.python_version().encode())
+    for dist in ("numpy", "numba", "scipy", "pandas", "fipy", "scikit-fem"):
+        try:
+            h.update(f"{dist}={metadata.version(dist)}".encode())
+        except metadata.PackageNotFoundError:
+            h.update(f"{dist}=none".encode())
     for folder in ("sph", "cases", "reference"):
         base = root / folder
         for p in sorted(base.rglob("*")) if base.is_dir() else ():
