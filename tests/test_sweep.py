@@ -24,7 +24,8 @@ from sph.cli import main
 from sph.sweep import STATE_FILE, code_version, expand, parse_grid, read_state, run_key
 
 ROOT = Path(__file__).resolve().parents[1]
-PG_GRID = ["--grid", "dx=0.3,0.2", "--grid", "kernel=wendland,cubic"]
+# h/dx, not the kernel: a second kernel is a second compilation in every worker
+PG_GRID = ["--grid", "dx=0.3,0.2", "--grid", "h_factor=2.0,1.6"]
 # four conduction runs (--quick: a few seconds each, one compiled scene); two of them with a fixed step 30x the diffusive limit: they diverge at step 1 (a result, not a fault)
 COND_GRID_DIVERGING = ["--quick", "--grid", "T_left=368,340", "--grid", "dt=0,2"]
 
@@ -77,16 +78,16 @@ def test_sweep_2x2_equals_single_runs(tmp_path, capsys):
     log = capsys.readouterr()
     assert "LocalCluster, 2 worker processes" in log.out and "dashboard" in log.out
     table = pd.read_csv(out / "sweep.csv")
-    assert sorted(zip(table.dx, table.kernel)) == sorted((d, k) for d in (0.3, 0.2) for k in ("wendland", "cubic"))
-    assert list(table.columns[:3]) == ["dx", "kernel", "status"]
+    assert sorted(zip(table.dx, table.h_factor)) == sorted((d, k) for d in (0.3, 0.2) for k in (2.0, 1.6))
+    assert list(table.columns[:3]) == ["dx", "h_factor", "status"]
     assert (table.status == "ok").all() and (table.attempts == 1).all()
     assert table.worker.str.startswith("tcp://127.0.0.1:").all()
     pq = pd.read_parquet(out / "sweep.parquet")
     assert list(pq.columns) == list(table.columns) and list(pq.run) == list(table.run)
     assert list(pq.rel_error_interior_plain) == pytest.approx(list(table.rel_error_interior_plain), rel=1e-9)
     for row in table.itertuples():
-        single = tmp_path / f"single-{row.dx}-{row.kernel}"
-        assert main(["run", "pressure-gradient", "--set", f"dx={row.dx}", "--set", f"kernel={row.kernel}",
+        single = tmp_path / f"single-{row.dx}-{row.h_factor}"
+        assert main(["run", "pressure-gradient", "--set", f"dx={row.dx}", "--set", f"h_factor={row.h_factor}",
                      "--out", str(single), "--no-progress"]) == 0
         folder = out / "runs" / row.run
         assert _metrics(folder) == _metrics(single)  # bit for bit: same code, one thread each
