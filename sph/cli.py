@@ -6,6 +6,7 @@ any computing); 3 the run diverged (metrics.json is still written).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 
@@ -88,13 +89,14 @@ def cmd_verify(args) -> int:
 
     cases = [c.strip() for c in args.cases.split(",")] if args.cases else None
     try:
-        return verify(out_dir=Path(args.out), quick=args.quick, cases=cases, jobs=args.jobs,
-                      thresholds=args.thresholds, sweeps=not args.no_sweeps, maps=not args.no_maps,
-                      scheduler=args.scheduler, fresh=args.fresh)
-    except KeyboardInterrupt:
+        with _sigterm_as_interrupt():
+            return verify(out_dir=Path(args.out), quick=args.quick, cases=cases, jobs=args.jobs,
+                          thresholds=args.thresholds, sweeps=not args.no_sweeps, maps=not args.no_maps,
+                          scheduler=args.scheduler, fresh=args.fresh)
+    except KeyboardInterrupt as e:
         print(f"sph verify: interrupted; the runs that finished are kept in {Path(args.out) / 'runs'}, "
               "the same command resumes", file=sys.stderr)
-        return 130
+        return _interrupt_code(e)
 
 
 def cmd_bench(args) -> int:
@@ -160,31 +162,21 @@ def cmd_sweep(args) -> int:
     """The grid's runs on Dask (sph/sweep.py); exit 0 when every run has a result (ok or
     diverged), 1 when some failed, 2 on bad input, 130/143 when interrupted (the same command
     then resumes)."""
-    import signal
-
     from sph.config import ConfigError
     from sph.sweep import sweep
 
-    class _Terminated(KeyboardInterrupt):
-        pass
-
-    def _on_term(signum, frame):
-        raise _Terminated()
-
-    previous = signal.signal(signal.SIGTERM, _on_term)
     out = Path(args.out) if args.out else Path("out") / f"sweep-{args.case}"
     try:
-        res = sweep(args.case, args.grid, args.set, out, quick=args.quick, scheduler=args.scheduler,
-                    workers=args.workers, threads=args.threads, retries=args.retries, fresh=args.fresh,
-                    progress=not args.no_progress, connect_timeout=args.connect_timeout)
+        with _sigterm_as_interrupt():
+            res = sweep(args.case, args.grid, args.set, out, quick=args.quick, scheduler=args.scheduler,
+                        workers=args.workers, threads=args.threads, retries=args.retries, fresh=args.fresh,
+                        progress=not args.no_progress, connect_timeout=args.connect_timeout)
     except ConfigError as e:
         return _fail(str(e))
     except KeyboardInterrupt as e:
         print(f"sph sweep: interrupted; the runs that finished are kept in {out} (sweep.csv, runs/), "
               "the same command resumes", file=sys.stderr)
-        return 143 if isinstance(e, _Terminated) else 130
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+        return _interrupt_code(e)
     n = len(res["rows"])
     print(f"sweep {args.case}: {n} runs ({res['reused']} reused, {res['computed']} computed, "
           f"{res['failed']} failed) in {res['wall_s']:.1f} s -> {', '.join(str(p) for p in res['table'])}")
@@ -192,6 +184,28 @@ def cmd_sweep(args) -> int:
         if r["status"] != "ok":
             print(f"  {r['run']}: {r['status']}: {r.get('reason')}", file=sys.stderr)
     return 1 if res["failed"] else EXIT_OK
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where Ctrl-C would be, so that a cluster is closed and what finished kept."""
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt():
+    import signal
+
+    def on_term(signum, frame):
+        raise _Terminated()
+
+    previous = signal.signal(signal.SIGTERM, on_term)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _interrupt_code(e: KeyboardInterrupt) -> int:
+    return 143 if isinstance(e, _Terminated) else 130
 
 
 def _sweep_command(sub) -> None:
