@@ -50,7 +50,6 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-import pandas as pd
 
 from sph.config import ConfigError, apply_overrides, param, validate
 
@@ -407,6 +406,8 @@ def measure_iso(points: np.ndarray, dx: float) -> dict:
 
 
 def measure_dam_break(reader, cfg, foam: FoamCase) -> tuple[dict, dict]:
+    import pandas as pd
+
     from cases._dam_break import compare
 
     rows = []
@@ -461,6 +462,8 @@ def conduction_case(cfg, opts: FoamOptions) -> FoamCase:
 
 
 def measure_conduction(reader, cfg, foam: FoamCase) -> tuple[dict, dict]:
+    import pandas as pd
+
     from cases._conduction import reference
     from reference.analytic import slab_conduction
 
@@ -602,6 +605,8 @@ def stored_runs(case: str, root: Path = DATA_DIR) -> list[dict]:
 
 
 def _load_run(d: Path) -> dict:
+    import pandas as pd
+
     return {"metrics": json.loads((d / "metrics.json").read_text()),
             "series": {p.name: pd.read_csv(p) for p in sorted(d.glob("*.csv"))}}
 

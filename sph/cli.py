@@ -97,6 +97,22 @@ def cmd_bench(args) -> int:
     return bench_main(args)
 
 
+# ---- sph openfoam (issue 19): a case's scene run in OpenFOAM, see reference/openfoam.py
+def cmd_openfoam(args) -> int:
+    from reference.openfoam import main_args
+
+    return main_args(args)
+
+
+def _add_openfoam(sub) -> None:
+    from reference.openfoam import add_arguments
+
+    o = sub.add_parser("openfoam", help="run a case's scene in OpenFOAM (interFoam, laplacianFoam) and measure it")
+    add_arguments(o)
+    o.set_defaults(func=cmd_openfoam)
+# ---- end sph openfoam
+
+
 def make_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="sph", description="SPH verification workbench")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -138,6 +154,7 @@ def make_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.add_argument("--scaling", action="store_true", help="also sweep N over 1e4..1e6 and threads 1..max")
     b.set_defaults(func=cmd_bench)
+    _add_openfoam(sub)
     return p
 
 
