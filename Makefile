@@ -32,3 +32,12 @@ bench: $(STAMP)
 
 clean:
 	rm -rf reports/build out .pytest_cache $${XDG_CACHE_HOME:-$$HOME/.cache}/sph-workbench
+
+# OpenFOAM side by side (issue 19): Debian's openfoam package (root: apt-get), then the stored
+# results of reference/data/openfoam/ regenerated, one run at a time (OpenFOAM and SPH serial).
+OPENFOAM_RUNS = "dam-break-2d --set n_across=20" "dam-break-2d --set n_across=40" "dam-break-2d --set n_across=80" \
+                "conduction-2d --set dx=0.004" "conduction-2d --set dx=0.002" "conduction-2d --set dx=0.001"
+.PHONY: openfoam
+openfoam: $(STAMP)
+	test -f /usr/share/openfoam/etc/bashrc || (apt-get update && apt-get install -y openfoam)
+	for run in $(OPENFOAM_RUNS); do NUMBA_NUM_THREADS=1 $(PY) -m sph openfoam $$run --store --with-sph --no-progress || exit 1; done

@@ -117,6 +117,63 @@ def foam_file(cls: str, obj: str, body: dict) -> str:
             + foam_body({"FoamFile": head}) + "\n" + foam_body(body))
 
 
+_TOKEN = re.compile(r'"[^"]*"|[(){};\[\]]|[^\s(){};\[\]]+')
+
+
+def read_foam(text: str) -> dict:
+    """An OpenFOAM dictionary file (ours, or one OpenFOAM wrote, e.g. polyMesh/boundary) as data.
+
+    ``key value;`` -> number, word, or a list of them; ``key { ... }`` -> dict; ``( ... )`` and
+    ``[ ... ]`` -> lists, in which ``name { ... }`` becomes ``{name: {...}}``.  A bare top-level
+    list with a count (``5 ( ... )``, as in polyMesh/boundary) is stored under its count.
+    Enough of the format for checking case files; not a full OpenFOAM parser (no macros).
+    """
+    text = re.sub(r"/\*.*?\*/", " ", text, flags=re.S)
+    text = re.sub(r"//[^\n]*", " ", text)
+    toks = _TOKEN.findall(text)
+    d, _ = _entries(toks, 0, None)
+    return d
+
+
+def _atom(tok: str):
+    try:
+        return float(tok)
+    except ValueError:
+        return tok.strip('"')
+
+
+def _entries(toks, i, end):
+    d = {}
+    while i < len(toks) and toks[i] != end:
+        key = toks[i].strip('"')
+        if i + 1 < len(toks) and toks[i + 1] == "{":
+            d[key], i = _entries(toks, i + 2, "}")
+            i += 1
+            continue
+        vals, i = _values(toks, i + 1, (";", end))
+        d[key] = vals[0] if len(vals) == 1 else vals
+        i += 1 if i < len(toks) and toks[i] == ";" else 0
+    return d, i
+
+
+def _values(toks, i, stops):
+    out = []
+    while i < len(toks) and toks[i] not in stops:
+        t = toks[i]
+        if t in "([":
+            inner, i = _values(toks, i + 1, (")" if t == "(" else "]",))
+            out.append(inner)
+            i += 1
+        elif i + 1 < len(toks) and toks[i + 1] == "{":
+            sub, i = _entries(toks, i + 2, "}")
+            out.append({t.strip('"'): sub})
+            i += 1
+        else:
+            out.append(_atom(t))
+            i += 1
+    return out, i
+
+
 @dataclass
 class FoamCase:
     """An OpenFOAM case as data: ``files`` maps a path inside the case to (class, object, body);
@@ -619,6 +676,9 @@ def run_sph_beside(case: str, sets, spacing, out_dir: Path, progress: bool = Tru
     sets = list(sets) + ([f"dx={spacing!r}"] if spacing else [])
     cfg = apply_overrides(mod.Config(), sets, case)
     validate(cfg)
+    # a few steps of the same scene first, untimed: the wall time then excludes Numba's
+    # compilation (or cache load), as `sph bench` does, and compares with OpenFOAM's run alone
+    mod.run(dataclasses.replace(cfg, t_end=1e-4, output_every=1e-4), progress=False)
     res = mod.run(cfg, out_dir=out_dir / "sph", progress=progress)
     res.write(out_dir / "sph")
     return res
@@ -636,6 +696,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--store", action="store_true",
                    help="write into reference/data/openfoam/CASE/SPACING (the report's stored results)")
     p.add_argument("--with-sph", action="store_true", help="also run SPH on the same Config into DIR/sph")
+    p.add_argument("--sph-only", action="store_true",
+                   help="only the SPH run into DIR/sph (no OpenFOAM needed), e.g. to refresh the stored SPH side")
     p.add_argument("--no-progress", action="store_true", help="no progress line")
 
 
@@ -645,7 +707,7 @@ def main_args(args) -> int:
 
     try:
         _, cfg, _, _ = build(args.case, args.set, args.foam, args.spacing)
-        reason = unavailable_reason()
+        reason = None if args.sph_only else unavailable_reason()
         if reason:
             raise ConfigError(reason)
     except ConfigError as e:
@@ -654,6 +716,10 @@ def main_args(args) -> int:
     label = SCENES[args.case].label(cfg)
     out = Path(args.out) if args.out else (DATA_DIR / args.case / label if args.store
                                           else Path("out") / f"{args.case}-openfoam" / label)
+    if args.sph_only:
+        s = run_sph_beside(args.case, args.set, args.spacing, out, not args.no_progress)
+        print(f"{s.case} (SPH): {s.status}, {s.n_particles} particles, {s.wall_time_s:.1f} s -> {out / 'sph'}")
+        return 0 if s.status == "ok" else 3
     work = out if not args.store else Path("out") / f"{args.case}-openfoam" / label
     argv = ["sph", "openfoam", args.case] + [f"--set {s}" for s in args.set] + \
         [f"--foam {s}" for s in args.foam] + ([f"--spacing {args.spacing!r}"] if args.spacing else []) + \
