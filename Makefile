@@ -35,7 +35,7 @@ clean:
 
 # OpenFOAM side by side (issue 19): Debian's openfoam package (root: apt-get), then the stored
 # results of reference/data/openfoam/ regenerated, one run at a time (OpenFOAM and SPH serial).
-OPENFOAM_RUNS = "dam-break-2d --set n_across=20" "dam-break-2d --set n_across=40" "dam-break-2d --set n_across=80" \
+OPENFOAM_RUNS = "dam-break-2d --set n_across=20" "dam-break-2d --set n_across=40" "dam-break-2d --set n_across=60" \
                 "conduction-2d --set dx=0.004" "conduction-2d --set dx=0.002" "conduction-2d --set dx=0.001"
 .PHONY: openfoam
 openfoam: $(STAMP)

@@ -41,6 +41,7 @@ import json
 import math
 import os
 import re
+import resource
 import shlex
 import subprocess
 import sys
@@ -58,6 +59,7 @@ DATA_DIR = Path(__file__).parent / "data" / "openfoam"
 BASHRC_CANDIDATES = ("/usr/share/openfoam/etc/bashrc", "/usr/lib/openfoam/openfoam*/etc/bashrc",
                      "/opt/openfoam*/etc/bashrc", "/opt/OpenFOAM-*/etc/bashrc")
 LOG_TAIL_LINES = 40
+BAR_FORMAT = "{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}]"
 
 
 # ============================================================================ dictionaries
@@ -101,7 +103,8 @@ def foam_body(d: dict, indent: int = 0) -> str:
             items = []
             for x in v:
                 if isinstance(x, Named):
-                    items.append(f"{pad}    {x.name}\n{pad}    {{\n{foam_body(x.body, indent + 2)}{pad}    }}\n")
+                    inner = foam_body(x.body, indent + 2)
+                    items.append(f"{pad}    {x.name}\n{pad}    {{\n{inner}{pad}    }}\n")
                 else:
                     items.append(f"{pad}    {foam_value(x)}\n")
             out.append(f"{pad}{key}\n{pad}(\n{''.join(items)}{pad});\n")
@@ -213,7 +216,7 @@ def box_mesh(lengths, cells, patches: dict) -> dict:
     named = [f for _, faces in patches.values() for f in faces]
     if sorted(named) != sorted(HEX_FACES):
         raise ValueError(f"box_mesh: patches must name each face of {sorted(HEX_FACES)} once, got {named}")
-    verts = [(0, 0, 0), (lx, 0, 0), (lx, ly, 0), (0, ly, 0), (0, 0, lz), (lx, 0, lz), (lx, ly, lz), (0, ly, lz)]
+    verts = [(x, y, z) for z in (0, lz) for x, y in ((0, 0), (lx, 0), (lx, ly), (0, ly))]
     return {"scale": 1.0,
             "vertices": [Raw(foam_value(tuple(float(c) for c in v))) for v in verts],
             "blocks": [Raw(f"hex (0 1 2 3 4 5 6 7) {foam_value(tuple(int(n) for n in cells))} "
@@ -250,12 +253,14 @@ class FoamOptions:
 
     walls: str = param("noSlip", choices=("noSlip", "slip"),
                        help="dam break: wall velocity condition (noSlip with water's viscosity, or slip)")
-    sigma: float = param(0.0, nonnegative=True, help="dam break: surface tension [N/m] (0: the SPH scene has none)")
+    sigma: float = param(0.0, nonnegative=True,
+                         help="dam break: surface tension [N/m] (0: the SPH scene has none)")
     nu_water: float = param(1e-6, positive=True, help="dam break: water kinematic viscosity [m^2/s]")
     rho_air: float = param(1.0, positive=True, help="dam break: air density [kg/m^3]")
     nu_air: float = param(1.48e-5, positive=True, help="dam break: air kinematic viscosity [m^2/s]")
     max_co: float = param(0.5, positive=True, max=1.0, help="dam break: largest Courant number (adaptive dt)")
-    steps_per_output: int = param(0, min=0, help="conduction: time steps per output interval (0 = cells along x)")
+    steps_per_output: int = param(0, min=0,
+                                  help="conduction: time steps per output interval (0 = cells along x)")
 
     def check(self) -> None:
         """No cross-field rules."""
@@ -313,20 +318,27 @@ def openfoam_version() -> str:
 _TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 
 
+def _children_cpu_s() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def run_tool(argv: list, case_dir: Path, env: dict, end_time: float | None = None,
-             progress: bool = True) -> tuple[int, float, int]:
+             progress: bool = True) -> tuple[int, float, float, int]:
     """Run one OpenFOAM command in ``case_dir``, its output kept in ``log.<command>``.
 
     With ``end_time`` (the solver) a progress line follows the ``Time = t`` lines it prints.
-    Returns (exit code, wall time [s], number of time steps seen).
+    Returns (exit code, wall time [s], CPU time [s], number of time steps seen).  The CPU time
+    is what a quiet core would take; on a shared machine the wall time is longer.
     """
     from tqdm import tqdm
 
     log = case_dir / f"log.{argv[0]}"
+    cpu0 = _children_cpu_s()
     t0 = time.perf_counter()
     steps = 0
     bar = tqdm(total=end_time, unit="s", desc=argv[0], disable=not progress or end_time is None,
-               leave=False, bar_format="{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}]")
+               leave=False, bar_format=BAR_FORMAT)
     with open(log, "w") as fh:
         proc = subprocess.Popen(argv, cwd=case_dir, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 text=True, bufsize=1)
@@ -339,7 +351,7 @@ def run_tool(argv: list, case_dir: Path, env: dict, end_time: float | None = Non
                 bar.refresh()
         rc = proc.wait()
     bar.close()
-    return rc, time.perf_counter() - t0, steps
+    return rc, time.perf_counter() - t0, _children_cpu_s() - cpu0, steps
 
 
 def log_tail(path: Path, n: int = LOG_TAIL_LINES) -> str:
@@ -411,7 +423,8 @@ def dam_break_case(cfg, opts: FoamOptions) -> FoamCase:
     control = control_dict("interFoam", cfg.t_end, 0.1 * opts.max_co * dx / v_scale, cfg.output_every,
                            adjustTimeStep="yes", maxCo=opts.max_co, maxAlphaCo=opts.max_co, maxDeltaT=1.0)
     schemes = {"ddtSchemes": {"default": "Euler"}, "gradSchemes": {"default": "Gauss linear"},
-               "divSchemes": {"div(rhoPhi,U)": "Gauss linearUpwind grad(U)", "div(phi,alpha)": "Gauss vanLeer",
+               "divSchemes": {"div(rhoPhi,U)": "Gauss linearUpwind grad(U)",
+                              "div(phi,alpha)": "Gauss vanLeer",
                               "div(phirb,alpha)": "Gauss linear",
                               "div(((rho*nuEff)*dev2(T(grad(U)))))": "Gauss linear"},
                "laplacianSchemes": {"default": "Gauss linear corrected"},
@@ -426,7 +439,8 @@ def dam_break_case(cfg, opts: FoamOptions) -> FoamCase:
         "U": {"solver": "smoothSolver", "smoother": "symGaussSeidel", "tolerance": 1e-6, "relTol": 0}},
         "PIMPLE": {"momentumPredictor": "no", "nOuterCorrectors": 1, "nCorrectors": 3,
                    "nNonOrthogonalCorrectors": 0}}
-    files = {"system/blockMeshDict": ("dictionary", box_mesh((cfg.tank_length, top, dx), (nx, ny, 1), patches)),
+    mesh = box_mesh((cfg.tank_length, top, dx), (nx, ny, 1), patches)
+    files = {"system/blockMeshDict": ("dictionary", mesh),
              "system/setFieldsDict": ("dictionary", set_fields),
              "system/controlDict": ("dictionary", control),
              "system/fvSchemes": ("dictionary", schemes),
@@ -481,7 +495,7 @@ def measure_dam_break(reader, cfg, foam: FoamCase) -> tuple[dict, dict]:
     s = math.sqrt(2.0 * cfg.g / cfg.a)
     T_wall = float(front.t[hit].iloc[0]) * s if hit.any() else math.inf
     metrics = {"water_area_initial": vol0, "water_area_column": cfg.a * cfg.height,
-               "water_area_drift": float(np.max(np.abs(front.water_area - vol0)) / vol0) if vol0 else math.nan,
+               "water_area_drift": float(np.max(np.abs(front.water_area - vol0)) / vol0),
                "T_end": float(front.t.iloc[-1]) * s if len(front) else math.nan,
                "T_front_at_far_wall": T_wall if math.isfinite(T_wall) else -1.0}
     if len(front) > 1 and abs(cfg.height / (2.0 * cfg.a) - 1.0) < 1e-9:
@@ -563,13 +577,26 @@ class Scene:
     resolve: Callable          # the case Config -> the config the writer reads
     label: Callable            # resolved config -> spacing folder name, e.g. "a_over_20"
     spacing: Callable          # resolved config -> mesh spacing [m]
+    # work the SPH case does besides SPH (its reference solve), done untimed before the SPH run
+    # so that a cache serves it and the SPH cost is SPH's alone
+    sph_untimed: Callable | None = None
+
+
+def _prime_conduction_reference(cfg) -> None:
+    """The FiPy solution at exactly the output times ``Simulation.run`` lands on (t = 0, every
+    interval, t_end), cached by ``cases._conduction.reference``."""
+    from cases._conduction import reference
+
+    x = (np.arange(cfg.n_columns) + 0.5) * cfg.spacing
+    reference(cfg, x, np.r_[0.0, cfg.output_times()])
 
 
 SCENES = {
     "dam-break-2d": Scene(dam_break_case, measure_dam_break, lambda c: c.resolved(),
                           lambda r: f"a_over_{round(r.a / r.dx)}", lambda r: r.dx),
     "conduction-2d": Scene(conduction_case, measure_conduction, lambda c: c,
-                           lambda r: f"length_over_{r.n_columns}", lambda r: r.spacing),
+                           lambda r: f"length_over_{r.n_columns}", lambda r: r.spacing,
+                           sph_untimed=_prime_conduction_reference),
 }
 
 
@@ -617,11 +644,12 @@ def run_case(case: str, sets=(), foam_sets=(), spacing=None, out_dir=None, progr
         shutil.rmtree(case_dir)
     foam.write(case_dir)
     env = foam_environment()
-    t_all, status, why, n_steps, solver_s = 0.0, "ok", None, 0, 0.0
+    t_all, cpu_all, status, why, n_steps, solver_s = 0.0, 0.0, "ok", None, 0, 0.0
     for argv in foam.commands:
         is_solver = argv[0] == foam.solver
-        rc, wall, steps = run_tool(argv, case_dir, env, foam.end_time if is_solver else None, progress)
+        rc, wall, cpu, steps = run_tool(argv, case_dir, env, foam.end_time if is_solver else None, progress)
         t_all += wall
+        cpu_all += cpu
         if is_solver:
             n_steps, solver_s = steps, wall
         if rc != 0:
@@ -630,8 +658,8 @@ def run_case(case: str, sets=(), foam_sets=(), spacing=None, out_dir=None, progr
             break
     t_read = time.perf_counter()
     metrics, series = scene.measure(open_reader(case_dir), cfg, foam) if status == "ok" else ({}, {})
-    metrics.update(n_cells=foam.n_cells, spacing=scene.spacing(cfg), solver_wall_time_s=solver_s,
-                   readback_s=time.perf_counter() - t_read)
+    metrics.update(n_cells=foam.n_cells, spacing=scene.spacing(cfg), cpu_time_s=cpu_all,
+                   solver_wall_time_s=solver_s, readback_s=time.perf_counter() - t_read)
     params = config_params(cfg, **{f"foam_{k}": v for k, v in dataclasses.asdict(opts).items()})
     res = CaseResult(mod.NAME + SUFFIX, status, params, foam.n_cells, n_steps, t_all, metrics, series, why,
                      backend="openfoam")
@@ -653,8 +681,8 @@ def stored_runs(case: str, root: Path = DATA_DIR) -> list[dict]:
     for d in sorted((root / case).glob("*/metrics.json")):
         d = d.parent
         run = {"label": d.name, "openfoam": _load_run(d)}
-        run["provenance"] = json.loads((d / "provenance.json").read_text()) if (d / "provenance.json").exists() \
-            else {}
+        prov = d / "provenance.json"
+        run["provenance"] = json.loads(prov.read_text()) if prov.exists() else {}
         if (d / "sph" / "metrics.json").exists():
             run["sph"] = _load_run(d / "sph")
         out.append(run)
@@ -679,7 +707,11 @@ def run_sph_beside(case: str, sets, spacing, out_dir: Path, progress: bool = Tru
     # a few steps of the same scene first, untimed: the wall time then excludes Numba's
     # compilation (or cache load), as `sph bench` does, and compares with OpenFOAM's run alone
     mod.run(dataclasses.replace(cfg, t_end=1e-4, output_every=1e-4), progress=False)
+    if SCENES[case].sph_untimed is not None:
+        SCENES[case].sph_untimed(cfg)
+    cpu0 = time.process_time()    # NUMBA_NUM_THREADS=1: the process's CPU time is the run's
     res = mod.run(cfg, out_dir=out_dir / "sph", progress=progress)
+    res.metrics["cpu_time_s"] = time.process_time() - cpu0
     res.write(out_dir / "sph")
     return res
 
@@ -688,21 +720,22 @@ def run_sph_beside(case: str, sets, spacing, out_dir: Path, progress: bool = Tru
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("case", help=f"one of: {', '.join(supported())}")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="a parameter of the case's Config (as for `sph run`); dx/n_across set the mesh spacing")
+                   help="a parameter of the case's Config (as for `sph run`); dx/n_across: the mesh spacing")
     p.add_argument("--foam", action="append", default=[], metavar="KEY=VALUE",
-                   help="an OpenFOAM-side option: " + ", ".join(f.name for f in dataclasses.fields(FoamOptions)))
+                   help="an OpenFOAM-side option: "
+                   + ", ".join(f.name for f in dataclasses.fields(FoamOptions)))
     p.add_argument("--spacing", type=float, metavar="DX", help="mesh spacing [m] (the same as --set dx=DX)")
     p.add_argument("--out", metavar="DIR", help="results folder (default out/CASE-openfoam/SPACING)")
     p.add_argument("--store", action="store_true",
                    help="write into reference/data/openfoam/CASE/SPACING (the report's stored results)")
     p.add_argument("--with-sph", action="store_true", help="also run SPH on the same Config into DIR/sph")
     p.add_argument("--sph-only", action="store_true",
-                   help="only the SPH run into DIR/sph (no OpenFOAM needed), e.g. to refresh the stored SPH side")
+                   help="only the SPH run into DIR/sph (no OpenFOAM needed): refreshes the stored SPH side")
     p.add_argument("--no-progress", action="store_true", help="no progress line")
 
 
 def main_args(args) -> int:
-    """`sph openfoam` / `python -m reference.openfoam`: exit 0 ok, 2 bad input or no OpenFOAM, 3 failed run."""
+    """`sph openfoam` / `python -m reference.openfoam`: exit 0 ok, 2 bad input or no OpenFOAM, 3 failed."""
     import shutil
 
     try:
@@ -717,9 +750,7 @@ def main_args(args) -> int:
     out = Path(args.out) if args.out else (DATA_DIR / args.case / label if args.store
                                           else Path("out") / f"{args.case}-openfoam" / label)
     if args.sph_only:
-        s = run_sph_beside(args.case, args.set, args.spacing, out, not args.no_progress)
-        print(f"{s.case} (SPH): {s.status}, {s.n_particles} particles, {s.wall_time_s:.1f} s -> {out / 'sph'}")
-        return 0 if s.status == "ok" else 3
+        return _sph_beside_cli(args, out)
     work = out if not args.store else Path("out") / f"{args.case}-openfoam" / label
     argv = ["sph", "openfoam", args.case] + [f"--set {s}" for s in args.set] + \
         [f"--foam {s}" for s in args.foam] + ([f"--spacing {args.spacing!r}"] if args.spacing else []) + \
@@ -739,9 +770,14 @@ def main_args(args) -> int:
         if isinstance(v, float):
             print(f"  {k:30s} {v:.6g}")
     if args.with_sph:
-        s = run_sph_beside(args.case, args.set, args.spacing, out, not args.no_progress)
-        print(f"{s.case} (SPH): {s.status}, {s.n_particles} particles, {s.wall_time_s:.1f} s -> {out / 'sph'}")
+        return _sph_beside_cli(args, out)
     return 0
+
+
+def _sph_beside_cli(args, out: Path) -> int:
+    s = run_sph_beside(args.case, args.set, args.spacing, out, not args.no_progress)
+    print(f"{s.case} (SPH): {s.status}, {s.n_particles} particles, {s.wall_time_s:.1f} s -> {out / 'sph'}")
+    return 0 if s.status == "ok" else 3
 
 
 def main(argv=None) -> int:

@@ -17,22 +17,26 @@ from pathlib import Path
 
 from reference import openfoam as of
 
-CODES = {"openfoam": dict(label="OpenFOAM", marker="o", ls="-"), "sph": dict(label="SPH", marker="s", ls="--")}
+CODES = {"openfoam": dict(label="OpenFOAM", marker="o", ls="-"),
+         "sph": dict(label="SPH", marker="s", ls="--")}
 
 # per case: the errors charted against wall time (metric -> legend text), and the profile plot
 ERRORS = {
-    "dam-break-2d": {"front_rel_error_ko": "front vs Koshizuka & Oka", "front_rel_error_mm": "front vs Martin & Moyce",
+    "dam-break-2d": {"front_rel_error_ko": "front vs Koshizuka & Oka",
+                     "front_rel_error_mm": "front vs Martin & Moyce",
                      "height_rel_error_mm": "height vs Martin & Moyce"},
-    "conduction-2d": {"max_abs_error_K": "max |T - T_FiPy| [K]", "max_abs_error_series_K": "max |T - T_series| [K]"},
+    "conduction-2d": {"max_abs_error_K": "max |T - T_FiPy| [K]",
+                      "max_abs_error_series_K": "max |T - T_series| [K]"},
 }
 TABLE = {
     "dam-break-2d": ("front_rel_error_ko", "front_rel_error_mm", "height_rel_error_mm", "Z_front_T2"),
     "conduction-2d": ("max_abs_error_K", "l2_error_K", "max_abs_error_series_K"),
 }
-INTRO = ("The same scene, written from the case's own Config, run in OpenFOAM (interFoam for the dam break, "
-         "laplacianFoam for conduction) and measured by the case's own functions (the dam-break front and height "
-         "from the alpha.water = 0.5 line), beside SPH at the same spacings. Both run serially on one core; SPH's "
-         "wall time excludes Numba compilation. Stored results of <code>make openfoam</code> (the OpenFOAM version "
+INTRO = ("The same scene, written from the case's own Config, run in OpenFOAM (interFoam for the dam "
+         "break, laplacianFoam for conduction) and measured by the case's own functions (the dam-break front "
+         "and height from the alpha.water = 0.5 line), beside SPH at the same spacings. Both run serially on one "
+         "core; cost is CPU time (the machine was shared, so wall times in the table are longer), SPH's "
+         "without Numba compilation. Stored results of <code>make openfoam</code> (the OpenFOAM version "
          "and command below each table); OpenFOAM is not needed to draw this section.")
 
 
@@ -48,14 +52,16 @@ def _fig_dam_break(runs, ax_front, ax_height):
             a, g = m["params"]["a"], m["params"]["g"]
             color = _color(code, shade)
             lab = f"{style['label']} {run['label'].replace('_over_', '/')}"
-            ax_front.plot(df.t * math.sqrt(2 * g / a), df.x_front / a, style["ls"], color=color, lw=1.2, label=lab)
+            ax_front.plot(df.t * math.sqrt(2 * g / a), df.x_front / a, style["ls"], color=color, lw=1.2,
+                          label=lab)
             ax_height.plot(df.t * math.sqrt(g / a), df.h_left / (2 * a), style["ls"], color=color, lw=1.2)
     ko, mm, mmh = koshizuka_oka_front(), martin_moyce_front(), martin_moyce_height()
     ax_front.plot(ko["T"], ko["Z"], "^", mfc="none", color="k", label="Koshizuka & Oka 1996")
     ax_front.plot(mm["T"], mm["Z"], "o", mfc="none", color="0.4", label="Martin & Moyce 1952")
     ax_height.plot(mmh["tau"], mmh["H"], "o", mfc="none", color="0.4", label="Martin & Moyce 1952")
     ax_front.set(xlabel="T = t sqrt(2g/a)", ylabel="Z = x_front / a", xlim=(0, 3.0), title="surge front")
-    ax_height.set(xlabel="tau = t sqrt(g/a)", ylabel="H = h_left / (2a)", xlim=(0, 2.6), title="height at the wall")
+    ax_height.set(xlabel="tau = t sqrt(g/a)", ylabel="H = h_left / (2a)", xlim=(0, 2.6),
+                  title="height at the wall")
     ax_front.legend(fontsize=7)
     ax_height.legend(fontsize=7)
 
@@ -76,8 +82,8 @@ def _fig_conduction(runs, ax_profile, ax_error):
             if code == "openfoam":
                 ax_profile.plot(g.x / length, g.T_ref, "-", color=f"C{k}", lw=1, label=f"FiPy, t = {t:.3g} s")
             step = max(1, len(g) // 20)
-            ax_profile.plot(g.x.iloc[::step] / length, g.T_sph.iloc[::step], style["marker"], color=f"C{k}", ms=3,
-                            mfc="none", label=style["label"] if k == 0 else None)
+            ax_profile.plot(g.x.iloc[::step] / length, g.T_sph.iloc[::step], style["marker"], color=f"C{k}",
+                            ms=3, mfc="none", label=style["label"] if k == 0 else None)
     ax_profile.set(xlabel="x / length (from the held edge)", ylabel="T [K]",
                    title=f"profiles at {finest['label'].replace('_over_', '/')}")
     ax_profile.legend(fontsize=7)
@@ -109,24 +115,31 @@ def _cost_figure(case, runs, ax):
     """Each error against wall time, one line per code and error, points at the stored spacings."""
     for j, (metric, text) in enumerate(ERRORS[case].items()):
         for code, style in CODES.items():
-            pts = [(r[code]["metrics"]["wall_time_s"], r[code]["metrics"].get(metric), r["label"])
+            pts = [(_cost(r[code]["metrics"]), r[code]["metrics"].get(metric), r["label"])
                    for r in runs if code in r]
             pts = [p for p in pts if p[1] is not None and math.isfinite(p[1]) and p[1] > 0]
             if not pts:
                 continue
             w, e, _ = zip(*pts)
-            ax.loglog(w, e, style["ls"] + style["marker"], color=f"C{j}", mfc="none" if code == "sph" else None,
-                      label=f"{style['label']}: {text}")
+            ax.loglog(w, e, style["ls"] + style["marker"], color=f"C{j}",
+                      mfc="none" if code == "sph" else None, label=f"{style['label']}: {text}")
             for x, y, lab in pts:
-                ax.annotate(lab.split("_over_")[-1], (x, y), textcoords="offset points", xytext=(3, 3), fontsize=6)
-    ax.set(xlabel="wall time [s] (one core)", ylabel="error", title="accuracy against cost (labels: cells across)")
+                ax.annotate(lab.split("_over_")[-1], (x, y), textcoords="offset points", xytext=(3, 3),
+                            fontsize=6)
+    ax.set(xlabel="CPU time [s], one core (the wall time of a quiet core)", ylabel="error",
+           title="accuracy against cost (labels: cells or particles across)")
     ax.legend(fontsize=7)
+
+
+def _cost(m: dict) -> float:
+    """CPU seconds of the run (its wall time on a quiet core); the wall time where not recorded."""
+    return m.get("cpu_time_s") or m["wall_time_s"]
 
 
 def _table(case, runs) -> str:
     cols = TABLE[case]
     head = "".join(f"<th>{html.escape(c)}</th>" for c in ("spacing", "code", "cells / particles", "steps",
-                                                         "wall time [s]") + cols)
+                                                         "wall time [s]", "CPU time [s]") + cols)
     rows = []
     for r in runs:
         for code, style in CODES.items():
@@ -135,7 +148,7 @@ def _table(case, runs) -> str:
             m = r[code]["metrics"]
             vals = "".join(f"<td>{_fmt(m.get(c))}</td>" for c in cols)
             rows.append(f"<tr><td>{html.escape(r['label'])}</td><td>{style['label']}</td><td>{m['n_particles']}</td>"
-                        f"<td>{m['n_steps']}</td><td>{m['wall_time_s']:.3g}</td>{vals}</tr>")
+                        f"<td>{m['n_steps']}</td><td>{m['wall_time_s']:.3g}</td><td>{_cost(m):.3g}</td>{vals}</tr>")
     return f"<table><tr>{head}</tr>{''.join(rows)}</table>"
 
 
@@ -159,7 +172,8 @@ def render(out_dir: Path, fig_dir: Path, root: Path = of.DATA_DIR) -> str:
         runs = of.stored_runs(case, root)
         parts.append(f'<h3 id="{case}-openfoam">{html.escape(case)}</h3>')
         if not runs:
-            parts.append(f'<p class="warn">no stored OpenFOAM results for {case} (run <code>make openfoam</code>)</p>')
+            parts.append(f'<p class="warn">no stored OpenFOAM results for {case} '
+                         '(run <code>make openfoam</code>)</p>')
             continue
         fig, axes = plt.subplots(1, 2, figsize=(11, 4))
         PROFILE_FIGURES[case](runs, *axes)
@@ -176,8 +190,9 @@ def render(out_dir: Path, fig_dir: Path, root: Path = of.DATA_DIR) -> str:
             rel = (fig_dir / name).resolve().relative_to(out_dir.resolve()).as_posix()
             parts.append(f'<img src="{rel}" alt="{case} SPH and OpenFOAM {name.split("_")[-1][:-4]}">')
         parts.append(_table(case, runs))
-        prov = "; ".join(f"{html.escape(r['label'])}: <code>{html.escape(r['provenance'].get('command', '?'))}"
-                         f"</code> ({html.escape(r['provenance'].get('date_utc', '?'))})" for r in runs)
+        prov = "; ".join(f"{html.escape(r['label'])}: <code>{html.escape(p.get('command', '?'))}"
+                         f"</code> ({html.escape(p.get('date_utc', '?'))})"
+                         for r in runs for p in [r['provenance']])
         version = runs[-1]["provenance"].get("openfoam_version", "?")
         parts.append(f'<p class="small">OpenFOAM {html.escape(version)}. {prov}.</p>')
     return "\n".join(parts)

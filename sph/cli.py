@@ -107,7 +107,7 @@ def cmd_openfoam(args) -> int:
 def _add_openfoam(sub) -> None:
     from reference.openfoam import add_arguments
 
-    o = sub.add_parser("openfoam", help="run a case's scene in OpenFOAM (interFoam, laplacianFoam) and measure it")
+    o = sub.add_parser("openfoam", help="run a case's scene in OpenFOAM (interFoam, laplacianFoam)")
     add_arguments(o)
     o.set_defaults(func=cmd_openfoam)
 # ---- end sph openfoam

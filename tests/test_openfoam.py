@@ -155,8 +155,27 @@ def test_stored_results_carry_version_command_and_contract(case, bounds):
         assert r["sph"]["metrics"]["params"]["dx"] == pytest.approx(m["params"]["dx"], rel=1e-12)
     finest = runs[-1]["openfoam"]["metrics"]
     verdicts = check(case + of.SUFFIX, finest, "full", bounds)
-    assert verdicts, f"no bound for {case}{of.SUFFIX} in reports/thresholds.toml"
+    verdicts += check(case + of.SUFFIX + "/stored", stored_figures(runs), "full", bounds)
+    assert len(verdicts) >= 3, f"too few bounds for {case}{of.SUFFIX} in reports/thresholds.toml"
     assert all(v.passed for v in verdicts), [v.line() for v in verdicts if not v.passed]
+
+
+def stored_figures(runs) -> dict:
+    """Figures over all stored spacings: the observed order of each code's main error
+    (polyfit of log error on log spacing) and, for the dam break, the initial water."""
+    out = {}
+    dx = np.log([r["openfoam"]["metrics"]["spacing"] for r in runs])
+    metric = "max_abs_error_K" if "max_abs_error_K" in runs[0]["openfoam"]["metrics"] else None
+    if metric:
+        for code in ("openfoam", "sph"):
+            err = np.log([r[code]["metrics"][metric] for r in runs])
+            out[f"observed_order_{code}"] = float(np.polyfit(dx, err, 1)[0])
+    m = runs[0]["openfoam"]["metrics"]
+    if "water_area_initial" in m:
+        out["water_area_initial_rel_error"] = max(
+            abs(r["openfoam"]["metrics"]["water_area_initial"] / r["openfoam"]["metrics"]["water_area_column"] - 1)
+            for r in runs)
+    return out
 
 
 def test_report_section_draws_from_stored_results(tmp_path):
