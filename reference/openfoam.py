@@ -374,8 +374,7 @@ def open_reader(case_dir: Path):
     import pyvista as pv
 
     reader = pv.POpenFOAMReader(str(Path(case_dir) / "case.foam"))
-    reader.cell_to_point_creation = True
-    reader.enable_all_patch_arrays() if hasattr(reader, "enable_all_patch_arrays") else None
+    reader.cell_to_point_creation = True      # the iso-line is drawn on point data
     return reader
 
 

@@ -70,12 +70,12 @@ def _fig_conduction(runs, ax_profile, ax_error):
     import numpy as np
 
     finest = runs[-1]
+    times = np.unique(finest["openfoam"]["series"]["profiles.csv"].t)      # the output times after t = 0
+    pick = times[np.unique(np.linspace(0, times.size - 1, 4).round().astype(int))]
     for code, style in CODES.items():
         if code not in finest:
             continue
         prof = finest[code]["series"]["profiles.csv"]
-        times = np.unique(prof.t)
-        pick = times[np.unique(np.linspace(0, times.size - 1, 4).round().astype(int))]
         length = finest[code]["metrics"]["params"]["length"]
         for k, t in enumerate(pick):
             g = prof[np.isclose(prof.t, t)]
