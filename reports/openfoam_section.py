@@ -34,8 +34,8 @@ TABLE = {
 }
 INTRO = ("The same scene, written from the case's own Config, run in OpenFOAM (interFoam for the dam "
          "break, laplacianFoam for conduction) and measured by the case's own functions (the dam-break front "
-         "and height from the alpha.water = 0.5 line), beside SPH at the same spacings. Both run serially on one "
-         "core; cost is CPU time (the machine was shared, so wall times in the table are longer), SPH's "
+         "and height from the alpha.water = 0.5 line), beside SPH at the same spacings. Both run serially on "
+         "one core; cost is CPU time (the machine was shared, so wall times in the table are longer), SPH's "
          "without Numba compilation. Stored results of <code>make openfoam</code> (the OpenFOAM version "
          "and command below each table); OpenFOAM is not needed to draw this section.")
 
@@ -99,6 +99,26 @@ def _fig_conduction(runs, ax_profile, ax_error):
 
 
 PROFILE_FIGURES = {"dam-break-2d": _fig_dam_break, "conduction-2d": _fig_conduction}
+
+
+def _convergence_dam_break(runs) -> str:
+    """How much each code's front moves between successive spacings (cases._dam_break)."""
+    from cases._dam_break import front_spacing_differences
+
+    parts = []
+    for code, style in CODES.items():
+        have = [r for r in runs if code in r]
+        if len(have) > 1:
+            m = have[0][code]["metrics"]["params"]
+            d = front_spacing_differences([r[code]["series"]["front.csv"] for r in have], m["a"], m["g"])
+            steps = ", ".join(f"{x:.3g}" for x in d)
+            parts.append(f"{style['label']} {steps}")
+    labels = " → ".join(r["label"].replace("_over_", "/") for r in runs)
+    return (f"<p>Front change between successive spacings ({labels}), mean |ΔZ| over T ≤ 2.5: "
+            f"{'; '.join(parts)}.</p>")
+
+
+NOTES = {"dam-break-2d": _convergence_dam_break}
 
 
 def _shades(n):
@@ -190,6 +210,8 @@ def render(out_dir: Path, fig_dir: Path, root: Path = of.DATA_DIR) -> str:
             rel = (fig_dir / name).resolve().relative_to(out_dir.resolve()).as_posix()
             parts.append(f'<img src="{rel}" alt="{case} SPH and OpenFOAM {name.split("_")[-1][:-4]}">')
         parts.append(_table(case, runs))
+        if case in NOTES:
+            parts.append(NOTES[case](runs))
         prov = "; ".join(f"{html.escape(r['label'])}: <code>{html.escape(p.get('command', '?'))}"
                          f"</code> ({html.escape(p.get('date_utc', '?'))})"
                          for r in runs for p in [r['provenance']])

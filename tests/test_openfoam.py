@@ -172,9 +172,9 @@ def stored_figures(runs) -> dict:
             out[f"observed_order_{code}"] = float(np.polyfit(dx, err, 1)[0])
     m = runs[0]["openfoam"]["metrics"]
     if "water_area_initial" in m:
-        out["water_area_initial_rel_error"] = max(
-            abs(r["openfoam"]["metrics"]["water_area_initial"] / r["openfoam"]["metrics"]["water_area_column"] - 1)
-            for r in runs)
+        ms = [r["openfoam"]["metrics"] for r in runs]
+        out["water_area_initial_rel_error"] = max(abs(x["water_area_initial"] / x["water_area_column"] - 1)
+                                                  for x in ms)
     return out
 
 
