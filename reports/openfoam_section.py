@@ -115,7 +115,9 @@ def _convergence_dam_break(runs) -> str:
             parts.append(f"{style['label']} {steps}")
     labels = " → ".join(r["label"].replace("_over_", "/") for r in runs)
     return (f"<p>Front change between successive spacings ({labels}), mean |ΔZ| over T ≤ 2.5: "
-            f"{'; '.join(parts)}.</p>")
+            f"{'; '.join(parts)}. Both codes settle as the spacing shrinks onto a front that leads the "
+            "experiments, so their front error does not fall with the spacing: the remaining gap is in the "
+            "experiments (gate, floor, surface tension, side walls; see dam-break-2d's method notes).</p>")
 
 
 NOTES = {"dam-break-2d": _convergence_dam_break}
