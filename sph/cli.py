@@ -182,6 +182,20 @@ def add_gui_parser(sub) -> None:
     g.add_argument("--no-browser", action="store_true", help="do not open a browser")
     g.set_defaults(func=cmd_gui)
 # ---------------------------------------------------------------- end sph gui
+# ---- sph openfoam (issue 19): a case's scene run in OpenFOAM, see reference/openfoam.py
+def cmd_openfoam(args) -> int:
+    from reference.openfoam import main_args
+
+    return main_args(args)
+
+
+def _add_openfoam(sub) -> None:
+    from reference.openfoam import add_arguments
+
+    o = sub.add_parser("openfoam", help="run a case's scene in OpenFOAM (interFoam, laplacianFoam)")
+    add_arguments(o)
+    o.set_defaults(func=cmd_openfoam)
+# ---- end sph openfoam
 
 
 def make_parser() -> argparse.ArgumentParser:
@@ -237,6 +251,7 @@ def make_parser() -> argparse.ArgumentParser:
     b.add_argument("--scaling", action="store_true", help="also sweep N over 1e4..1e6 and threads 1..max")
     b.set_defaults(func=cmd_bench)
     add_gui_parser(sub)
+    _add_openfoam(sub)
     return p
 
 
