@@ -63,6 +63,7 @@ from . import _flume as fl
 NAME = "tsunami-bowl"
 DESCRIPTION = "piston-made tsunami vs a sea wall: flat seabed holds, sloping seabed overtops (paper Fig. 11)"
 EQUATIONS = "(4), (5), (9)"
+MEDIA = True   # the report renders the particles at key times (issue 13)
 
 GAUGE_FRACTIONS = (0.25, 0.5, 0.75, 0.95)   # gauge x / basin_length (the piston's rest face is x = 0)
 

@@ -434,6 +434,12 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
                          f"{_table(pd.DataFrame(cls_rows))}</details>")
         sections.append("\n".join(parts))
 
+    # sections apart from the cases: long runs that should stay still (issue 17), and SPH beside
+    # OpenFOAM from the stored runs of reference/data/openfoam (issue 19; no OpenFOAM needed)
+    from reports import long_runs, openfoam_section
+    sections.append(long_runs.section(out_dir, quick, failed_lines))
+    sections.append(openfoam_section.render(out_dir, fig_dir))
+
     elapsed = time.perf_counter() - t_start
     summary = pd.DataFrame(summary_rows)
     pd.DataFrame(metric_rows).to_csv(out_dir / "metrics.csv", index=False)
