@@ -582,6 +582,11 @@ class Simulation:
         self.t, self.step_no, self.n_builds = d["t"], d["step_no"], d["n_builds"]
         self._nbrs = None if d["nbrs"] is None else tuple(np.array(a) for a in d["nbrs"])
         self._x_built = None if d["x_built"] is None else np.array(d["x_built"])
+        # the backend's argument arrays: the restored ones (a rebound array) and the restored list
+        self.engine = type(self.engine)(self)
+        if self._nbrs is not None:
+            a = self.engine.arrays()
+            a["start"], a["nbr"] = self._nbrs
         self.stats = RunStats(**d["stats"])
         for h, numbers in zip(self.force_hooks, d["hooks"]):
             vars(h).update(numbers)
