@@ -298,6 +298,8 @@ class HeldEdgeLedger:
     at each evaluation, adds the previous Q times the time since the previous evaluation.
     """
 
+    reads, writes = ("T",), ()  # what a backend copies for it: T to the host, nothing back
+
     def __init__(self, cfg: ConductionConfig, scene: Scene, ph: Physics):
         pa = scene.particles
         near = np.zeros(pa.n, dtype=bool)
@@ -338,6 +340,8 @@ class TemperatureGuard:
     """Divergence check for heat: the exact T stays between T_left and T_init (maximum principle),
     so a conducting particle beyond that range by DIVERGENCE_MARGIN of the span is a blow-up
     (e.g. a fixed dt above the diffusive limit).  Records the largest overshoot."""
+
+    reads, writes = ("T",), ()  # what a backend copies for it: T to the host, nothing back
 
     def __init__(self, cfg: ConductionConfig, n_fluid: int):
         self.lo, self.hi = min(cfg.T_left, cfg.T_init), max(cfg.T_left, cfg.T_init)

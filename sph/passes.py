@@ -157,12 +157,7 @@ def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
         return
     h, nw = prm[P_H], prm[P_NW]
     inv_h = 1.0 / h  # one division per row, a multiplication per pair
-    sw = 0.0
-    sp = 0.0
-    sg = 0.0
-    sv0 = 0.0
-    sv1 = 0.0
-    sv2 = 0.0
+    sw = sp = sg = sv0 = sv1 = sv2 = 0.0
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
         if kind[j] != 0:
@@ -221,12 +216,7 @@ def correction_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, L):
     DIM, KID = cfg[F_DIM], cfg[F_KID]
     h, ng = prm[P_H], prm[P_NG]
     inv_h = 1.0 / h  # one division per row, a multiplication per pair
-    m00 = 0.0
-    m01 = 0.0
-    m02 = 0.0
-    m11 = 0.0
-    m12 = 0.0
-    m22 = 0.0
+    m00 = m01 = m02 = m11 = m12 = m22 = 0.0
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
         d0, d1, d2, r2 = pair_geometry(i, j, x, box_len, DIM)
@@ -304,10 +294,7 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, Tc, k, start, nbr, box_len, L, 
     c0 = prm[P_C0]
     alpha, mu, eta2 = prm[P_ALPHA], prm[P_MU], prm[P_ETA2]
     r2max = SUPPORT * SUPPORT * h * h
-    a0 = 0.0
-    a1 = 0.0
-    a2 = 0.0
-    dh = 0.0
+    a0 = a1 = a2 = dh = 0.0
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
         x0, x1, x2, r2 = pair_geometry(i, j, x, box_len, DIM)

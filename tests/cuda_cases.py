@@ -39,11 +39,12 @@ SIM_T_END = {
 }
 # output at t_end only (these cases refuse earlier outputs, where their references are not accurate)
 ONE_OUTPUT = {"conduction-2d", "conduction-bimaterial", "couette-fixed", "couette-moving"}
-# more than a few minutes on the simulator even so (125 and 730 steps): in the slow suite only
-SLOW_ON_SIMULATOR = {"conduction-2d", "conduction-bimaterial"}
+# more than a few minutes on the simulator even so (125 and 730 steps; one 3D step): in the slow suite only
+SLOW_ON_SIMULATOR = {"conduction-2d", "conduction-bimaterial", "dam-break-3d"}  # (3D: 6264 particles)
 DEFAULT_FRACTION = 1e-3
 REL_TOL = 1e-9  # the arithmetic is the same on both backends: metrics agree to round-off of printing
 SKIP = {"wall_time_s", "backend", "params", "case", "status", "reason"}
+TIMING = ("wall_time", "sph_time_s")  # metrics that are clock readings, not physics
 
 
 def shortened_t_end(name: str) -> float | None:
@@ -85,7 +86,7 @@ def compare(a: dict, b: dict) -> dict:
     """Relative difference of every numeric metric (inf where only one is finite or NaN)."""
     out = {}
     for k in sorted(set(a) | set(b)):
-        if k in SKIP:
+        if k in SKIP or any(t in k for t in TIMING):
             continue
         x, y = a.get(k), b.get(k)
         if not (isinstance(x, (int, float)) and isinstance(y, (int, float))):

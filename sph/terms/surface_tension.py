@@ -182,21 +182,7 @@ def curvature_row(i, cfg, x, m, rho, kind, start, nbr, box_len, prm, st_normal, 
     if ni <= n_min:
         return
     # L_i^-1 = -sum_j w_j F_ij x_ij (x) x_ij (symmetric) and G_ab = sum_j w_j F_ij x_ij,a (nhat_j - nhat_i)_b
-    m00 = 0.0
-    m01 = 0.0
-    m02 = 0.0
-    m11 = 0.0
-    m12 = 0.0
-    m22 = 0.0
-    g00 = 0.0
-    g01 = 0.0
-    g02 = 0.0
-    g10 = 0.0
-    g11 = 0.0
-    g12 = 0.0
-    g20 = 0.0
-    g21 = 0.0
-    g22 = 0.0
+    m00 = m01 = m02 = m11 = m12 = m22 = g00 = g01 = g02 = g10 = g11 = g12 = g20 = g21 = g22 = 0.0
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
         if kind[j] != 0:
