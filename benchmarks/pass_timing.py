@@ -43,25 +43,18 @@ def main() -> int:
     _, _, sim = bench._scene("dam-break-2d", a.particles, a.integrator)
     sim.evaluate()
     sim.step(sim.stable_dt()[0])
-    A, ph, fn = sim._arrays(), sim.ph, sim._fn
-    start, nbr = sim.neighbours
-    r = a.repeat
-    rows = {
-        "forces": best_ms(fn["forces"], A["fluid_idx"], A["x"], A["v"], A["vv"], A["rho"], A["p"], A["m"], A["kind"],
-                          A["T"], A["k"], start, nbr, A["box_len"], A["L"], A["prm"], A["acc"], A["dH"], A["drho"],
-                          repeat=r),
-        "eos": best_ms(fn["eos"], A["rho"], A["kind"], ph.rho0, ph.c0, ph.gamma, A["p"], repeat=r),
-        "walls": best_ms(fn["walls"], A["wall_idx"], A["x"], A["v"], A["rho"], A["p"], A["kind"], A["aw"], start, nbr,
-                         A["box_len"], A["prm"], A["vv"], repeat=r),
+    eng, ph, r = sim.engine, sim.ph, a.repeat
+    A = eng.arrays()
+    # every pass of the plan, launched as the step launches it (arguments from its declaration)
+    passes = list(sim.plan.evaluate) + ([sim.plan.density_rate] if sim.plan.density_rate else [])
+    rows = {p.name: best_ms(eng.launch, p, repeat=r) for p in passes}
+    rows.update({
         "check_state": best_ms(check_state, A["x"], A["v"], A["rho"], A["H"], A["kind"], sim.grid.lo, sim.grid.hi,
                                ph.rho0, ph.rho_tol, ph.v_limit, repeat=r),
         "fluid_extrema": best_ms(fluid_extrema, A["v"], A["acc"], A["kind"], repeat=r),
         "max_displacement": best_ms(max_displacement, A["x"], sim._x_built, A["box_len"], repeat=r),
         "neighbour_build": best_ms(sim.grid.build, A["x"], repeat=max(3, r // 5)),
-    }
-    if fn["density_rate"] is not None:
-        rows["density_rate"] = best_ms(fn["density_rate"], A["fluid_idx"], A["x"], A["v"], A["rho"], A["m"],
-                                       A["kind"], start, nbr, A["box_len"], A["prm"], A["drho"], repeat=r)
+    })
     print(f"dam-break-2d, {sim.pa.n} particles, {numba.get_num_threads()} threads, {a.integrator}: best of {r} [ms]")
     for k, v in rows.items():
         print(f"  {k:18s} {v:8.3f}")
