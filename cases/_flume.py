@@ -94,6 +94,9 @@ def _data_rows(path: str, param_name: str, columns: tuple) -> tuple[np.ndarray, 
             lines = fh.readlines()
     except OSError as e:
         raise ConfigError(f"parameter '{param_name}': cannot read {path!r} ({e.strerror})") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"parameter '{param_name}': {path} is not a text CSV file (byte {e.start} is not "
+                          f"UTF-8)") from None
     header, vals, where = None, [], []
     for k, line in enumerate(lines, start=1):
         s = line.strip()

@@ -20,6 +20,7 @@ from __future__ import annotations
 import json
 import pickle
 import signal
+import threading
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -53,12 +54,12 @@ class Control:
         return EXIT_SIGNAL.get(self.stop_signal, 130)
 
 
-_ACTIVE: list[Control | None] = [None]
+_LOCAL = threading.local()   # one run control per thread (a Dask worker may run runs in threads)
 
 
 def active() -> Control | None:
     """The control of the run in progress (None outside ``sph run``: no checkpoints, no signals)."""
-    return _ACTIVE[0]
+    return getattr(_LOCAL, "ctl", None)
 
 
 @contextmanager
@@ -72,12 +73,15 @@ def control(out_dir, every_s: float = DEFAULT_EVERY_S, restart: bool = False, in
             raise KeyboardInterrupt
         ctl.stop_signal = signum
 
-    old = {s: signal.signal(s, request_stop) for s in EXIT_SIGNAL}
-    _ACTIVE[0] = ctl
+    # signal handlers can only be set from the main thread: a run inside a worker thread (sph sweep on
+    # Dask) is stopped by its scheduler, not by signals, and keeps its checkpoints
+    main = threading.current_thread() is threading.main_thread()
+    old = {s: signal.signal(s, request_stop) for s in EXIT_SIGNAL} if main else {}
+    _LOCAL.ctl = ctl
     try:
         yield ctl
     finally:
-        _ACTIVE[0] = None
+        _LOCAL.ctl = None
         for s, h in old.items():
             signal.signal(s, h)
 

@@ -116,10 +116,14 @@ def test_metric_rows_carry_bounds_and_verdicts():
             "force_reference": 0.05}
     bad = dict(good, rel_error_interior=0.5)
     rows = metric_rows([good, bad], mod=mod)
-    first = rows[0]
-    assert first["name"] == "rel_error_interior" and first["verdicts"] == ["pass", "FAIL"]
+    first = next(r for r in rows if r["name"] == "rel_error_interior")
+    assert first["verdicts"] == ["pass", "FAIL"]
     assert "<= 0.0001" in first["bound"] and first["values"] == ["1e-09", "0.5"]
-    assert {r["name"] for r in rows} == {"rel_error_interior", "force_reference"}
+    # every bounded metric of the case has a row (a missing one fails its bound), then the others
+    from reports import thresholds as th
+    bounded = {b.metric for b in th.load() if b.case == "pressure-gradient" and b.mode in ("quick", "both")}
+    assert {r["name"] for r in rows} == bounded | {"force_reference"}
+    assert all(r["verdicts"] == ["FAIL", "FAIL"] for r in rows if r["values"] == ["—", "—"])
 
 
 def test_scene_preview_draws_the_case_scene(tmp_path):
@@ -323,7 +327,7 @@ def test_gui_end_to_end(browser, tmp_path):
             ("127.0.0.1", "localhost")) else (outside.append(route.request.url), route.abort()))
         url = f"http://127.0.0.1:{port}/"
         page.goto(url)
-        case = page.get_by_label("Case")
+        case = page.get_by_label("Case", exact=True)
         case.wait_for(timeout=30_000)
         run = page.get_by_role("button", name="Run", exact=True)
         status = page.locator("#gui-status")
@@ -347,8 +351,10 @@ def test_gui_end_to_end(browser, tmp_path):
         bar = page.get_by_role("progressbar", name="run progress")
         expect(bar).to_have_attribute("aria-valuenow", "100")
         first_col = page.locator("table tbody tr td:first-child")
-        expect(first_col.first).to_have_text("rel_error_interior", timeout=20_000)
-        row = page.locator("table tbody tr", has_text="rel_error_interior").first
+        name_cell = first_col.filter(has_text=re.compile(r"^\s*rel_error_interior\s*$"))
+        expect(name_cell).to_have_count(1, timeout=20_000)
+        row = page.locator("table tbody tr").filter(
+            has=page.locator("td:first-child").filter(has_text=re.compile(r"^\s*rel_error_interior\s*$")))
         expect(row).to_contain_text("pass")
         expect(page.get_by_role("img", name="agreement plot of pressure-gradient-",
                                 exact=False)).to_be_visible(
@@ -429,7 +435,7 @@ def test_gui_end_to_end(browser, tmp_path):
         # 7. two tabs pressing Run together: two runs, two folders, both complete
         tab2 = browser.new_page(viewport={"width": 1500, "height": 1100})
         tab2.goto(url)
-        tab2.get_by_label("Case").wait_for(timeout=30_000)
+        tab2.get_by_label("Case", exact=True).wait_for(timeout=30_000)
         before = {p.name for p in runs.iterdir() if not p.name.startswith(".")}
         run.click()
         tab2.get_by_role("button", name="Run", exact=True).click()
@@ -476,7 +482,7 @@ def test_gui_csv_upload_inline_error(browser, tmp_path):
     try:
         page = browser.new_page(viewport={"width": 1500, "height": 1100})
         page.goto(f"http://127.0.0.1:{port}/")
-        case = page.get_by_label("Case")
+        case = page.get_by_label("Case", exact=True)
         case.wait_for(timeout=30_000)
         case.click(force=True)
         page.get_by_role("option", name=case_name, exact=True).click()

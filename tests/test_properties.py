@@ -150,7 +150,9 @@ def test_check_memory_refuses_100_gb():
     with pytest.raises(ConfigError, match=r"parameter 'dx' is too fine: about .* ~9\d\.\d GiB"):
         check_memory(n, 2)
     hb = get_case("hydrostatic-bowl").Config
-    dx = math.sqrt(hb().width * hb().tank_height / n)
+    # a spacing that divides the depth and the width (the case refuses any other before its memory rule)
+    cell = math.gcd(round(1000 * hb().depth), round(1000 * hb().width)) / 1000   # 0.2 m for 0.6 x 1.0
+    dx = cell / math.ceil(cell * math.sqrt(n / (hb().width * hb().tank_height)))
     with pytest.raises(ConfigError, match="'dx' is too fine"):
         validate(hb(dx=dx))
 

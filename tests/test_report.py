@@ -10,8 +10,9 @@ def test_every_bound_names_a_known_case_and_has_a_source():
 
     names = set(case_names())
     for b in load():
-        # "case/aspect" and "case[param=value]" name a variant checked by that case's own tests
-        assert b.case.split("/")[0].split("[")[0] in names, b
+        # "case/aspect" and "case[param=value]" name a variant checked by that case's own tests;
+        # "case:openfoam" the same scene run in OpenFOAM (reference/openfoam.py)
+        assert b.case.split("/")[0].split("[")[0].split(":")[0] in names, b
         assert b.source.strip(), f"bound without provenance: {b}"
 
 
