@@ -35,16 +35,27 @@ SIM_T_END = {
     "surface-tension-square": 3e-5,   # dt 7.0e-6 s (capillary/acoustic)
     "tsunami-bowl": 7e-4,             # dt 3.3e-4 s
     "solitary-beach": 2e-3,           # cases of issue 14, when merged
-    "composite-beach": 2e-3,
+    "composite-beach": 2e-3,          # after the paddle file's first row (its t_end is on that clock)
 }
 # output at t_end only (these cases refuse earlier outputs, where their references are not accurate)
 ONE_OUTPUT = {"conduction-2d", "conduction-bimaterial", "couette-fixed", "couette-moving"}
 # more than a few minutes on the simulator even so (125 and 730 steps; one 3D step): in the slow suite only
 SLOW_ON_SIMULATOR = {"conduction-2d", "conduction-bimaterial", "dam-break-3d"}  # (3D: 6264 particles)
 DEFAULT_FRACTION = 1e-3
+
 REL_TOL = 1e-9  # the arithmetic is the same on both backends: metrics agree to round-off of printing
 SKIP = {"wall_time_s", "backend", "params", "case", "status", "reason"}
 TIMING = ("wall_time", "sph_time_s")  # metrics that are clock readings, not physics
+
+
+def sim_t_start(name: str) -> float:
+    """The reading of a case's t_end clock at the run's start: composite-beach's is the paddle file's
+    (its first row, from the case's own setup), every other case's starts at 0."""
+    if name == "composite-beach":
+        from cases import composite_beach as cb
+
+        return cb.setup(cb.Config.quick()).spec.t_clock
+    return 0.0
 
 
 def shortened_t_end(name: str) -> float | None:
@@ -56,7 +67,7 @@ def shortened_t_end(name: str) -> float | None:
     if "t_end" not in fields:
         return None
     if name in SIM_T_END:
-        return SIM_T_END[name]
+        return sim_t_start(name) + SIM_T_END[name]
     cfg = mod.Config.quick()
     cfg = cfg.resolved() if hasattr(cfg, "resolved") else cfg
     return DEFAULT_FRACTION * cfg.t_end
@@ -70,8 +81,9 @@ def run(name: str, backend: str, out: Path, t_end) -> dict:
     args = ["run", name, "--quick", "--no-progress", "--backend", backend, "--out", str(out)]
     if t_end is not None:
         args += ["--set", f"t_end={t_end!r}"]
+        span = t_end - sim_t_start(name)
         if "output_every" in get_case(name).Config.__dataclass_fields__:
-            args += ["--set", f"output_every={t_end if name in ONE_OUTPUT else t_end / 2!r}"]
+            args += ["--set", f"output_every={span if name in ONE_OUTPUT else span / 2!r}"]
     with contextlib.redirect_stdout(io.StringIO()):
         try:
             rc = cli.main(args)

@@ -228,6 +228,7 @@ def bp5_quick():
     return cb.run(cb.Config.quick(), progress=False)
 
 
+@pytest.mark.slow
 def test_solitary_beach_quick(bp4_quick):
     r = bp4_quick
     assert r.status == "ok", r.reason
@@ -239,6 +240,7 @@ def test_solitary_beach_quick(bp4_quick):
     assert shore.runup_over_d.iloc[0] == 0.0   # run-up is measured from the rest shoreline
 
 
+@pytest.mark.slow
 def test_composite_beach_quick(bp5_quick):
     r = bp5_quick
     assert r.status == "ok", r.reason
@@ -248,6 +250,41 @@ def test_composite_beach_quick(bp5_quick):
     assert g.t.iloc[0] == pytest.approx(258.0)   # the paddle file's clock
     # still water at the start: every gauge reads the level
     assert np.nanmax(np.abs(g.iloc[0, 1:-1].to_numpy(dtype=float))) < 0.25 * r.params["dx"]
+
+
+# CI's share of the quick runs (the full quick runs above take 2-6 min on 2 cores: slow suite)
+SB_SHORT_T_OVER_T = 15.0   # to the lab's first profile time
+
+
+def test_solitary_beach_quick_short():
+    """The quick spacing to t/T = 15, the lab's first profile: that profile against the lab's, mass and
+    the speed margin (bounds: thresholds.toml, solitary-beach[t_end=15T])."""
+    cfg = sb.Config.quick()
+    cfg = dataclasses.replace(cfg, t_end=SB_SHORT_T_OVER_T * cfg.T)
+    r = sb.run(cfg, progress=False)
+    assert r.status == "ok", r.reason
+    assert_bounds(f"{sb.NAME}[t_end=15T]", r.metrics)
+    prof = r.series["profiles.csv"]
+    assert set(prof.t_over_T) == {5.0, 10.0, 15.0}
+
+
+def test_composite_beach_quick_stroke():
+    """The quick configuration through the paddle's stroke (run start + 3.5 s, past the peak paddle speed
+    at + 3.25 s; the wave itself reaches G4A about 7 s later, in the slow test above): the gauge columns
+    and clock, still water at the start, the water at the paddle face moving with it, and mass."""
+    cfg = cb.Config.quick()
+    st = cb.setup(cfg)
+    t0 = st.spec.t_clock                               # the paddle file's first row
+    r = cb.run(dataclasses.replace(cfg, t_end=t0 + 3.5), progress=False)
+    assert r.status == "ok", r.reason
+    g = r.series["gauges.csv"]
+    assert list(g.columns) == ["t", "G4A", "G4B", "G4C", "G5", "G6", "G7", "G8", "G9", "G10", "wall"]
+    assert g.t.iloc[0] == pytest.approx(t0) and g.t.iloc[-1] == pytest.approx(t0 + 3.5)
+    assert np.nanmax(np.abs(g.iloc[0, 1:-1].to_numpy(dtype=float))) < 0.25 * cfg.dx
+    u_paddle = max(abs(st.spec.wave.velocity(s)) for s in np.linspace(0.0, 3.5, 351))
+    assert r.metrics["max_speed"] >= 0.9 * u_paddle
+    both = [v for v in check(cb.NAME, r.metrics, "quick") if v.bound.mode == "both"]
+    assert both and not failures(both), "; ".join(v.line() for v in failures(both))
 
 
 # ---------------------------------------------------------------------------- default spacing (slow)
