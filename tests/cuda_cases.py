@@ -34,13 +34,14 @@ SIM_T_END = {
     "hydrostatic-bowl": 1e-3,         # dt 4.1e-4 s
     "surface-tension-square": 3e-5,   # dt 7.0e-6 s (capillary/acoustic)
     "tsunami-bowl": 7e-4,             # dt 3.3e-4 s
-    "solitary-beach": 2e-3,           # cases of issue 14, when merged
+    "solitary-beach": 0.065,          # the case refuses t_end <= T/2 (0.0618 s at its quick H/d): ~136 steps
     "composite-beach": 2e-3,          # after the paddle file's first row (its t_end is on that clock)
 }
 # output at t_end only (these cases refuse earlier outputs, where their references are not accurate)
 ONE_OUTPUT = {"conduction-2d", "conduction-bimaterial", "couette-fixed", "couette-moving"}
 # more than a few minutes on the simulator even so (125 and 730 steps; one 3D step): in the slow suite only
-SLOW_ON_SIMULATOR = {"conduction-2d", "conduction-bimaterial", "dam-break-3d"}  # (3D: 6264 particles)
+SLOW_ON_SIMULATOR = {"conduction-2d", "conduction-bimaterial", "dam-break-3d",  # (3D: 6264 particles)
+                     "solitary-beach"}                                         # (136 steps of 2560)
 DEFAULT_FRACTION = 1e-3
 
 REL_TOL = 1e-9  # the arithmetic is the same on both backends: metrics agree to round-off of printing
