@@ -26,12 +26,24 @@ def _run(*args) -> dict:
     return {d["case"]: d for d in map(json.loads, r.stdout.strip().splitlines())}
 
 
+# CI's share (the not-slow suite): one case for each path of the device step -- one evaluation with the
+# Bonet-Lok correction, KDK with walls and delta-SPH, a moving wall with viscosity, a still tank, the
+# surface-tension rows.  The other cases (flume scenes, 3D, conduction) compare the same way in the
+# slow suite: together they cost about 5 min of CPU on the simulator (measured 2026-12-15).
+CI_ON_SIMULATOR = {"pressure-gradient", "dam-break-2d", "couette-moving", "hydrostatic-bowl",
+                   "surface-tension-square"}
+
+
+def _slow(case: str) -> bool:
+    return case in SLOW_ON_SIMULATOR or case not in CI_ON_SIMULATOR
+
+
 @pytest.fixture(scope="module")
 def compared():
-    return _run(*[c for c in case_names() if c not in SLOW_ON_SIMULATOR])
+    return _run(*[c for c in case_names() if not _slow(c)])
 
 
-@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow if c in SLOW_ON_SIMULATOR else ())
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow if _slow(c) else ())
                                   for c in case_names()])
 def test_case_on_cuda_matches_cpu(compared, case):
     d = compared[case] if case in compared else _run(case)[case]
