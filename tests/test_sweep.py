@@ -8,6 +8,7 @@ must come back bit for bit.
 """
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import signal
@@ -82,9 +83,12 @@ def test_sweep_2x2_equals_single_runs(tmp_path, capsys):
     assert list(table.columns[:3]) == ["dx", "h_factor", "status"]
     assert (table.status == "ok").all() and (table.attempts == 1).all()
     assert table.worker.str.startswith("tcp://127.0.0.1:").all()
-    pq = pd.read_parquet(out / "sweep.parquet")
-    assert list(pq.columns) == list(table.columns) and list(pq.run) == list(table.run)
-    assert list(pq.rel_error_interior_plain) == pytest.approx(list(table.rel_error_interior_plain), rel=1e-9)
+    if importlib.util.find_spec("pyarrow") is not None:   # the .parquet twin is written when pyarrow is there
+        pq = pd.read_parquet(out / "sweep.parquet")
+        assert list(pq.columns) == list(table.columns) and list(pq.run) == list(table.run)
+        assert list(pq.rel_error_interior_plain) == pytest.approx(list(table.rel_error_interior_plain), rel=1e-9)
+    else:
+        assert not (out / "sweep.parquet").exists()
     for row in table.itertuples():
         single = tmp_path / f"single-{row.dx}-{row.h_factor}"
         assert main(["run", "pressure-gradient", "--set", f"dx={row.dx}", "--set", f"h_factor={row.h_factor}",
