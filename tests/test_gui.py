@@ -315,6 +315,8 @@ def test_gui_end_to_end(browser, tmp_path):
     cancel a long run (folder kept), a queued run that diverges, reload and restart -> runs still listed."""
     from playwright.sync_api import expect
 
+    expect.set_options(timeout=30_000)  # a loaded 2-core CI machine re-renders the form in seconds, not ms
+
     SHOTS.mkdir(parents=True, exist_ok=True)
     runs, port, log = tmp_path / "runs", _free_port(), tmp_path / "server.log"
     server = _start_server(runs, port, log)
@@ -468,6 +470,8 @@ def _csv_case():
 def test_gui_csv_upload_inline_error(browser, tmp_path):
     """A malformed bathymetry upload shows the row inline and disables Run; a good one clears it."""
     from playwright.sync_api import expect
+
+    expect.set_options(timeout=30_000)  # a loaded 2-core CI machine re-renders the form in seconds, not ms
 
     from cases import get_case
 
