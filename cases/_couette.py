@@ -316,17 +316,15 @@ def couette_sweep(cfg_cls) -> dict:
 
 def couette_stability_map(cfg_cls, name: str, quick: bool) -> dict:
     """Stable / noisy / diverged over the forced time step (in units of 0.125 h^2/nu) for both forms;
-    "noisy" = status ok but l2_rel_error above the issue's 1 % target (read from thresholds.toml)."""
-    from reports.thresholds import load
-
+    "noisy" = status ok but l2_rel_error above the issue's 1 % target (the full-mode bound on
+    l2_rel_error_morris in thresholds.toml, which the report reads: a case names it, never imports it)."""
     cfg = cfg_cls.quick() if quick else cfg_cls()
-    target = next(b.max for b in load()
-                  if b.case == name and b.metric == "l2_rel_error_morris" and b.mode == "full")
     return dict(title=f"{name}: forced dt at dx = gap/{cfg.n_layers}", x_param="dt",
                 x_label="dt / (0.125 h^2/nu)", x_values=(0.5, 1.0, 2.0, 2.4, 3.0, 6.0, 8.0),
                 y_label="viscosity", y_values={"Morris 1997": {"viscosity": "morris"},
                                                "eq. (6) Laplacian": {"viscosity": "laplacian"}},
-                noise_metric="l2_rel_error", noise_bound=target, base={"compare": False},
+                noise_metric="l2_rel_error", base={"compare": False},
+                noise_bound_from=dict(case=name, metric="l2_rel_error_morris", mode="full"),
                 x_to_overrides=lambda f: {"dt": f * cfg.dt_viscous})
 
 

@@ -296,18 +296,16 @@ def plot(result: CaseResult):
 def stability_map(quick: bool) -> dict:
     """Stable / noisy / diverged over the Ohnesorge number (set through nu, so t_end stays ~10 t_c)
     for both curvature options; "noisy" = ran to t_end but some pair came closer than the
-    min_pair_distance_rel bound of thresholds.toml (clumping)."""
-    from reports.thresholds import load
-
+    min_pair_distance_rel bound of thresholds.toml (clumping), which the report reads: a case names
+    it, never imports it."""
     cfg = Config.quick() if quick else Config()
-    closest = next(b.min for b in load() if b.case == NAME and b.metric == "min_pair_distance_rel")
     nu_per_oh = cfg.radius * cfg.capillary_speed
     return dict(title=f"{NAME}: Ohnesorge number at dx = side/{cfg.side / cfg.dx:.0f}, t_end = "
                       f"{cfg.t_end / cfg.capillary_time:.0f} t_c",
                 x_param="nu", x_label="Oh = nu / sqrt(sigma R / rho)", x_values=(0.03, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5),
                 y_label="curvature", y_values={"divergence (CSF)": {"curvature": "divergence"},
                                                "laplacian (eq. 8)": {"curvature": "laplacian"}},
-                noise_metric="clumping_index", noise_bound=1.0 / closest, base={},
+                noise_metric="min_pair_distance_rel", noise_bound_from=dict(case=NAME, metric="min_pair_distance_rel"), base={},
                 x_to_overrides=lambda oh: {"nu": oh * nu_per_oh})
 
 

@@ -10,7 +10,9 @@ A case module may declare, besides ``run`` and ``plot``:
   for the accuracy-against-cost chart (error against wall time, one line per variant);
 - ``stability_map(quick) -> dict(title, x_param, x_values, y_label, y_values: {label: overrides},
   noise_metric, noise_bound, base: overrides, x_to_overrides: callable | None)`` for a grid of
-  runs classified stable / noisy / diverged.
+  runs classified stable / noisy / diverged.  ``noise_bound`` is an upper limit the case states
+  itself; a limit that lives in thresholds.toml is named instead, ``noise_bound_from=dict(case,
+  metric, mode)``, and read here (:func:`noise_limits`): cases never import reports.
 """
 from __future__ import annotations
 
@@ -195,12 +197,30 @@ def observed_order(dx, err) -> float:
     return float(np.polyfit(np.log(dx[ok]), np.log(err[ok]), 1)[0])
 
 
-def classify(r: dict, noise_metric: str | None, noise_bound: float | None) -> str:
+def noise_limits(spec: dict, mode: str, bounds=None) -> tuple[float | None, float | None]:
+    """(min, max) of a stability map's noise metric: the case's own ``noise_bound`` (a max), or
+    the min and max of the thresholds.toml bound that ``noise_bound_from`` names (its case and
+    metric, and its mode, else the report's)."""
+    ref = spec.get("noise_bound_from")
+    if ref is None:
+        return None, spec.get("noise_bound")
+    mode = ref.get("mode", mode)
+    bound = next((b for b in (th.load() if bounds is None else bounds)
+                  if b.case == ref["case"] and b.metric == ref["metric"] and b.applies(ref["case"], mode)), None)
+    if bound is None:
+        raise KeyError(f"stability map: no bound {ref['metric']} for {ref['case']} in mode {mode}")
+    return bound.min, bound.max
+
+
+def classify(r: dict, noise_metric: str | None, noise_bound: float | None, noise_min: float | None = None) -> str:
+    """diverged / error (the run's status), noisy (noise_metric missing, or outside
+    [noise_min, noise_bound] where they are given), else stable."""
     if r["status"] != "ok":
         return "diverged" if r["status"] == "diverged" else "error"
-    if noise_metric and noise_bound is not None:
+    if noise_metric and (noise_bound is not None or noise_min is not None):
         v = r["metrics"].get(noise_metric)
-        if v is None or not np.isfinite(v) or v > noise_bound:
+        if (v is None or not np.isfinite(v) or (noise_bound is not None and v > noise_bound)
+                or (noise_min is not None and v < noise_min)):
             return "noisy"
     return "stable"
 
@@ -418,16 +438,18 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
         mrows = [r for r in results if r["task"]["case"] == name and r["task"]["kind"] == "map"]
         if mrows:
             spec = mod.stability_map(quick)
+            lo, hi = noise_limits(spec, mode)
             cls_rows = []
             for r in mrows:
-                r["class"] = classify(r, spec.get("noise_metric"), spec.get("noise_bound"))
+                r["class"] = classify(r, spec.get("noise_metric"), hi, lo)
                 cls_rows.append(dict(x=r["task"]["x"], y=r["task"]["y"], **{"class": r["class"]},
                                      noise=r["metrics"].get(spec.get("noise_metric"), float("nan")),
                                      wall_time_s=r["wall_time_s"], reason=r["reason"] or ""))
             mp = _map_figure(name, spec, [dict(x=r["task"]["x"], y=r["task"]["y"], **{"class": r["class"]})
                                           for r in mrows], fig_dir)
             parts.append(f"<h3>Where it fails</h3><p>{html.escape(spec.get('title', ''))}. "
-                         f"Noisy: {html.escape(str(spec.get('noise_metric')))} above {spec.get('noise_bound')}; "
+                         f"Noisy: {html.escape(str(spec.get('noise_metric')))} "
+                         f"{' or '.join(t for t in (lo is not None and f'below {lo:g}', hi is not None and f'above {hi:g}') if t)}; "
                          "diverged: the solver's own divergence check stopped the run (reason below).</p>")
             parts.append(f'<img src="{Path(mp).relative_to(out_dir).as_posix()}" alt="{name} stability">')
             parts.append(f"<details><summary>each run and the solver's reason</summary>"

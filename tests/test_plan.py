@@ -77,11 +77,6 @@ def test_a_declaration_that_disagrees_with_its_row_is_refused():
         P.make_cfg(2, 0, presure=True)
 
 
-# Cases that still read their stability-map bound from reports/thresholds.toml themselves (files of
-# issue 13); the caller should pass it in.  The list may only shrink: a fixed one fails here too.
-KNOWN_CASE_IMPORTS_OF_REPORTS = {"cases/_couette.py", "cases/surface_tension_square.py"}
-
-
 def _imports(path):
     import ast
     for node in ast.walk(ast.parse(path.read_text())):
@@ -92,7 +87,8 @@ def _imports(path):
 
 
 def test_core_layering():
-    """sph core never imports cases or reports; cases never import reports (but the known few)."""
+    """sph core never imports cases or reports; cases never import reports (a stability map names
+    its thresholds.toml bound, the report reads it)."""
     from pathlib import Path
     root = Path(__file__).resolve().parents[1]
     app = {"cli.py", "bench.py", "render.py", "__main__.py"}  # the application layer sits above cases
@@ -103,4 +99,27 @@ def test_core_layering():
         assert not bad, f"{path.relative_to(root)} imports {bad}"
     offenders = {path.relative_to(root).as_posix() for path in (root / "cases").rglob("*.py")
                  if any(m.split(".")[0] == "reports" for m in _imports(path))}
-    assert offenders == KNOWN_CASE_IMPORTS_OF_REPORTS
+    assert not offenders, f"cases import reports: {sorted(offenders)}"
+
+
+def test_stability_map_bounds_are_read_by_the_report():
+    """A case's stability map names its thresholds.toml bound; reports/build.py reads it (the
+    same limits the case read itself before), and a run outside them is classed noisy."""
+    from cases import couette_fixed, surface_tension_square
+    from reports.build import classify, noise_limits
+    from reports.thresholds import load
+
+    bounds = load()
+    for mod, metric, mode in ((couette_fixed, "l2_rel_error_morris", "full"),
+                              (surface_tension_square, "min_pair_distance_rel", "quick")):
+        spec = mod.stability_map(quick=True)
+        assert "noise_bound" not in spec and spec["noise_bound_from"]["metric"] == metric
+        b = next(b for b in bounds if b.case == mod.NAME and b.metric == metric and b.applies(mod.NAME, mode))
+        lo, hi = noise_limits(spec, "quick", bounds)
+        assert (lo, hi) == (b.min, b.max)
+        inside = b.max / 2 if b.max is not None else 2 * b.min
+        outside = 2 * b.max if b.max is not None else b.min / 2
+        run = {"status": "ok", "metrics": {spec["noise_metric"]: inside}}
+        assert classify(run, spec["noise_metric"], hi, lo) == "stable"
+        run["metrics"][spec["noise_metric"]] = outside
+        assert classify(run, spec["noise_metric"], hi, lo) == "noisy"
