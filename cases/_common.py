@@ -16,15 +16,20 @@ the uninterrupted run.  A measurement that carries state from one output to the 
 rows (a mask of particles that ever crossed a line, the best state so far) hands it over as
 ``keep={"name": obj}``: numpy arrays and dicts, saved likewise and restored *in place* (the
 array's contents copied back, the dict updated), so the callback's closure sees them.
+
+A case module run as a script ends in one call, ``if __name__ == "__main__": main(__name__)``
+(:func:`main`).
 """
 from __future__ import annotations
 
+import sys
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from sph import checkpoint
+from sph.config import ConfigError, apply_overrides, validate
 from sph.io import VtkSeries
 from sph.simulation import SimulationDiverged
 
@@ -108,3 +113,23 @@ def run_simulation(sim, t_end: float, output_every: float, on_output=None, out_d
             except Exception:  # noqa: BLE001 - a broken state must not hide the divergence
                 pass
     return RunOutcome(status, reason, sim.step_no, time.perf_counter() - t0, sim.stats, rows)
+
+
+def main(module_name: str, argv=None) -> int:
+    """``python -m cases.<case> [--quick] [KEY=VALUE ...]``: the case's default (or quick) config
+    with the overrides, validated, run; then its status, cost and metrics, one per line.  A bad
+    parameter prints its one-line ConfigError and returns 2, as ``sph run`` does."""
+    mod = sys.modules[module_name]
+    args = sys.argv[1:] if argv is None else list(argv)
+    try:
+        cfg = apply_overrides(mod.Config.quick() if "--quick" in args else mod.Config(),
+                              [a for a in args if a != "--quick"], mod.NAME)
+        validate(cfg)
+    except ConfigError as e:
+        print(f"{mod.NAME}: error: {e}")
+        return 2
+    r = mod.run(cfg)
+    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
+    for k, v in r.metrics.items():
+        print(f"    {k:28s} {v:.6g}")
+    return 0

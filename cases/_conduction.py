@@ -66,7 +66,7 @@ import pandas as pd
 from reference.fipy_conduction import COPPER_PLATE, conduction_reference
 from sph.boundary import wall_layers
 from sph.case import CaseResult, config_params
-from sph.config import ConfigError, StepConfig, check_memory, param
+from sph.config import ConfigError, StepConfig, check_memory, or_default, param
 from sph.kernels import SUPPORT
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.simulation import Physics, Simulation, SimulationDiverged
@@ -133,7 +133,7 @@ class ConductionConfig(StepConfig):
     @property
     def spacing(self) -> float:
         """The particle spacing actually used [m]."""
-        return self.dx if self.dx > 0 else self.length / self.DEFAULT_COLUMNS
+        return or_default(self.dx, self.length / self.DEFAULT_COLUMNS)
 
     @property
     def h(self) -> float:
@@ -159,11 +159,11 @@ class ConductionConfig(StepConfig):
 
     @property
     def end_time(self) -> float:
-        return self.t_end if self.t_end > 0 else self.T_END_FRACTION * self.diffusion_time
+        return or_default(self.t_end, self.T_END_FRACTION * self.diffusion_time)
 
     @property
     def output_interval(self) -> float:
-        return self.output_every if self.output_every > 0 else self.end_time / self.N_OUTPUTS
+        return or_default(self.output_every, self.end_time / self.N_OUTPUTS)
 
     def output_times(self) -> np.ndarray:
         """The times Simulation.run calls back at (after t = 0): multiples of the interval, and t_end."""

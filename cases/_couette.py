@@ -50,7 +50,7 @@ from reference.analytic import couette_fixed, couette_moving
 from reference.skfem_couette import couette_reference
 from sph.boundary import wall_layers
 from sph.case import CaseResult, config_params
-from sph.config import ConfigError, StepConfig, check_memory, param
+from sph.config import ConfigError, StepConfig, check_memory, or_default, param
 from sph.kernels import SUPPORT
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.simulation import Physics, Simulation
@@ -86,7 +86,7 @@ class CouetteConfig(StepConfig):
     @property
     def spacing(self) -> float:
         """The particle spacing actually used [m]."""
-        return self.dx if self.dx > 0 else self.gap / DEFAULT_LAYERS
+        return or_default(self.dx, self.gap / DEFAULT_LAYERS)
 
     @property
     def h(self) -> float:
@@ -98,7 +98,7 @@ class CouetteConfig(StepConfig):
 
     @property
     def output_interval(self) -> float:
-        return self.output_every if self.output_every > 0 else self.t_end / N_OUTPUTS
+        return or_default(self.output_every, self.t_end / N_OUTPUTS)
 
     def output_times(self) -> np.ndarray:
         """The times Simulation.run calls back at after t = 0: multiples of the interval, and t_end."""
@@ -362,3 +362,27 @@ def plot_couette(result: CaseResult, title: str):
     ax2.set_title(f"errors against scikit-fem, dx = gap/{result.metrics.get('n_layers', '?')}")
     fig.tight_layout()
     return fig
+
+
+def couette_case(module_name: str, name: str, moving: bool) -> tuple:
+    """The body both Couette case modules share, as ``(EQUATIONS, Config, run, plot, SWEEP,
+    stability_map)``: ``Config`` is a CouetteConfig subclass of the module's own, so configs and
+    checkpoints name their case; ``moving``: the plate at y = gap moves at u0 (couette-moving),
+    else both plates are fixed (couette-fixed)."""
+    config = dataclass(frozen=True)(type("Config", (CouetteConfig,), {
+        "__module__": module_name, "__qualname__": "Config",
+        "__doc__": "gap, nu, u0, t_end, dx, viscosity (see :class:`cases._couette.CouetteConfig`)."}))
+    title = "plate at y = gap moving at u0" if moving else "both plates fixed"
+
+    def run(cfg, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
+        return run_couette(cfg, name, moving=moving, out_dir=out_dir, vtk=vtk, progress=progress)
+
+    def plot(result: CaseResult):
+        return plot_couette(result, title)
+
+    def stability_map(quick: bool) -> dict:
+        return couette_stability_map(config, name, quick)
+
+    for f in (run, plot, stability_map):
+        f.__module__, f.__qualname__ = module_name, f.__name__
+    return EQUATIONS, config, run, plot, couette_sweep(config), stability_map

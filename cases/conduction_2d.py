@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from reference.analytic import slab_conduction
 from sph.case import CaseResult
 
+from ._common import main
 from ._conduction import EQUATIONS, ConductionConfig, conduction_sweep, plot_conduction, run_conduction
 
 NAME = "conduction-2d"
@@ -49,7 +50,4 @@ SWEEP = conduction_sweep(
 
 
 if __name__ == "__main__":
-    r = run(Config())
-    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_particles, "particles", r.n_steps, "steps")
-    for key, v in r.metrics.items():
-        print(f"{key:28s} {v:.6g}")
+    raise SystemExit(main(__name__))

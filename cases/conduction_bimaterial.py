@@ -22,8 +22,9 @@ import numpy as np
 from reference.analytic import composite_slab_conduction
 from reference.fipy_conduction import STEEL_SECOND
 from sph.case import CaseResult
-from sph.config import ConfigError, param
+from sph.config import ConfigError, or_default, param
 
+from ._common import main
 from ._conduction import EQUATIONS, ConductionConfig, conduction_sweep, plot_conduction, run_conduction
 
 NAME = "conduction-bimaterial"
@@ -50,7 +51,7 @@ class Config(ConductionConfig):
 
     @property
     def x_interface(self) -> float:
-        return self.interface if self.interface > 0 else 0.5 * self.length
+        return or_default(self.interface, 0.5 * self.length)
 
     def material_index(self, x) -> np.ndarray:
         return np.where(np.asarray(x, dtype=float) >= self.x_interface, 2, 1)
@@ -107,7 +108,4 @@ SWEEP = conduction_sweep(
 
 
 if __name__ == "__main__":
-    r = run(Config())
-    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_particles, "particles", r.n_steps, "steps")
-    for key, v in r.metrics.items():
-        print(f"{key:28s} {v:.6g}")
+    raise SystemExit(main(__name__))

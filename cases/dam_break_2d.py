@@ -49,6 +49,7 @@ from dataclasses import dataclass
 
 from sph.case import CaseResult
 
+from ._common import main
 from ._dam_break import DamBreakConfig, plot_front, run_dam_break
 
 NAME = "dam-break-2d"
@@ -79,10 +80,7 @@ SWEEP = dict(metric="front_rel_error_ko", dx=(0.146 / 25, 0.146 / 35, 0.146 / 50
 
 
 if __name__ == "__main__":
-    r = run(Config())
-    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
-    for k, v in r.metrics.items():
-        print(f"{k:28s} {v:.6g}")
+    raise SystemExit(main(__name__))
 
 
 def stability_map(quick: bool) -> dict:

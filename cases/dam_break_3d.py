@@ -28,6 +28,7 @@ import numpy as np
 from sph.case import CaseResult
 from sph.config import ConfigError, param
 
+from ._common import main
 from ._dam_break import T_COMPARE, DamBreakConfig, plot_front, run_dam_break
 
 NAME = "dam-break-3d"
@@ -110,8 +111,4 @@ SWEEP = dict(metric="front_rel_error_ko", dx=(0.146 / 8, 0.146 / 12), quick_dx=(
 
 
 if __name__ == "__main__":
-    res = run(Config())
-    print(res.status, res.reason, f"{res.wall_time_s:.1f} s", res.n_steps, "steps",
-          res.n_particles, "particles")
-    for k, v in res.metrics.items():
-        print(f"{k:28s} {v:.6g}")
+    raise SystemExit(main(__name__))

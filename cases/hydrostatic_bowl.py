@@ -44,7 +44,7 @@ from sph.particles import FLUID, WALL, Particles, lattice
 from sph.simulation import Physics, Simulation
 from sph.terms.eos import density_from_pressure
 
-from ._common import run_simulation
+from ._common import main, run_simulation
 
 NAME = "hydrostatic-bowl"
 DESCRIPTION = "water settling in a 2D tank: slope of p against depth vs rho0 g (paper Fig. 4)"
@@ -217,7 +217,4 @@ SWEEP = dict(metric="rel_error_slope", dx=(0.04, 0.03, 0.02), quick_dx=(0.06, 0.
 
 
 if __name__ == "__main__":
-    r = run(Config())
-    print(r.status, r.reason, r.wall_time_s, r.n_steps)
-    for k, v in r.metrics.items():
-        print(f"{k:28s} {v:.6g}")
+    raise SystemExit(main(__name__))

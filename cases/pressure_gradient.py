@@ -31,6 +31,8 @@ from sph.config import ConfigError, check_memory, param
 from sph.particles import FLUID, Particles, lattice
 from sph.simulation import Physics, Simulation
 
+from ._common import main
+
 NAME = "pressure-gradient"
 DESCRIPTION = "eq. (4) on a linear pressure field, one evaluation (paper Table II: 0.05 N/kg)"
 EQUATIONS = "(4)"
@@ -166,6 +168,4 @@ SWEEP = dict(metric="rel_error_interior_plain", dx=(0.3, 0.2, 0.1), quick_dx=(0.
 
 
 if __name__ == "__main__":
-    r = run(Config())
-    for k, v in r.metrics.items():
-        print(f"{k:32s} {v:.6g}")
+    raise SystemExit(main(__name__))

@@ -63,12 +63,12 @@ import pandas as pd
 from scipy.spatial import cKDTree
 
 from sph.case import CaseResult, config_params
-from sph.config import ConfigError, StepConfig, check_memory, param
+from sph.config import ConfigError, StepConfig, check_memory, or_default, param
 from sph.particles import FLUID, Particles, lattice
 from sph.simulation import Physics, Simulation
 from sph.terms.surface_tension import capillary_dt, make_surface_tension_hook
 
-from ._common import run_simulation
+from ._common import main, run_simulation
 
 NAME = "surface-tension-square"
 DESCRIPTION = "square drop -> circle under colour-field surface tension: Laplace pressure, spurious currents"
@@ -184,7 +184,7 @@ def make_simulation(cfg: Config):
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
     sim, hook = make_simulation(cfg)
     pa, h = sim.pa, cfg.h
-    output_every = cfg.output_every or cfg.t_end / 200
+    output_every = or_default(cfg.output_every, cfg.t_end / 200)
     hist = {k: [] for k in ("t", "radius_mean", "radius_std", "p_inside", "kinetic_energy", "radius_area",
                             "max_speed", "min_pair_distance")}
 
@@ -323,14 +323,4 @@ SWEEP = dict(
 
 
 if __name__ == "__main__":
-    import sys
-
-    from sph.config import apply_overrides, validate
-
-    cfg = apply_overrides(Config.quick() if "--quick" in sys.argv else Config(),
-                          [a for a in sys.argv[1:] if "=" in a], NAME)
-    validate(cfg)
-    r = run(cfg)
-    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
-    for k, v in r.metrics.items():
-        print(f"{k:28s} {v:.6g}")
+    raise SystemExit(main(__name__))

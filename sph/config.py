@@ -197,6 +197,13 @@ def check_steps(cfg) -> None:
                           f"{steps:.3g} steps, more than {MAX_STEPS:.0e}: raise cfl or dt, or shorten t_end")
 
 
+def or_default(value, default):
+    """The "0 means default" idiom of case parameters declared ``param(0.0, nonnegative=True,
+    help="...; 0 = gap/40")``: ``value`` when it is set (> 0), else ``default`` (derived from the
+    other parameters, so the scene scales with them)."""
+    return value if value > 0 else default
+
+
 def check_memory(n_particles: float, dim: int, what: str = "dx") -> None:
     """Refuse a spacing whose particles would not fit in memory (before allocating)."""
     need = n_particles * BYTES_PER_PARTICLE_ESTIMATE[dim] * (1 + 2 ** dim)  # particles + neighbour lists

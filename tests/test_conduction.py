@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 import pytest
+from conftest import assert_bounds
 
 from cases import conduction_2d, conduction_bimaterial
 from cases._conduction import HeldEdgeLedger, build, physics
-from reports.thresholds import check, failures
 from sph.config import ConfigError, validate
 from sph.simulation import Simulation
 
@@ -17,19 +17,9 @@ ORDER_COLUMNS = (20, 40)   # spacings length/n of the observed-order check (the 
 RANDOM_SEED = 2024
 
 
-def assert_bounds(name, metrics, mode="quick"):
-    verdicts = check(name, metrics, mode)
-    assert verdicts, f"no bounds for {name} in mode {mode}"
-    bad = failures(verdicts)
-    assert not bad, "; ".join(v.line() for v in bad)
-
-
 def assert_bound(name, metric, value, mode="quick"):
     """The bounds on one metric only (for a quantity measured by the test itself)."""
-    verdicts = [v for v in check(name, {metric: value}, mode) if v.bound.metric == metric]
-    assert verdicts, f"no bound on {metric} for {name} in mode {mode}"
-    bad = failures(verdicts)
-    assert not bad, "; ".join(v.line() for v in bad)
+    assert_bounds(name, {metric: value}, mode, metric=metric)
 
 
 @pytest.fixture(scope="module")
@@ -136,7 +126,6 @@ def test_aluminium_plate_runs_against_an_adapted_reference():
     already at the quick spacing length/50.  (It does not meet the copper plate's quick bounds,
     measured at 0.05 length^2/alpha and later: at t = 0.3 s = 0.012 length^2/alpha the profile is
     steeper; measured 0.065 K, heat in 0.21 %.)"""
-    from reports.thresholds import invariants
 
     cfg = dataclasses.replace(conduction_2d.Config(), dx=ALUMINIUM_PLATE["length"] / 50, **ALUMINIUM_PLATE)
     validate(cfg)
@@ -145,8 +134,7 @@ def test_aluminium_plate_runs_against_an_adapted_reference():
     assert r.metrics["t_first_output_s"] == pytest.approx(0.3)
     assert_bound(conduction_2d.NAME, "ref_error_estimate_K", r.metrics["ref_error_estimate_K"])
     assert_bound(conduction_2d.NAME, "ref_vs_series_max_K", r.metrics["ref_vs_series_max_K"])
-    inv = invariants(check(conduction_2d.NAME, r.metrics, "quick"))
-    assert inv and not failures(inv), "; ".join(v.line() for v in failures(inv))
+    assert_bounds(conduction_2d.NAME, r.metrics, kind="invariant")
     assert_bound(conduction_2d.NAME, "max_abs_error_K", r.metrics["max_abs_error_K"], mode="full")
     assert_bound(conduction_2d.NAME, "max_abs_error_K", r.metrics["max_abs_error_series_K"], mode="full")
 

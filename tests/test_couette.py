@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import assert_bounds
 
 from cases import _couette, couette_fixed, couette_moving
 from reports.thresholds import check, failures
@@ -38,10 +39,8 @@ def quick_run(request, tmp_path_factory):
 def test_quick_run_meets_thresholds(quick_run):
     mod, cfg, res, _ = quick_run
     assert res.status == "ok", res.reason
-    verdicts = check(mod.NAME, res.metrics, "quick")
-    names = {v.bound.metric for v in verdicts}
+    names = {v.bound.metric for v in assert_bounds(mod.NAME, res)}
     assert {"l2_rel_error_morris", "l2_rel_error_laplacian", "ref_vs_series_max"} <= names
-    assert not failures(verdicts), "\n".join(v.line() for v in failures(verdicts))
 
 
 def test_profiles_csv_contract(quick_run):

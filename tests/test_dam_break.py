@@ -5,18 +5,12 @@ import math
 
 import numpy as np
 import pytest
+from conftest import assert_bounds
 
 from cases import dam_break_2d, dam_break_3d
 from cases._dam_break import largest_cluster, measure
-from reports.thresholds import check, failures, load
+from reports.thresholds import load
 from sph.config import ConfigError, apply_overrides, validate
-
-
-def assert_bounds(name, result, mode="quick"):
-    verdicts = check(name, result.metrics, mode)
-    assert verdicts, f"no bounds for {name} in mode {mode}"
-    bad = failures(verdicts)
-    assert not bad, "; ".join(v.line() for v in bad)
 
 
 @pytest.fixture(scope="module")

@@ -8,9 +8,9 @@ behind @pytest.mark.slow and in ``sph verify``.  The README lists which bounds C
 which spacing.
 """
 import pytest
+from conftest import assert_bounds
 
 from cases import conduction_2d, couette_fixed, couette_moving, pressure_gradient
-from reports.thresholds import check, failures
 
 #: The cases whose default configuration CI runs, with the spacing that default means.
 CI_FULL_CASES = [
@@ -26,7 +26,5 @@ def test_default_spacing_meets_the_full_bounds(case):
     """Every full-mode bound (accuracy and invariants) of the case at its own defaults."""
     r = case.run(case.Config(), progress=False)
     assert r.status == "ok", r.reason
-    verdicts = check(case.NAME, r.metrics, "full")
+    verdicts = assert_bounds(case.NAME, r, "full")
     assert any(v.bound.mode == "full" for v in verdicts), f"no full-mode bound for {case.NAME}"
-    bad = failures(verdicts)
-    assert not bad, "; ".join(v.line() for v in bad)

@@ -8,22 +8,15 @@ import math
 
 import numpy as np
 import pytest
+from conftest import assert_bounds
 
 from cases import surface_tension_square as case
-from reports.thresholds import check, failures
 from sph.config import ConfigError, apply_overrides, validate
 from sph.particles import FLUID, Particles, lattice
 from sph.simulation import Physics, Simulation
 from sph.terms.surface_tension import make_surface_tension_hook
 
 ROUNDING = 1e-9  # "zero" for a force summed from O(100) terms of one sign pattern, relative to its scale
-
-
-def assert_bounds(result, mode="quick"):
-    verdicts = check(case.NAME, result.metrics, mode)
-    assert verdicts, f"no bounds for {case.NAME} in mode {mode}"
-    bad = failures(verdicts)
-    assert not bad, "; ".join(v.line() for v in bad)
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +27,7 @@ def quick():
 def test_quick_square_becomes_circle(quick):
     """Quick spacing: round, Laplace's law, relaxed, stable for >= 10 capillary times (thresholds.toml)."""
     assert quick.status == "ok", quick.reason
-    assert_bounds(quick)
+    assert_bounds(case.NAME, quick)
     df = quick.series["shape.csv"]
     assert list(df.columns[:5]) == ["t", "radius_mean", "radius_std", "p_inside", "kinetic_energy"]
     # the square's corners sit at sqrt(2) x the mid-edge radius: the shape must actually change
@@ -62,7 +55,7 @@ def test_laplace_pressure_sign(quick):
 def test_any_side_and_sigma(scale):
     r = case.run(dataclasses.replace(case.Config.quick(), **scale), progress=False)
     assert r.status == "ok", r.reason
-    assert_bounds(r)
+    assert_bounds(case.NAME, r)
 
 
 def _square(n_side=16, h_factor=2.0):

@@ -1,23 +1,9 @@
 """Verification of the foundation cases against their references, bounds from thresholds.toml."""
 import numpy as np
 import pytest
+from conftest import assert_bounds
 
 from cases import hydrostatic_bowl, pressure_gradient
-from reports.thresholds import check, failures, invariants
-
-
-def assert_bounds(name, result, mode="quick"):
-    verdicts = check(name, result.metrics, mode)
-    assert verdicts, f"no bounds for {name} in mode {mode}"
-    bad = failures(verdicts)
-    assert not bad, "; ".join(v.line() for v in bad)
-
-
-def assert_invariants(name, result, mode="quick"):
-    verdicts = invariants(check(name, result.metrics, mode))
-    assert verdicts, f"no invariants for {name} in mode {mode}"
-    bad = failures(verdicts)
-    assert not bad, "; ".join(v.line() for v in bad)
 
 
 @pytest.mark.parametrize("overrides", [
@@ -34,7 +20,7 @@ def test_pressure_gradient_any_field(overrides):
 
     cfg = dataclasses.replace(pressure_gradient.Config.quick(), **overrides)
     r = pressure_gradient.run(cfg)
-    assert_invariants(pressure_gradient.NAME, r)
+    assert_bounds(pressure_gradient.NAME, r, kind="invariant")
     if not overrides:
         assert_bounds(pressure_gradient.NAME, r)
     # the plain (uncorrected) sum misses the lattice first moment: it must be reported, not hidden
