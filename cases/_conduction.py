@@ -488,11 +488,16 @@ def run_conduction(cfg: ConductionConfig, name: str, out_dir=None, vtk: bool = F
     return res
 
 
-def conduction_sweep(cfg_cls, columns, quick_columns, variants, order) -> dict:
-    """Accuracy against cost: spacings length/columns, the defaults and the given variants."""
+#: The variants every conduction sweep compares: the defaults, and fixed-T held-wall particles.
+BASE_VARIANTS = {"eq. (10), images, renormalised": {}, "fixed-T wall particles": {"held_wall": "fixed"}}
+
+
+def conduction_sweep(cfg_cls, columns, quick_columns, order, more_variants=None) -> dict:
+    """Accuracy against cost: spacings length/columns, :data:`BASE_VARIANTS` and ``more_variants``."""
     length = cfg_cls().length
     return dict(metric="max_abs_error_K", dx=tuple(length / n for n in columns),
-                quick_dx=tuple(length / n for n in quick_columns), variants=variants, order=order)
+                quick_dx=tuple(length / n for n in quick_columns),
+                variants={**BASE_VARIANTS, **(more_variants or {})}, order=order)
 
 
 def plot_conduction(result: CaseResult, title: str):

@@ -38,15 +38,11 @@ def plot(result: CaseResult):
     return plot_conduction(result, "copper plate, held at x = 0")
 
 
-SWEEP = conduction_sweep(
-    Config, columns=(25, 50, 100), quick_columns=(10, 20, 40),
-    variants={"eq. (10), images, renormalised": {},
-              "not renormalised": {"renormalise": False},
-              "h/dx = 1.3, renormalised": {"h_factor": 1.3},
-              "h/dx = 1.3, not renormalised": {"h_factor": 1.3, "renormalise": False},
-              "fixed-T wall particles": {"held_wall": "fixed"},
-              "free insulated end": {"insulated_end": "free"}},
-    order=2.0)
+SWEEP = conduction_sweep(Config, columns=(25, 50, 100), quick_columns=(10, 20, 40), order=2.0,
+                         more_variants={"not renormalised": {"renormalise": False},
+                                        "h/dx = 1.3, renormalised": {"h_factor": 1.3},
+                                        "h/dx = 1.3, not renormalised": {"h_factor": 1.3, "renormalise": False},
+                                        "free insulated end": {"insulated_end": "free"}})
 
 
 if __name__ == "__main__":

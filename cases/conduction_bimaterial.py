@@ -100,11 +100,7 @@ def plot(result: CaseResult):
     return plot_conduction(result, "copper | steel plate, held at x = 0")
 
 
-SWEEP = conduction_sweep(
-    Config, columns=(20, 40, 80), quick_columns=(10, 20, 40),
-    variants={"eq. (10), images, renormalised": {},
-              "fixed-T wall particles": {"held_wall": "fixed"}},
-    order=1.0)
+SWEEP = conduction_sweep(Config, columns=(20, 40, 80), quick_columns=(10, 20, 40), order=1.0)
 
 
 if __name__ == "__main__":

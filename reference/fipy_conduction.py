@@ -72,7 +72,7 @@ from fipy import (
 )
 from fipy.solvers.scipy import LinearLUSolver
 
-from reference.refine import Refined, refine_until
+from reference.refine import Refined, points_and_times, refine_until
 
 #: Default first time step as a fraction of length^2/alpha (alpha of the slower
 #: material); steps then grow as STEP_GROWTH * t up to DT_MAX_FRACTION.
@@ -164,12 +164,7 @@ def solve_conduction(x, times, T_left, T_init, length, k, rho, cp,
         gradient there).  For a single material this is linear interpolation
         between cell centres.
     """
-    x = np.atleast_1d(np.asarray(x, dtype=float))
-    times = np.atleast_1d(np.asarray(times, dtype=float))
-    if np.any(times < 0) or np.any(np.diff(times) < 0):
-        raise ValueError("times must be non-negative and non-decreasing")
-    if np.any(x < 0) or np.any(x > length):
-        raise ValueError("x must lie within [0, length]")
+    x, times = points_and_times(x, times, length)
     second = (k2, rho2, cp2, interface)
     if any(v is not None for v in second) and any(v is None for v in second):
         raise ValueError("k2, rho2, cp2 and interface must be given together")

@@ -36,6 +36,18 @@ class Refined:
     converged: bool
 
 
+def points_and_times(points, times, length: float, axis: str = "x", length_name: str = "length"):
+    """The points (in [0, length]) and output times (non-negative, non-decreasing) a 1D grid
+    reference is asked for, as float arrays; ValueError naming the argument otherwise."""
+    points = np.atleast_1d(np.asarray(points, dtype=float))
+    times = np.atleast_1d(np.asarray(times, dtype=float))
+    if np.any(times < 0) or np.any(np.diff(times) < 0):
+        raise ValueError("times must be non-negative and non-decreasing")
+    if np.any(points < 0) or np.any(points > length):
+        raise ValueError(f"{axis} must lie within [0, {length_name}]")
+    return points, times
+
+
 def refine_until(solve: Callable[[int], np.ndarray], tol: float, max_levels: int = MAX_LEVELS,
                  first_level: int = 0) -> Refined:
     """Solve at levels first_level, first_level + 1, ... until two successive levels agree to

@@ -51,7 +51,7 @@ import numpy as np
 from scipy.sparse.linalg import splu
 from skfem import Basis, BilinearForm, ElementLineP2, MeshLine, asm, condense
 
-from reference.refine import Refined, refine_until
+from reference.refine import Refined, points_and_times, refine_until
 
 #: Step at most this fraction of the first output time: the start-up error there,
 #: ~0.09 u0 (dt/t)^2, is then ~3.6e-5 u0 (before refinement).
@@ -117,12 +117,7 @@ def solve_couette(y, times, u0, gap, nu, moving, n_elements=200, dt=None, first_
     ndarray, shape (n_t, n_y)
         Velocity [m/s] at each output time and point.
     """
-    y = np.atleast_1d(np.asarray(y, dtype=float))
-    times = np.atleast_1d(np.asarray(times, dtype=float))
-    if np.any(times < 0) or np.any(np.diff(times) < 0):
-        raise ValueError("times must be non-negative and non-decreasing")
-    if np.any(y < 0) or np.any(y > gap):
-        raise ValueError("y must lie within [0, gap]")
+    y, times = points_and_times(y, times, gap, "y", "gap")
     if dt is None:
         dt = DT_FRACTION * gap**2 / nu
     positive = times[times > 0]
