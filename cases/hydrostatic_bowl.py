@@ -51,6 +51,7 @@ DESCRIPTION = "water settling in a 2D tank: slope of p against depth vs rho0 g (
 EQUATIONS = "(4), (5), (9)"
 #: free surface: the report shows the particles coloured by speed at key times (reports/build.py)
 MEDIA = True
+GAMMA = 7.0   # Tait exponent for water (paper eq. 5)
 
 
 @dataclass(frozen=True)
@@ -63,7 +64,6 @@ class Config(StepConfig):
     c_factor: float = param(20.0, min=5.0, max=100.0, help="c0 = c_factor * sqrt(g depth)")
     alpha: float = param(0.02, nonnegative=True, max=1.0, help="artificial viscosity")
     delta: float = param(0.1, nonnegative=True, max=1.0, help="delta-SPH coefficient")
-    dx: float = param(0.02, positive=True, help="particle spacing [m]")
     t_end: float = param(3.0, positive=True, help="end time [s]")
     output_every: float = param(0.05, nonnegative=True, help="output interval [s]")
     start: str = param("hydrostatic", choices=("hydrostatic", "rest"),
@@ -102,15 +102,34 @@ def build(cfg: Config) -> Particles:
         p = np.zeros(fluid.shape[0])
         rho = np.full(fluid.shape[0], cfg.rho0)
     else:
-        p = hydrostatic_pressure(depth_i, cfg.rho0, cfg.g)
-        rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
+        p = exact_pressure(cfg, depth_i)
+        rho = density_from_pressure(p, cfg.rho0, cfg.c0, GAMMA)
     nl = wall_layers(cfg.h, cfg.dx)
     walls = box_walls((0.0, 0.0), (cfg.width, cfg.tank_height), cfg.dx, nl, open_faces=("top",))
     # m = rho dx^2: each lattice cell holds the mass of compressed water, so the volumes
     # m/rho tile the lattice and the column keeps its depth.
     fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * cfg.dx**2, rho=rho, kind=FLUID, p=p)
-    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * cfg.dx**2, rho=cfg.rho0, kind=WALL)
+    # The dummy walls continue the fluid's mass field: the pressure force sums
+    # m_j (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij over fluid and walls, whose first part is
+    # (p_i/rho_i^2) sum_j m_j grad W_ij; for a particle near the floor that sum is the smooth
+    # gradient of the fluid's m / dx^2 only if the wall masses carry it on.  The hydrostatic
+    # start's masses grow with depth (m = rho(depth) dx^2), so walls of m = rho0 dx^2 are a step
+    # of g depth / c0^2 (0.25 % at the default c_factor) below them, and the rows within 2h of the
+    # floor carry extra pressure (measured at the defaults: +0.04 % of rho0 g depth in the bottom
+    # row, 0.045 % on the fitted slope).  So the walls take the still column's density at their
+    # depth; from rest the fluid's masses are uniform, rho0 dx^2, and so are the walls'.
+    d_w = np.maximum(cfg.depth - walls[:, 1], 0.0) if cfg.start == "hydrostatic" else np.zeros(len(walls))
+    p_w = exact_pressure(cfg, d_w)
+    rho_w = density_from_pressure(p_w, cfg.rho0, cfg.c0, GAMMA)
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=rho_w * cfg.dx**2, rho=rho_w, kind=WALL, p=p_w)
     return Particles.concat(fl, wa)
+
+
+def exact_pressure(cfg: Config, depth):
+    """The still column's pressure [Pa] at ``depth`` [m]: the exact solution of the equations the
+    scheme solves, dp/d(depth) = rho(p) g with the Tait law (weakly compressible, c0), not the
+    incompressible rho0 g depth (:func:`reference.analytic.hydrostatic_pressure`)."""
+    return hydrostatic_pressure(depth, cfg.rho0, cfg.g, cfg.c0, GAMMA)
 
 
 def free_surface(x, dx) -> float:
@@ -122,9 +141,10 @@ def free_surface(x, dx) -> float:
     return float(np.median(tops)) + 0.5 * dx
 
 
-def profile_metrics(depth, p, rho0, g, h) -> dict:
-    """Slope and worst deviation of p(depth) from rho0 g depth over the particles deeper than 2h
-    (full kernel support below the surface), and the old all-particle fit beside them."""
+def profile_metrics(depth, p, p_exact, rho0, g, h) -> dict:
+    """Slope and worst deviation of p(depth) from the exact ``p_exact`` (same particles) over the
+    particles deeper than 2h (full kernel support below the surface); the slope against rho0 g
+    and the old all-particle fit beside them."""
     rho_g = rho0 * g
     slope_all, icpt_all = np.polyfit(depth, p, 1)
     deep = depth > 2.0 * h
@@ -133,17 +153,19 @@ def profile_metrics(depth, p, rho0, g, h) -> dict:
            "n_deep": int(deep.sum())}
     if deep.sum() >= 2:
         slope, _ = np.polyfit(depth[deep], p[deep], 1)
-        out.update(dpdz_slope=float(slope), rel_error_slope=abs(slope - rho_g) / rho_g,
-                   p_max_rel_deviation=float(np.max(np.abs(p[deep] - hydrostatic_pressure(depth[deep], rho0, g)))
-                                             / (rho_g * depth.max())))
+        slope_exact, _ = np.polyfit(depth[deep], p_exact[deep], 1)
+        out.update(dpdz_slope=float(slope), dpdz_slope_exact=float(slope_exact),
+                   rel_error_slope=abs(slope - slope_exact) / slope_exact,
+                   rel_error_slope_rho0g=abs(slope - rho_g) / rho_g,
+                   p_max_rel_deviation=float(np.max(np.abs(p[deep] - p_exact[deep])) / (rho_g * depth.max())))
     return out
 
 
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
     pa = build(cfg)
     h = cfg.h
-    ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
-                 gravity=(0.0, -cfg.g), v_limit=10.0 * math.sqrt(cfg.g * cfg.depth))
+    ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, gamma=GAMMA, delta=cfg.delta,
+                 alpha=cfg.alpha, gravity=(0.0, -cfg.g), v_limit=10.0 * math.sqrt(cfg.g * cfg.depth))
     t_margin = (wall_layers(h, cfg.dx) + 1) * cfg.dx
     lo = (-t_margin, -t_margin)
     hi = (cfg.width + t_margin, cfg.tank_height + max(cfg.tank_height, 0.5))
@@ -168,11 +190,11 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     metrics = {"rho_g": cfg.rho0 * cfg.g, "max_penetration": float(max(hist["penetration"] or [0.0])),
                "mass_drift": abs(sim.fluid_mass() - m0) / m0, "c0": cfg.c0}
     if np.all(np.isfinite(p)) and np.all(np.isfinite(depth)):
-        metrics.update(profile_metrics(depth, p, cfg.rho0, cfg.g, h))
+        metrics.update(profile_metrics(depth, p, exact_pressure(cfg, depth), cfg.rho0, cfg.g, h))
         metrics.update(max_speed_end=float(np.linalg.norm(pa.v[fluid], axis=1).max()),
                        surface_height_end=float(surface), column_shortening_rel=float((cfg.depth - surface) / cfg.depth))
     series = {"pressure_depth.csv": pd.DataFrame({"depth": depth, "p": p, "x": x[:, 0],
-                                                  "p_ref": hydrostatic_pressure(depth, cfg.rho0, cfg.g)}),
+                                                  "p_ref": exact_pressure(cfg, depth)}),
               "history.csv": pd.DataFrame(hist)}
     res = CaseResult(NAME, out.status, config_params(cfg, h=h, c0=cfg.c0), pa.n, out.n_steps, out.wall_time_s,
                      metrics, series, out.reason)
@@ -187,9 +209,9 @@ def plot(result: CaseResult):
     df = result.series["pressure_depth.csv"]
     fig, (ax, ax3, ax2) = plt.subplots(1, 3, figsize=(13, 3.6))
     ax.plot(df.depth, df.p, ".", ms=2, label="SPH particles")
-    d = np.linspace(0, df.depth.max(), 50)
     rho_g = result.metrics["rho_g"]
-    ax.plot(d, rho_g * d, "k-", label="rho0 g depth")
+    ref = df.sort_values("depth")
+    ax.plot(ref.depth, ref.p_ref, "k-", label="exact (Tait column)")
     ax.axvspan(0, 2 * result.params["h"], color="0.9", label="within 2h: not fitted")
     ax.set_xlabel("depth below free surface [m]")
     ax.set_ylabel("p [Pa]")
@@ -202,7 +224,7 @@ def plot(result: CaseResult):
     ax3.axvspan(0, 2 * result.params["h"], color="0.9")
     ax3.axhline(0, color="k", lw=0.5)
     ax3.set_xlabel("depth below free surface [m]")
-    ax3.set_ylabel("(p - rho0 g depth) / (rho0 g depth_max)")
+    ax3.set_ylabel("(p - p_exact) / (rho0 g depth_max)")
     hist = result.series["history.csv"]
     ax2.semilogy(hist.t, np.maximum(hist.max_speed, 1e-12))
     ax2.set_xlabel("t [s]")

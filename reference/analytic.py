@@ -260,12 +260,28 @@ def slab_conduction(x, t, T_left, T_init, length, alpha, n_terms=None):
     return T_left + (T_init - T_left) * theta
 
 
-def hydrostatic_pressure(depth, rho0, g):
-    """Hydrostatic gauge pressure p = rho0 g depth [Pa] (Batchelor 1967, sec. 1.4).
+def hydrostatic_pressure(depth, rho0, g, c0=None, gamma=7.0):
+    """Hydrostatic gauge pressure [Pa] at ``depth`` [m] below the free surface (array_like);
+    ``rho0`` [kg/m^3], ``g`` [m/s^2].
 
-    ``depth`` [m] below the free surface (array_like), ``rho0`` [kg/m^3], ``g`` [m/s^2].
+    Incompressible (``c0`` None): p = rho0 g depth (Batchelor 1967, sec. 1.4).
+
+    A weakly compressible column with the Tait law p = B ((rho/rho0)^gamma - 1), B = rho0 c0^2 /
+    gamma (paper eq. 5): dp/d(depth) = rho(p) g = rho0 g (1 + p/B)^(1/gamma), integrated from
+    p = 0 at the surface,
+
+        p = B [(1 + (gamma - 1)/gamma * rho0 g depth / B)^(gamma/(gamma - 1)) - 1]
+          = rho0 g depth (1 + g depth / (2 c0^2) + ...),
+
+    so its slope at depth d exceeds rho0 g by g d / c0^2: the exact profile of the equations a
+    weakly compressible scheme solves (the depth is the compressed column's own coordinate).
     """
-    return rho0 * g * np.asarray(depth, dtype=float)
+    depth = np.asarray(depth, dtype=float)
+    if c0 is None:
+        return rho0 * g * depth
+    b = rho0 * c0 * c0 / gamma
+    # (1 + x)^n - 1 as expm1(n log1p(x)): no cancellation when c0 is large and x tiny
+    return b * np.expm1(gamma / (gamma - 1.0) * np.log1p((gamma - 1.0) / gamma * rho0 * g * depth / b))
 
 
 def pressure_gradient_force(p_left, p_right, width, rho):

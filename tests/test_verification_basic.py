@@ -43,6 +43,23 @@ def test_hydrostatic_bowl_quick():
     assert df.depth.min() >= 0.0
 
 
+def test_hydrostatic_reference_is_the_tait_column():
+    """The bowl's reference solves dp/d(depth) = rho(p) g with the Tait law exactly (checked by a
+    tight numerical integration), and tends to rho0 g depth as c0 grows."""
+    from scipy.integrate import solve_ivp
+
+    from reference.analytic import hydrostatic_pressure
+    from sph.terms.eos import density_from_pressure
+
+    rho0, g, c0, depth = 1000.0, 9.81, 48.5, np.linspace(0.0, 1.0, 11)
+    sol = solve_ivp(lambda d, p: density_from_pressure(p, rho0, c0, 7.0) * g, (0.0, 1.0), [0.0],
+                    t_eval=depth, rtol=1e-12, atol=1e-9)
+    exact = hydrostatic_pressure(depth, rho0, g, c0, 7.0)
+    assert np.allclose(exact, sol.y[0], rtol=1e-9, atol=1e-6)
+    assert exact[-1] > rho0 * g * 1.0 * (1 + 0.4 * g / c0**2)   # the compressed column is heavier
+    assert np.allclose(hydrostatic_pressure(depth, rho0, g, 1e6), rho0 * g * depth, rtol=1e-9)
+
+
 @pytest.mark.slow
 def test_hydrostatic_bowl_full():
     r = hydrostatic_bowl.run(hydrostatic_bowl.Config(), progress=False)
