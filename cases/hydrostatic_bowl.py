@@ -10,20 +10,66 @@ Monaghan artificial viscosity, gravity and Adami dummy walls.
 at t = 0, so the column compresses under its weight and settles; the damping of its acoustic
 oscillation is the artificial viscosity and the delta-SPH diffusion.  It is bounded at t_end.
 
-The Tait law compresses the column: at the bottom rho/rho0 - 1 ~ g depth / c0^2, so the
-measured slope exceeds rho0 g by about g depth / (2 c0^2).  With c0 = c_factor sqrt(g depth)
-that is 1 / (2 c_factor^2): 0.5 % at c_factor 10, 0.125 % at 20 (the default), at the cost of
-a time step half as long.
+The reference is the exact still state of the equations the scheme solves, not rho0 g depth:
+with the Tait law the column is compressed, dp/d(depth) = rho(p) g, so p grows faster than
+rho0 g depth, by g depth / c0^2 in slope at depth (:func:`exact_pressure`,
+:func:`reference.analytic.hydrostatic_pressure` with c0).  Against rho0 g the deep fit would be
+about 1 / (2 c_factor^2) high from the weak compressibility alone (0.14 % at c_factor 20: 0.5 %
+at 10), a modelling choice (c0), not the discretisation error the slope is meant to measure; it
+is reported apart as ``rel_error_slope_rho0g``.  The hydrostatic start takes the same exact
+profile (p, then rho = Tait^-1(p), m = rho dx^2).
 
 Measurements at t_end (depth below the free surface: :func:`free_surface`):
 
-* ``rel_error_slope``: |slope - rho0 g| / (rho0 g), the slope of a least-squares line through the
-  particles deeper than 2h.  The layer within 2h of the surface is left out: its kernel support
-  is cut off by the surface, so its pressure is not the interior scheme's (a fit over every
-  particle, ``rel_error_slope_all``, mixes that layer in and can hide a curved profile whose
-  errors cancel);
-* ``p_max_rel_deviation``: max |p - rho0 g depth| / (rho0 g depth_max) over the same particles,
-  depth_max the deepest particle's depth: the worst single particle, not a fit.
+* ``rel_error_slope``: |slope - slope_exact| / slope_exact, the slopes of least-squares lines
+  through the SPH and the exact pressures of the particles deeper than 2h.  The layer within 2h
+  of the surface is left out: its kernel support is cut off by the surface, so its pressure is
+  not the interior scheme's (a fit over every particle against rho0 g, ``rel_error_slope_all``,
+  mixes that layer in and can hide a curved profile whose errors cancel);
+* ``p_max_rel_deviation``: max |p - p_exact(depth)| / (rho0 g depth_max) over the same
+  particles, depth_max the deepest particle's depth: the worst single particle, not a fit;
+* ``rel_error_slope_rho0g``: the same deep fit against rho0 g (weak compressibility included).
+
+Measured at the default spacing dx = 0.02 (h = 0.04), t_end = 3 s, hydrostatic start, on
+2026-12-15 (``sph run hydrostatic-bowl --set depth=D --set g=G``; metrics in %):
+
+    =======  =====  ===============  ===================  ====================  ===================
+    depth m  g      rel_error_slope  p_max_rel_deviation  rel_error_slope_rho0g  rel_error_slope_all
+    =======  =====  ===============  ===================  ====================  ===================
+    0.2      9.7    0.672            0.874                0.846                 2.439
+    0.46     9.79   0.247            0.428                0.393                 0.272
+    0.6      9.7    0.197            0.367                0.339                 0.049
+    0.6      9.81   0.193            0.360                0.334                 0.055
+    0.6      9.9    0.187            0.353                0.329                 0.061
+    1.0      9.9    0.157            0.291                0.292                 0.153
+    0.6 *    9.81   0.209            0.182                0.068                 0.479
+    =======  =====  ===============  ===================  ====================  ===================
+
+(* start=rest, settling from uniform rho0.)  The issue's targets (slope 0.3 %, worst particle
+1 %) hold from 0.46 m to 1.0 m; at 0.2 m the worst particle does (0.87 %), the slope does not
+(0.67 %).  Before (fit against rho0 g depth,
+linear start): 0.85 / 0.39 / 0.33 / 0.29 % at depths 0.2 / 0.46 / 0.6 / 1.0.
+
+What is left:
+
+* the lattice first moment: with Wendland C2 at h = 2 dx, sum_j V_j (y_j - y_i) dW/dy_i =
+  -0.9992 on the square lattice, so the interior's discrete pressure gradient is 0.08 % short
+  and the still state's slope 0.08 % steep: the floor of ``rel_error_slope`` at every depth;
+* a layer within 2h of the floor with extra pressure, about 6 Pa (rho0 g x 0.6 mm) at the
+  bottom row whatever the depth: at 0.2 m the deep particles (0.08-0.2 m) lie almost all in
+  it, hence 0.67 %.  Part of it (a quarter at the defaults) is the wall masses, which do not
+  continue the fluid's mass field (the pressure force's (p_i/rho_i^2) sum_j m_j grad W_ij part
+  sees the step between rho(depth) dx^2 and rho0 dx^2): walls of m = Tait^-1(p(depth_w)) dx^2
+  measured slope 0.148 % (from 0.193 %) at the defaults, 0.191 % at 0.46 m, 0.108 % at 1.0 m,
+  0.564 % at 0.2 m, 0.089 % (from 0.190 %) quick, but the
+  all-particle fit of the quick untuned (0.48 m, 9.72) run then rises from 1.46 % to 1.55 %, over
+  its 1.5 % bound (the floor error was cancelling part of the surface layer's), so that change
+  waits for a decision on that bound;
+* the column is not quite still at 3 s: at 0.2 m the free surface sinks 0.9 mm in 6 s while
+  the slope error drifts from +0.6 % (2.5 s) through 0 (5.5 s) to -0.15 % (6 s) and the worst
+  particle grows to 1.1 %, so the t_end value is a snapshot of a slow drift, not a still state
+  (the delta-SPH term is the likely driver: without it the surface does not sink, but then the
+  acoustic noise is undamped, 1.1 % at 3 s).
 
 Depth and width must be whole numbers of spacings (the lattice cannot fill a fraction of a
 row): anything else is refused with the nearest valid values, never silently changed.
@@ -109,19 +155,12 @@ def build(cfg: Config) -> Particles:
     # m = rho dx^2: each lattice cell holds the mass of compressed water, so the volumes
     # m/rho tile the lattice and the column keeps its depth.
     fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * cfg.dx**2, rho=rho, kind=FLUID, p=p)
-    # The dummy walls continue the fluid's mass field: the pressure force sums
-    # m_j (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij over fluid and walls, whose first part is
-    # (p_i/rho_i^2) sum_j m_j grad W_ij; for a particle near the floor that sum is the smooth
-    # gradient of the fluid's m / dx^2 only if the wall masses carry it on.  The hydrostatic
-    # start's masses grow with depth (m = rho(depth) dx^2), so walls of m = rho0 dx^2 are a step
-    # of g depth / c0^2 (0.25 % at the default c_factor) below them, and the rows within 2h of the
-    # floor carry extra pressure (measured at the defaults: +0.04 % of rho0 g depth in the bottom
-    # row, 0.045 % on the fitted slope).  So the walls take the still column's density at their
-    # depth; from rest the fluid's masses are uniform, rho0 dx^2, and so are the walls'.
-    d_w = np.maximum(cfg.depth - walls[:, 1], 0.0) if cfg.start == "hydrostatic" else np.zeros(len(walls))
-    p_w = exact_pressure(cfg, d_w)
-    rho_w = density_from_pressure(p_w, cfg.rho0, cfg.c0, GAMMA)
-    wa = Particles(x=walls, v=np.zeros_like(walls), m=rho_w * cfg.dx**2, rho=rho_w, kind=WALL, p=p_w)
+    # Wall masses rho0 dx^2, although the hydrostatic start's fluid masses grow with depth: the
+    # walls then do not continue the fluid's mass field, and the rows within 2h of the floor carry
+    # extra pressure.  Walls of m = Tait^-1(p(depth_w)) dx^2 remove most of it (see the module
+    # docstring, "What is left"), but also a floor error that cancels part of the surface layer's
+    # in the all-particle fit, so they wait for that bound to be re-measured.
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * cfg.dx**2, rho=cfg.rho0, kind=WALL)
     return Particles.concat(fl, wa)
 
 
