@@ -7,9 +7,13 @@ through this protocol; the step itself (:mod:`sph.simulation`) is written once.
     launch(p, idx, **kw)  run Pass ``p`` (:class:`sph.passes.Pass`) with the scene's cfg over its
                           index set (or ``idx``); ``kw`` gives scalars (dt) or replaces arrays
     reduce()              the step's reductions, packed: (max |v|^2, max |a|^2 over fluid,
-                          max displacement^2 since the last neighbour build, first failing particle)
+                          max displacement^2 since the last neighbour build, first failing particle,
+                          max |v|^2 over walls), computed once per state (a launch invalidates it):
+                          Simulation reads it once per step, after the closing kick (one small
+                          device-to-host copy on CUDA)
     to_host(names)        make the host arrays (sim.pa, sim.acc, ...) named current
     rebuild(x)            a new neighbour list from the current positions -> (start, nbr) for the host
+    restore_neighbours(nbrs, x_built)   a checkpoint's list (sph.simulation.Simulation.load_state)
     sync()                wait for the work launched so far
 
 The CPU backend's "device" arrays are the host arrays themselves, so ``to_host`` is free.
@@ -109,6 +113,7 @@ class CpuBackend:
     def __init__(self, sim):
         self.sim = sim
         self._a = sim.host_arrays()
+        self._reduced = None  # the packed reductions of the current state (a launch clears it)
 
     def arrays(self) -> dict:
         return self._a
@@ -116,37 +121,52 @@ class CpuBackend:
     def launch(self, p, idx=None, **kw) -> None:
         sim = self.sim
         cpu_loop(p, sim.cfg)(sim.index[p.over if idx is None else idx], *pass_args(p, self._a, kw))
+        self._reduced = None
 
     def reduce(self) -> tuple:
-        sim, pa = self.sim, self.sim.pa
-        vmax, amax = fluid_extrema(pa.v, sim.acc, pa.kind) if sim.ph.move else (0.0, 0.0)
-        disp = max_displacement(pa.x, sim._x_built, sim.grid.box_len) if sim._x_built is not None else np.inf
-        return vmax * vmax, amax * amax, disp * disp, self.first_failure()
+        if self._reduced is None:
+            sim, pa = self.sim, self.sim.pa
+            vmax, amax = fluid_extrema(pa.v, sim.acc, pa.kind) if sim.ph.move else (0.0, 0.0)
+            disp = max_displacement(pa.x, sim._x_built, sim.grid.box_len) if sim._x_built is not None else np.inf
+            ph = sim.ph
+            bad = int(check_state(pa.x, pa.v, pa.rho, pa.H, pa.kind, sim.grid.lo, sim.grid.hi,
+                                  ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol,
+                                  ph.v_limit)[1])
+            wall = sim.index["wall"]
+            w2 = float(np.einsum("ij,ij->i", pa.v[wall], pa.v[wall]).max()) if sim.any_moving_walls and wall.size else 0.0
+            self._reduced = (vmax * vmax, amax * amax, disp * disp, bad if bad >= 0 else pa.n, w2)
+        return self._reduced
 
     def extrema(self) -> tuple[float, float]:
-        return fluid_extrema(self.sim.pa.v, self.sim.acc, self.sim.pa.kind)
+        r = self.reduce()
+        return np.sqrt(r[0]), np.sqrt(r[1])
 
     def displacement(self) -> float:
-        sim = self.sim
-        return max_displacement(sim.pa.x, sim._x_built, sim.grid.box_len)
+        return float(np.sqrt(self.reduce()[2]))
 
     def first_failure(self) -> int:
-        sim, pa, ph = self.sim, self.sim.pa, self.sim.ph
-        return int(check_state(pa.x, pa.v, pa.rho, pa.H, pa.kind, sim.grid.lo, sim.grid.hi,
-                               ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol, ph.v_limit)[1])
+        bad = self.reduce()[3]
+        return -1 if bad >= self.sim.pa.n else int(bad)
 
     def to_host(self, names=None) -> None:
         """Nothing to copy: the passes wrote the host arrays."""
 
     def to_device(self, names) -> None:
-        """Nothing to copy: hooks wrote the arrays the passes read."""
+        """Nothing to copy: hooks wrote the arrays the passes read (the reductions are redone)."""
+        self._reduced = None
 
     def rebuild(self):
         sim = self.sim
         start, nbr, _ = sim.grid.build(sim.pa.x)
         self._a["start"], self._a["nbr"] = start, nbr
         sim._x_built = sim.pa.x.copy()
+        self._reduced = None
         return start, nbr
+
+    def restore_neighbours(self, nbrs, x_built):
+        """A checkpoint's neighbour list (host arrays) as the passes' list -> sim._nbrs."""
+        self._a["start"], self._a["nbr"] = nbrs
+        return nbrs
 
     def sync(self) -> None:
         """CPU loops return when done."""

@@ -107,8 +107,6 @@ def cmd_run(args) -> int:
         every = args.checkpoint_every
         if not (math.isfinite(every) and every >= 0):
             raise ConfigError(f"--checkpoint-every must be a number of seconds >= 0, got {every:g}")
-        if (args.restart or every != checkpoint.DEFAULT_EVERY_S) and args.backend == "cuda":
-            raise ConfigError("--checkpoint-every and --restart run on the cpu backend only")
         check_writable(out)
     except ConfigError as e:
         return _fail(str(e))

@@ -118,7 +118,8 @@ def csr_kernel():
 @lru_cache(maxsize=None)
 def reduce_kernel():
     """out[0] = max |v|^2, out[1] = max |a|^2 (fluid), out[2] = max displacement^2 since the
-    last neighbour build, out[3] = smallest index failing the divergence check (n when none);
+    last neighbour build, out[3] = smallest index failing the divergence check (n when none),
+    out[4] = max |v|^2 over walls (a moving wall's drift, for the Verlet bound);
     chk = (rho0, rho_tol, v_limit).  Each block reduces in shared memory (a tree of TPB/2,
     TPB/4, ... comparisons) and adds one atomic per value, not one per thread."""
     ext_r, disp_r, check_r = _dev(_int.speed2_accel2_row), _dev(_int.displacement2_row), _dev(_int.check_row)
@@ -126,25 +127,29 @@ def reduce_kernel():
 
     @cuda.jit
     def k(x, v, rho, H, acc, kind, x_ref, box_len, lo, hi, chk, out):
-        sh = cuda.shared.array((4, TPB), f64)
+        sh = cuda.shared.array((5, TPB), f64)
         t = cuda.threadIdx.x
         i = cuda.grid(1)
         n = x.shape[0]
-        s, a2, d2, bad = 0.0, 0.0, 0.0, float(n)
+        s, a2, d2, bad, w2 = 0.0, 0.0, 0.0, float(n), 0.0
         if i < n:
             s, a2 = ext_r(i, v, acc, kind)
             d2 = disp_r(i, x, x_ref, box_len)
             if check_r(i, x, v, rho, H, kind, lo, hi, chk[0], chk[1], chk[2]) != 0:
                 bad = float(i)
+            if kind[i] != 0:
+                for k in range(v.shape[1]):
+                    w2 += v[i, k] * v[i, k]
         sh[0, t] = s
         sh[1, t] = a2
         sh[2, t] = d2
         sh[3, t] = bad
+        sh[4, t] = w2
         cuda.syncthreads()
         step = TPB // 2
         while step > 0:
             if t < step:
-                for c in range(3):
+                for c in (0, 1, 2, 4):
                     sh[c, t] = max(sh[c, t], sh[c, t + step])
                 sh[3, t] = min(sh[3, t], sh[3, t + step])
             cuda.syncthreads()
@@ -154,6 +159,7 @@ def reduce_kernel():
             cuda.atomic.max(out, 1, sh[1, 0])
             cuda.atomic.max(out, 2, sh[2, 0])
             cuda.atomic.min(out, 3, sh[3, 0])
+            cuda.atomic.max(out, 4, sh[4, 0])
     return k
 
 
@@ -179,7 +185,11 @@ class CudaBackend:
         self.d["hi"] = cuda.to_device(np.ascontiguousarray(sim.grid.hi, dtype=np.float64))
         self.d["x_ref"] = cuda.to_device(sim.pa.x)
         self._idx = {k: cuda.to_device(v) for k, v in sim.index.items()}
-        self._red = cuda.to_device(np.zeros(4))
+        self._red = cuda.to_device(np.zeros(5))
+        ph = sim.ph  # the divergence check's (rho0, rho_tol, v_limit), on the device (a host array
+        # handed to a kernel would be copied back after it: a hidden device-to-host copy)
+        self._chk = cuda.to_device(np.array([ph.rho0 if (ph.move and ph.density != "fixed") else 0.0,
+                                             ph.rho_tol, ph.v_limit]))
         self._reduced = None  # the packed reductions of the current device state
         self._stale = set()   # host arrays older than their device copy
         self._nbr_host = None
@@ -217,18 +227,18 @@ class CudaBackend:
         """Upload host arrays a host hook changed."""
         for name in names:
             self.d[name].copy_to_device(np.ascontiguousarray(self._host[name]))
+        self._reduced = None
 
     # ------------------------------------------------------------ reductions
     def reduce(self) -> tuple:
-        """(max |v|^2, max |a|^2, max displacement^2, first failing index) of the device state:
-        one kernel and one copy of 4 numbers, reused until the next launch."""
+        """(max |v|^2, max |a|^2, max displacement^2, first failing index, max wall |v|^2) of the
+        device state: one kernel and one copy of 5 numbers, reused until the next launch (the
+        step reads it once, see Simulation.check and _step_speed)."""
         if self._reduced is None:
-            sim, d, n = self.sim, self.d, self.sim.pa.n
-            ph = sim.ph
-            chk = np.array([ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol, ph.v_limit])
-            self._red.copy_to_device(np.array([0.0, 0.0, 0.0, float(n)]))
+            d, n = self.d, self.sim.pa.n
+            self._red.copy_to_device(np.array([0.0, 0.0, 0.0, float(n), 0.0]))
             reduce_kernel()[_grid(n)](d["x"], d["v"], d["rho"], d["H"], d["acc"], d["kind"], d["x_ref"],
-                                      d["box_len"], d["lo"], d["hi"], chk, self._red)
+                                      d["box_len"], d["lo"], d["hi"], self._chk, self._red)
             self._reduced = tuple(self._red.copy_to_host())
             self.n_d2h += 1
         return self._reduced
@@ -270,6 +280,15 @@ class CudaBackend:
         self._reduced = None
         self._nbr_host = None
         return start, nbr_d[:int(start[-1])]
+
+    def restore_neighbours(self, nbrs, x_built):
+        """A checkpoint's list (host arrays) and the positions it was built at, onto the device
+        (sph.simulation.Simulation.load_state) -> (start on the host, nbr on the device)."""
+        start, nbr = nbrs
+        self.d["start"], self.d["nbr"] = cuda.to_device(start), cuda.to_device(nbr if nbr.size else np.zeros(1, np.int32))
+        self.d["x_ref"].copy_to_device(np.ascontiguousarray(x_built))
+        self._nbr_host, self._reduced = (start, nbr), None
+        return start, self.d["nbr"][:int(start[-1])]
 
     def neighbours_on_host(self):
         """(start, nbr) as host arrays, for host hooks and diagnostics (copied once per rebuild)."""

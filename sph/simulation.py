@@ -257,6 +257,11 @@ class Simulation:
         self._nbrs = None
         self._x_built = None
         self.n_builds = 0
+        # Verlet check without a device read inside the step: an upper bound on the largest
+        # displacement since the last build, exact after each step's reductions (check) and
+        # raised by dt' * (bound on speed) at each drift of dt' (see _step_speed)
+        self._disp = math.inf
+        self._speed = math.inf
         if backend == "cuda":
             from .cuda import CudaBackend
             self.engine = CudaBackend(self)
@@ -307,10 +312,11 @@ class Simulation:
         if self._nbrs is not None:
             if not self.ph.move and not self.any_moving_walls:
                 return self._nbrs
-            if self.engine.displacement() < 0.5 * self.skin:
+            if self._disp < 0.5 * self.skin:
                 return self._nbrs
         t0 = time.perf_counter()
         start, nbr = self.engine.rebuild()
+        self._disp = 0.0
         self._nbrs = (start, nbr)
         self.n_builds += 1
         self.stats.n_pairs_last = int(nbr.shape[0])
@@ -386,16 +392,37 @@ class Simulation:
                          nu=self.ph.nu if self.ph.viscosity != "none" else 0.0,
                          alpha_thermal=self.alpha_thermal if self.ph.conduction else 0.0)
 
+    def _step_speed(self, dt: float) -> None:
+        """A bound on every particle's speed during the step from t to t + dt, from the packed
+        reductions of the state at t (no further device read): a fluid particle drifts with
+        v + dt/2 a (KDK's half-kicked, PEC's predicted velocity), so |v| <= vmax + dt/2 amax; a
+        wall with its velocity at t (the reduction) or the prescribed one at t + dt/2, t + dt.
+        update_neighbours compares the displacement it implies with half the skin: it rebuilds
+        no later than the exact check would, at most one step earlier."""
+        r = self.engine.reduce()
+        s = math.sqrt(r[0]) + 0.5 * dt * math.sqrt(r[1])
+        wall = math.sqrt(r[4])
+        for w in self.moving_walls:
+            for t in (self.t + 0.5 * dt, self.t + dt):
+                wall = max(wall, float(np.linalg.norm(w.velocity(t))))
+        self._speed = max(s, wall) if self.any_moving_walls else s
+
+    def _drifted(self, dt: float) -> None:
+        """Positions advanced by dt at most at the bounded speed (for the Verlet check)."""
+        self._disp += dt * self._speed
+
     def step(self, dt: float) -> None:
         if self.integrator == "pec":
             return self._step_pec(dt)
         ph, eng = self.ph, self.engine
         t0 = time.perf_counter()
         if ph.move:
+            self._step_speed(dt)
             eng.launch(_int.KICK, dt=0.5 * dt)
             for w in self.moving_walls:
                 self._apply_wall_motion(w, self.t + 0.5 * dt)
             eng.launch(_int.DRIFT, dt=0.5 * dt)
+            self._drifted(0.5 * dt)
             eng.sync()
             t0 = self._timed("integrate", t0)
             if self.plan.density_rate is not None:
@@ -403,13 +430,16 @@ class Simulation:
                 t0 = time.perf_counter()
                 eng.launch(_int.ADVANCE_DENSITY, dt=dt)
             eng.launch(_int.DRIFT, dt=0.5 * dt)
+            self._drifted(0.5 * dt)
         self._finish_step(dt, t0, kick=ph.move)
 
     def _step_pec(self, dt: float) -> None:
         """Predict-evaluate-correct: one fused neighbour pass per step (see sph.integrate)."""
         eng = self.engine
         t0 = time.perf_counter()
+        self._step_speed(dt)
         eng.launch(_int.PEC_PREDICT, dt=0.5 * dt)
+        self._drifted(0.5 * dt)  # x* = x_n + dt/2 v_n; the corrector's move is checked by the next reductions
         for w in self.moving_walls:
             self._apply_wall_motion(w, self.t + 0.5 * dt)
         eng.sync()
@@ -442,6 +472,10 @@ class Simulation:
         self._timed("checks", t0)
 
     def check(self) -> None:
+        """The step's reductions (one packed device read on CUDA): divergence, and the exact
+        displacement since the last neighbour build for the next step's Verlet check."""
+        r = self.engine.reduce()
+        self._disp = math.sqrt(r[2])
         if self.engine.first_failure() < 0:
             return
         self.to_host()  # name the failure from the host copy
@@ -543,15 +577,16 @@ class Simulation:
         built at (rebuilding it would order the pairs, hence the sums, the same way, but storing
         it costs little and needs no argument), the statistics, and the running numbers (int/float
         attributes) of the force hooks, e.g. a heat ledger's accumulated heat."""
-        if self.backend == "cuda":
-            self.to_host()
+        if self.backend == "cuda":  # every array a launch wrote (L, PEC's x_n, ... too), and the list
+            self.to_host(tuple(self.engine.arrays()))
         cp = np.copy
+        nbrs = self.neighbours  # host arrays on either backend
         return {"n": self.pa.n, "integrator": self.integrator, "t": self.t, "step_no": self.step_no,
                 "pa": {k: cp(a) for k, a in self.pa.arrays().items()},
                 "pa_extra": {k: cp(a) for k, a in self.pa.extra.items() if isinstance(a, np.ndarray)},
                 "acc": cp(self.acc), "drho": cp(self.drho), "dH": cp(self.dH), "L": cp(self.L),
                 "x0": cp(self._x0), "v0": cp(self._v0), "rho0": cp(self._rho0),
-                "nbrs": None if self._nbrs is None else tuple(cp(a) for a in self._nbrs),
+                "nbrs": None if nbrs is None else tuple(cp(a) for a in nbrs),
                 "x_built": None if self._x_built is None else cp(self._x_built), "n_builds": self.n_builds,
                 "stats": {k: (dict(v) if isinstance(v, dict) else v) for k, v in vars(self.stats).items()},
                 "hooks": [{k: v for k, v in vars(h).items() if isinstance(v, (int, float, np.integer, np.floating))}
@@ -562,8 +597,6 @@ class Simulation:
         if d["n"] != self.pa.n or d["integrator"] != self.integrator or len(d["hooks"]) != len(self.force_hooks):
             raise ValueError(f"checkpoint of {d['n']} particles ({d['integrator']}) does not fit this "
                              f"simulation of {self.pa.n} ({self.integrator})")
-        if self.backend == "cuda":
-            raise ValueError("restart on the cuda backend is not supported; restart with --backend cpu")
         # in place: whoever holds a particle array (a case's closure, a hook) sees the restored values
         def put(get, set_, k, src):
             dst = get(k)
@@ -582,11 +615,11 @@ class Simulation:
         self.t, self.step_no, self.n_builds = d["t"], d["step_no"], d["n_builds"]
         self._nbrs = None if d["nbrs"] is None else tuple(np.array(a) for a in d["nbrs"])
         self._x_built = None if d["x_built"] is None else np.array(d["x_built"])
-        # the backend's argument arrays: the restored ones (a rebound array) and the restored list
+        # the backend's argument arrays: the restored ones (a rebound array; on CUDA uploaded) and
+        # the restored list with the positions it was built at
         self.engine = type(self.engine)(self)
         if self._nbrs is not None:
-            a = self.engine.arrays()
-            a["start"], a["nbr"] = self._nbrs
+            self._nbrs = self.engine.restore_neighbours(self._nbrs, self._x_built)
         self.stats = RunStats(**d["stats"])
         for h, numbers in zip(self.force_hooks, d["hooks"]):
             vars(h).update(numbers)

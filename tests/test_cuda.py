@@ -54,3 +54,32 @@ def test_backend_cuda_without_device_is_refused(tmp_path):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "--backend cuda" in lines[0], r.stderr
     assert not (tmp_path / "metrics.json").exists()
+
+
+def test_one_device_read_per_step():
+    """Issue 12 item 3: a plain step (no neighbour rebuild, no output) reads the device once, the
+    packed reductions (dt limits, Verlet bound, divergence check); copies counted by wrapping the
+    device arrays' copy_to_host (tests/cuda_copies.py).  Before the packing: 6 (KDK), 4 (PEC)."""
+    pytest.importorskip("numba_cuda")
+    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", NUMBA_NUM_THREADS="1", PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_copies.py"), "3", "dam-break-2d", "tsunami-bowl"],
+                       capture_output=True, text=True, env=env, cwd=ROOT, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    for d in map(json.loads, r.stdout.strip().splitlines()):
+        assert d["backend"] == "cuda" and len(d["plain"]) >= 2, d
+        assert max(d["plain"]) <= 1, d
+
+
+def test_restart_on_cuda_equals_uninterrupted():
+    """A dam break (n_across = 6) stopped at step 2 and restarted on the CUDA backend (load_state onto the device
+    arrays) ends bit for bit where the uninterrupted CUDA run ends, metrics identical
+    (tests/cuda_restart.py; tsunami-bowl's moving walls there too, outside CI)."""
+    pytest.importorskip("numba_cuda")
+    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", NUMBA_NUM_THREADS="1", PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_restart.py"), "dam-break-2d"],
+                       capture_output=True, text=True, env=env, cwd=ROOT, timeout=900)
+    assert r.returncode == 0, r.stderr[-2000:]
+    d = json.loads(r.stdout.strip().splitlines()[-1])
+    assert d["backend"] == "cuda" and d["status"] == ["ok", "interrupted", "ok"], d
+    assert d["n_steps"][1] == d["stop"] < d["n_steps"][0] == d["n_steps"][2], d
+    assert all(d["same_state"].values()) and d["metrics_differ"] == [], d
