@@ -13,7 +13,9 @@ through this protocol; the step itself (:mod:`sph.simulation`) is written once.
                           device-to-host copy on CUDA)
     to_host(names)        make the host arrays (sim.pa, sim.acc, ...) named current
     rebuild(x)            a new neighbour list from the current positions -> (start, nbr) for the host
-    restore_neighbours(nbrs, x_built)   a checkpoint's list (sph.simulation.Simulation.load_state)
+    neighbours_on_host()  the last list in the original particle order (host hooks, diagnostics)
+    working_state()       ids (working slot -> original particle), the working list, build positions
+    restore_neighbours(nbrs, x_built, ids)   a checkpoint's working state (Simulation.load_state)
     sync()                wait for the work launched so far
 
 The CPU backend's "device" arrays are the host arrays themselves, so ``to_host`` is free.
@@ -27,6 +29,7 @@ from typing import Protocol
 import numpy as np
 
 from .integrate import check_state, fluid_extrema, max_displacement
+from .neighbors import permute_csr
 
 
 class Backend(Protocol):
@@ -99,6 +102,32 @@ def cpu_loop(p, cfg: tuple):
     return generated_module("loop", src).loop
 
 
+# arrays of a pass that are not indexed by particle (never reordered)
+NOT_PER_PARTICLE = frozenset(("prm", "lo", "box_len", "hi", "start", "nbr", "x_ref",
+                              "img_index", "img_source", "img_offset", "img_sign"))
+INDEX_VALUED = ("img_index", "img_source")  # particle indices held in an array: remapped on a reorder
+
+
+def particle_names(arrays: dict, n: int) -> tuple[dict, tuple]:
+    """({name: canonical name}, canonical names): the per-particle arrays (first axis n), one
+    canonical name per distinct array (Tc may be T itself)."""
+    canon, first = {}, {}
+    for k, a in arrays.items():
+        if k in NOT_PER_PARTICLE or not isinstance(a, np.ndarray) or a.ndim == 0 or a.shape[0] != n:
+            continue
+        canon[k] = first.setdefault(id(a), k)
+    return canon, tuple(dict.fromkeys(canon.values()))
+
+
+def working_index(index0: dict, ids: np.ndarray) -> tuple[dict, np.ndarray]:
+    """The index sets (fluid, wall, moving walls, ...) of the original particles as working
+    slots, ascending; ``inv[original] = slot``.  'all' and 'images' (over images, not particles)
+    stay as they are."""
+    inv = np.empty_like(ids)
+    inv[ids] = np.arange(ids.shape[0], dtype=ids.dtype)
+    return {k: v if k in ("all", "images") else np.sort(inv[v]) for k, v in index0.items()}, inv
+
+
 def pass_args(p, arrays: dict, kw: dict) -> tuple:
     """The row's ``a`` from the declaration: each name of ``p.args`` from ``kw`` (scalars,
     replaced arrays) or from the backend's arrays."""
@@ -106,7 +135,14 @@ def pass_args(p, arrays: dict, kw: dict) -> tuple:
 
 
 class CpuBackend:
-    """Numba ``prange`` loops over the host arrays of the simulation."""
+    """Numba ``prange`` loops over the host arrays of the simulation.
+
+    With ``sim.reorder`` the particles are sorted by cell at every neighbour rebuild (a stable
+    counting sort, sph.neighbors): every per-particle array is permuted in place and ``ids[s]``
+    is the original index of the particle in slot s.  The host view is in the original order
+    whenever it is read through :meth:`to_host` (outputs, hooks, checkpoints): it puts every
+    per-particle array back in the original order, and a launch permutes the arrays it names
+    back into the working order first (so partial views are never mixed)."""
 
     name = "cpu"
 
@@ -114,27 +150,49 @@ class CpuBackend:
         self.sim = sim
         self._a = sim.host_arrays()
         self._reduced = None  # the packed reductions of the current state (a launch clears it)
+        n = sim._pa.n
+        self.ids = np.arange(n, dtype=np.int64)  # working slot -> original particle
+        self._canon, self._pp = particle_names(self._a, n)
+        self._by_id = {id(self._a[k]): k for k in self._pp}
+        self._host_order = set()  # per-particle arrays now in the original order (after to_host)
+        self._idx = dict(sim.index)
+        self._img0 = {k: self._a[k].copy() for k in INDEX_VALUED if k in self._a}
+        self._nbr_host = None
 
     def arrays(self) -> dict:
         return self._a
 
+    def _working(self, names) -> None:
+        """Put the named per-particle arrays (those in the original order) in the working order."""
+        for k in names:
+            c = self._canon.get(k)
+            if c in self._host_order:
+                a = self._a[c]
+                a[...] = a[self.ids]
+                self._host_order.discard(c)
+
     def launch(self, p, idx=None, **kw) -> None:
         sim = self.sim
-        cpu_loop(p, sim.cfg)(sim.index[p.over if idx is None else idx], *pass_args(p, self._a, kw))
+        if self._host_order:
+            self._working(p.args)
+            self._working([self._by_id[id(v)] for v in kw.values() if id(v) in self._by_id])
+        cpu_loop(p, sim.cfg)(self._idx[p.over if idx is None else idx], *pass_args(p, self._a, kw))
         self._reduced = None
 
     def reduce(self) -> tuple:
         if self._reduced is None:
-            sim, pa = self.sim, self.sim.pa
-            vmax, amax = fluid_extrema(pa.v, sim.acc, pa.kind) if sim.ph.move else (0.0, 0.0)
-            disp = max_displacement(pa.x, sim._x_built, sim.grid.box_len) if sim._x_built is not None else np.inf
+            self._working(("x", "v", "acc", "kind", "rho", "H"))
+            sim, a = self.sim, self._a
+            x, v, kind = a["x"], a["v"], a["kind"]
+            vmax, amax = fluid_extrema(v, a["acc"], kind) if sim.ph.move else (0.0, 0.0)
+            disp = max_displacement(x, sim._x_built, sim.grid.box_len) if sim._x_built is not None else np.inf
             ph = sim.ph
-            bad = int(check_state(pa.x, pa.v, pa.rho, pa.H, pa.kind, sim.grid.lo, sim.grid.hi,
+            bad = int(check_state(x, v, a["rho"], a["H"], kind, sim.grid.lo, sim.grid.hi,
                                   ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol,
                                   ph.v_limit)[1])
-            wall = sim.index["wall"]
-            w2 = float(np.einsum("ij,ij->i", pa.v[wall], pa.v[wall]).max()) if sim.any_moving_walls and wall.size else 0.0
-            self._reduced = (vmax * vmax, amax * amax, disp * disp, bad if bad >= 0 else pa.n, w2)
+            wall = self._idx["wall"]
+            w2 = float(np.einsum("ij,ij->i", v[wall], v[wall]).max()) if sim.any_moving_walls and wall.size else 0.0
+            self._reduced = (vmax * vmax, amax * amax, disp * disp, bad if bad >= 0 else sim._pa.n, w2)
         return self._reduced
 
     def extrema(self) -> tuple[float, float]:
@@ -146,26 +204,74 @@ class CpuBackend:
 
     def first_failure(self) -> int:
         bad = self.reduce()[3]
-        return -1 if bad >= self.sim.pa.n else int(bad)
+        return -1 if bad >= self.sim._pa.n else int(bad)
 
     def to_host(self, names=None) -> None:
-        """Nothing to copy: the passes wrote the host arrays."""
+        """The host view in the original order: every per-particle array put back (whatever
+        ``names``: a view of some arrays in one order and the rest in another would mislead)."""
+        if not self.sim.reorder:
+            return
+        ids = self.ids
+        for c in self._pp:
+            if c not in self._host_order:
+                a = self._a[c]
+                a[ids] = a.copy()
+                self._host_order.add(c)
 
     def to_device(self, names) -> None:
-        """Nothing to copy: hooks wrote the arrays the passes read (the reductions are redone)."""
+        """Nothing to copy: hooks wrote the arrays the passes read (the next launch puts them in
+        the working order; the reductions are redone)."""
         self._reduced = None
 
     def rebuild(self):
         sim = self.sim
-        start, nbr, _ = sim.grid.build(sim.pa.x)
-        self._a["start"], self._a["nbr"] = start, nbr
-        sim._x_built = sim.pa.x.copy()
+        g, a = sim.grid, self._a
+        if sim.reorder:
+            self._working(self._pp)
+            cell_of, order, cell_start, _ = g.sort(a["x"])
+            for c in self._pp:
+                a[c][...] = a[c][order]
+            self.ids = self.ids[order]
+            self._idx, inv = working_index(sim.index, self.ids)
+            for k, v in self._img0.items():
+                a[k][...] = inv[v]
+            x = a["x"]
+            start, nbr = g.csr(x, x, np.arange(x.shape[0], dtype=np.int64), cell_start, cell_of[order])
+        else:
+            start, nbr, _ = g.build(a["x"])
+        a["start"], a["nbr"] = start, nbr
+        sim._x_built = a["x"].copy()
         self._reduced = None
+        self._nbr_host = None
         return start, nbr
 
-    def restore_neighbours(self, nbrs, x_built):
-        """A checkpoint's neighbour list (host arrays) as the passes' list -> sim._nbrs."""
+    def neighbours_on_host(self):
+        """(start, nbr) of the last build in the original particle order (host hooks, diagnostics)."""
+        if self._nbr_host is None:
+            start, nbr = self._a["start"], self._a["nbr"]
+            if self.sim.reorder:
+                _, inv = working_index({}, self.ids)
+                start, nbr = permute_csr(start, nbr, inv, self.ids)
+            self._nbr_host = (start, nbr)
+        return self._nbr_host
+
+    def working_state(self) -> dict:
+        """The working order, its neighbour list and build positions, as host arrays (checkpoints)."""
+        return {"ids": self.ids, "nbrs": (self._a["start"], self._a["nbr"]), "x_built": self.sim._x_built}
+
+    def restore_neighbours(self, nbrs, x_built, ids=None):
+        """A checkpoint's working order, neighbour list (of that order) and build positions
+        (sph.simulation.Simulation.load_state); the restored host arrays are in the original
+        order -> sim._nbrs."""
+        if ids is not None and self.sim.reorder:
+            self.ids = np.array(ids, dtype=np.int64)
+            self._idx, inv = working_index(self.sim.index, self.ids)
+            for k, v in self._img0.items():
+                self._a[k][...] = inv[v]
+            self._host_order = set(self._pp)
         self._a["start"], self._a["nbr"] = nbrs
+        self.sim._x_built = None if x_built is None else np.array(x_built)
+        self._nbr_host = None
         return nbrs
 
     def sync(self) -> None:
@@ -173,4 +279,3 @@ class CpuBackend:
 
     def nbytes(self) -> int:
         return 0
-

@@ -26,7 +26,8 @@ from functools import lru_cache
 import numpy as np
 
 from . import integrate as _int
-from .backend import generated_module, pass_args
+from .backend import INDEX_VALUED, generated_module, particle_names, pass_args, working_index
+from .neighbors import ParticleOutsideGrid, permute_csr
 
 try:  # module level: the simulator swaps this global for its own inside kernels
     from numba import cuda
@@ -116,6 +117,96 @@ def csr_kernel():
 
 
 @lru_cache(maxsize=None)
+def sort_kernels():
+    """The cell sort of a rebuild on the device, the stable counting sort of sph.neighbors
+    (same cells, same order), so no position goes to the host:
+
+        cells    cell of each particle (sph.neighbors._cell_index), counts by atomics; the
+                 smallest original index outside the grid into bad[0]
+        scan     counts -> cell_start (inclusive prefix sum; one thread: O(cells), a block scan
+                 is the next step at 1e7 particles)
+        scatter  each particle into its cell's run by an atomic ticket (order within a run racy)
+        settle   each run sorted by slot, one thread per cell: the stable sort's order
+        gather   out[s] = a[order[s]] for any (n, m) array (the reorder, xs = x[order])
+    """
+    @cuda.jit
+    def cells(x, lo, cell_size, ncell, ids, cell_of, counts, bad):
+        s = cuda.grid(1)
+        if s < x.shape[0]:
+            c = 0
+            stride = 1
+            out = False
+            for k in range(x.shape[1]):
+                xk = x[s, k]
+                inside = (xk >= lo[k]) & (xk < lo[k] + cell_size[k] * ncell[k])
+                ck = int((xk - lo[k]) / cell_size[k]) if inside else 0
+                if ck >= ncell[k]:  # x == hi up to rounding
+                    ck = ncell[k] - 1
+                out |= not inside
+                c += ck * stride
+                stride *= ncell[k]
+            if out:
+                cuda.atomic.min(bad, 0, ids[s])
+            cell_of[s] = c
+            cuda.atomic.add(counts, c + 1, 1)
+
+    @cuda.jit
+    def scan(a):
+        if cuda.grid(1) == 0:
+            for c in range(1, a.shape[0]):
+                a[c] += a[c - 1]
+
+    @cuda.jit
+    def scatter(cell_of, cell_start, fill, order):
+        s = cuda.grid(1)
+        if s < cell_of.shape[0]:
+            c = cell_of[s]
+            order[cell_start[c] + cuda.atomic.add(fill, c, 1)] = s
+
+    @cuda.jit
+    def settle(cell_start, order):
+        c = cuda.grid(1)
+        if c < cell_start.shape[0] - 1:
+            lo = cell_start[c]
+            for a in range(lo + 1, cell_start[c + 1]):
+                v = order[a]
+                b = a - 1
+                while b >= lo:
+                    if order[b] < v:
+                        break
+                    order[b + 1] = order[b]
+                    b -= 1
+                order[b + 1] = v
+
+    @cuda.jit
+    def gather(a, order, out):
+        s = cuda.grid(1)
+        if s < out.shape[0]:
+            for k in range(out.shape[1]):
+                out[s, k] = a[order[s], k]
+
+    @cuda.jit
+    def invert(ids, inv):
+        s = cuda.grid(1)
+        if s < ids.shape[0]:
+            inv[ids[s]] = s
+
+    @cuda.jit
+    def tail(start, bad, info):
+        if cuda.grid(1) == 0:
+            info[0] = start[start.shape[0] - 1]
+            info[1] = bad[0]
+
+    return types.SimpleNamespace(cells=cells, scan=scan, scatter=scatter, settle=settle, gather=gather,
+                                 invert=invert, tail=tail)
+
+
+def _col(a):
+    """An (n,) or (n, ...) device array as an (n, m) view (the gather kernel's shape)."""
+    return a.reshape(a.shape[0], a.size // max(a.shape[0], 1))
+
+
+@lru_cache(maxsize=None)
 def reduce_kernel():
     """out[0] = max |v|^2, out[1] = max |a|^2 (fluid), out[2] = max displacement^2 since the
     last neighbour build, out[3] = smallest index failing the divergence check (n when none),
@@ -183,7 +274,7 @@ class CudaBackend:
                 by_id[id(a)] = cuda.to_device(np.ascontiguousarray(a))
             self.d[name] = by_id[id(a)]
         self.d["hi"] = cuda.to_device(np.ascontiguousarray(sim.grid.hi, dtype=np.float64))
-        self.d["x_ref"] = cuda.to_device(sim.pa.x)
+        self.d["x_ref"] = cuda.to_device(sim._pa.x)
         self._idx = {k: cuda.to_device(v) for k, v in sim.index.items()}
         self._red = cuda.to_device(np.zeros(5))
         ph = sim.ph  # the divergence check's (rho0, rho_tol, v_limit), on the device (a host array
@@ -194,6 +285,16 @@ class CudaBackend:
         self._stale = set()   # host arrays older than their device copy
         self._nbr_host = None
         self.n_d2h = 0        # device-to-host copies made (tests count them)
+        # reordering (sim.reorder): ids[s] = original index of the particle in slot s, on the device
+        # (a host copy fetched when a host view needs it); index sets and index-valued arrays of the
+        # original particles, remapped to slots at every reorder
+        n = sim._pa.n
+        self._canon, self._pp = particle_names(self._host, n)
+        self._ids = cuda.to_device(np.arange(n, dtype=np.int64))
+        self._ids_host = np.arange(n, dtype=np.int64)
+        self._idx0 = {k: self._idx[k] for k in sim.index}
+        self._img0 = {k: self.d[k] for k in INDEX_VALUED if k in self.d}
+        self._iota = cuda.to_device(np.arange(n, dtype=np.int64))
 
     def arrays(self) -> dict:
         return self.d
@@ -219,15 +320,25 @@ class CudaBackend:
         host arrays the simulation shows (sim.pa.x, sim.acc, ...), those a launch wrote only."""
         for name in dict.fromkeys(names or self.HOST_FIELDS + self.sim.extra_fields):
             if name in self._stale:
-                self.d[name].copy_to_host(self._host[name])
+                if name in self._canon and self.sim.reorder:  # back to the original order
+                    self._host[name][self.ids()] = self.d[name].copy_to_host()
+                else:
+                    self.d[name].copy_to_host(self._host[name])
                 self._stale.discard(name)
                 self.n_d2h += 1
 
     def to_device(self, names) -> None:
-        """Upload host arrays a host hook changed."""
+        """Upload host arrays a host hook changed (into the working order)."""
         for name in names:
-            self.d[name].copy_to_device(np.ascontiguousarray(self._host[name]))
+            a = self._host[name]
+            self.d[name].copy_to_device(np.ascontiguousarray(a[self.ids()] if name in self._canon and self.sim.reorder else a))
         self._reduced = None
+
+    def ids(self) -> np.ndarray:
+        """ids[s]: the original index of the particle in slot s (a host copy, one per reorder)."""
+        if self._ids_host is None:
+            self._ids_host = self._ids.copy_to_host()
+        return self._ids_host
 
     # ------------------------------------------------------------ reductions
     def reduce(self) -> tuple:
@@ -235,7 +346,7 @@ class CudaBackend:
         device state: one kernel and one copy of 5 numbers, reused until the next launch (the
         step reads it once, see Simulation.check and _step_speed)."""
         if self._reduced is None:
-            d, n = self.d, self.sim.pa.n
+            d, n = self.d, self.sim._pa.n
             self._red.copy_to_device(np.array([0.0, 0.0, 0.0, float(n), 0.0]))
             reduce_kernel()[_grid(n)](d["x"], d["v"], d["rho"], d["H"], d["acc"], d["kind"], d["x_ref"],
                                       d["box_len"], d["lo"], d["hi"], self._chk, self._red)
@@ -252,49 +363,132 @@ class CudaBackend:
 
     def first_failure(self) -> int:
         bad = self.reduce()[3]
-        return -1 if bad >= self.sim.pa.n else int(bad)
+        return -1 if bad >= self.sim._pa.n else int(bad)
 
     # ------------------------------------------------------------ neighbours
+    def _reorder(self, order) -> None:
+        """Permute every per-particle device array by ``order`` (slot s takes old slot order[s]),
+        ids with them; the index sets and index-valued arrays follow (sph.backend.working_index)."""
+        k, d, n = sort_kernels(), self.d, self.sim._pa.n
+        g = _grid(n)
+        for c in self._pp:
+            a = d[c]
+            out = cuda.device_array(a.shape, dtype=a.dtype)
+            k.gather[g](_col(a), order, _col(out))
+            for name, cc in self._canon.items():
+                if cc == c:
+                    d[name] = out
+        ids = cuda.device_array(n, dtype=np.int64)
+        k.gather[g](_col(self._ids), order, _col(ids))
+        self._ids, self._ids_host = ids, None
+        inv = cuda.device_array(n, dtype=np.int64)
+        k.invert[g](ids, inv)
+        for name, idx0 in list(self._idx0.items()) + list(self._img0.items()):
+            if name in ("all", "images"):
+                continue
+            w = cuda.device_array(idx0.shape[0], dtype=np.int64)
+            k.gather[_grid(idx0.shape[0])](_col(inv), idx0, _col(w))  # slots of the original members
+            if name in self._img0:
+                d[name] = w
+            else:
+                self._idx[name] = w  # slot order within a set is immaterial: each thread writes its own
+        self._stale.update(a for a in self._canon if a in self._host)
+
     def rebuild(self):
-        """CSR list with the distance tests (the O(N x candidates) part) on the device: the
-        cell sort runs on the host (a stable counting sort keeps the neighbour order, hence
-        the summation order, identical to the CPU backend's), the count and fill rows of
-        sph.neighbors.csr_row run as kernels, the row offsets are summed on the host.
-        Returns (start on the host, nbr on the device)."""
+        """CSR list built on the device, positions never leave it: the cell sort (sort_kernels,
+        the CPU's stable counting sort: same list, same summation order), with sim.reorder the
+        particles permuted into cell order, then the count and fill rows of sph.neighbors.csr_row
+        as kernels with the row offsets summed on the device.  One small copy back: the number
+        of pairs (to size the list) and the first particle outside the grid.
+        Returns (start, nbr) on the device."""
         sim, d = self.sim, self.d
-        self.to_host(("x",))
-        g, n = sim.grid, sim.pa.n
-        cell_of, order, cell_start, xs = g.sort(sim.pa.x)
-        args = (d["x"], cuda.to_device(xs), cuda.to_device(g.ncell), d["box_len"], g.r_cut * g.r_cut,
-                cuda.to_device(order), cuda.to_device(cell_start), cuda.to_device(cell_of))
+        g, n = sim.grid, sim._pa.n
+        k, grid = sort_kernels(), _grid(n)
+        cell_of = cuda.device_array(n, dtype=np.int64)
+        cell_start = cuda.to_device(np.zeros(g.n_cells + 1, dtype=np.int64))
+        bad = cuda.to_device(np.array([n], dtype=np.int64))
+        k.cells[grid](d["x"], d["lo"], cuda.to_device(g.cell_size), cuda.to_device(g.ncell), self._ids,
+                      cell_of, cell_start, bad)
+        k.scan[1, 1](cell_start)
+        order = cuda.device_array(n, dtype=np.int64)
+        k.scatter[grid](cell_of, cell_start, cuda.to_device(np.zeros(g.n_cells, dtype=np.int64)), order)
+        k.settle[_grid(g.n_cells)](cell_start, order)
+        if sim.reorder:
+            self._reorder(order)
+            cs = cuda.device_array(n, dtype=np.int64)
+            k.gather[grid](_col(cell_of), order, _col(cs))
+            cell_of, order, xs = cs, self._iota, d["x"]
+        else:
+            xs = cuda.device_array_like(d["x"])
+            k.gather[grid](_col(d["x"]), order, _col(xs))
+        args = (d["x"], xs, cuda.to_device(g.ncell), d["box_len"], g.r_cut * g.r_cut, order, cell_start, cell_of)
         start_d = cuda.to_device(np.zeros(n + 1, dtype=np.int64))
         kern = csr_kernel()
-        kern[_grid(n)](*args, True, start_d, cuda.device_array(1, dtype=np.int32))
-        start = np.cumsum(start_d.copy_to_host())
-        start_d = cuda.to_device(start)
-        nbr_d = cuda.device_array(max(int(start[-1]), 1), dtype=np.int32)
-        kern[_grid(n)](*args, False, start_d, nbr_d)
+        kern[grid](*args, True, start_d, cuda.device_array(1, dtype=np.int32))
+        k.scan[1, 1](start_d)
+        info_d = cuda.device_array(2, dtype=np.int64)
+        k.tail[1, 1](start_d, bad, info_d)
+        n_pairs, first_bad = (int(v) for v in info_d.copy_to_host())
+        self.n_d2h += 1
+        if first_bad < n:
+            self._stale.add("x")
+            self.to_host(("x",))
+            raise ParticleOutsideGrid(
+                f"particle {first_bad} at {np.array2string(sim.pa.x[first_bad], precision=4)} is outside the "
+                f"domain [{np.array2string(g.lo, precision=4)}, {np.array2string(g.hi, precision=4)})")
+        nbr_d = cuda.device_array(max(n_pairs, 1), dtype=np.int32)
+        kern[grid](*args, False, start_d, nbr_d)
         d["start"], d["nbr"] = start_d, nbr_d
         d["x_ref"].copy_to_device(d["x"])
-        sim._x_built = sim.pa.x.copy()
+        sim._x_built = d["x_ref"]  # on the device
         self._reduced = None
         self._nbr_host = None
-        return start, nbr_d[:int(start[-1])]
+        return start_d, nbr_d[:n_pairs]
 
-    def restore_neighbours(self, nbrs, x_built):
-        """A checkpoint's list (host arrays) and the positions it was built at, onto the device
-        (sph.simulation.Simulation.load_state) -> (start on the host, nbr on the device)."""
+    def working_state(self) -> dict:
+        """The working order, its neighbour list and build positions, as host copies (checkpoints)."""
+        start = self.d["start"].copy_to_host()
+        return {"ids": self.ids().copy(), "nbrs": (start, self.d["nbr"].copy_to_host()[:int(start[-1])]),
+                "x_built": self.d["x_ref"].copy_to_host()}
+
+    def restore_neighbours(self, nbrs, x_built, ids=None):
+        """A checkpoint's working order, its list and the positions it was built at, onto the
+        device (sph.simulation.Simulation.load_state; the restored host arrays are in the
+        original order) -> (start, nbr) on the device."""
+        if ids is not None and self.sim.reorder:
+            ids = np.asarray(ids, dtype=np.int64)
+            self._ids, self._ids_host = cuda.to_device(ids), ids
+            _, inv = working_index({}, ids)
+            for name in self._pp:  # the host arrays, permuted into the working order
+                a = cuda.to_device(np.ascontiguousarray(self._host[name][ids]))
+                for alias, c in self._canon.items():
+                    if c == name:
+                        self.d[alias] = a
+            for name, idx0 in list(self._idx0.items()) + list(self._img0.items()):
+                if name not in ("all", "images"):
+                    w = cuda.to_device(inv[idx0.copy_to_host()])
+                    if name in self._img0:
+                        self.d[name] = w
+                    else:
+                        self._idx[name] = w
         start, nbr = nbrs
         self.d["start"], self.d["nbr"] = cuda.to_device(start), cuda.to_device(nbr if nbr.size else np.zeros(1, np.int32))
         self.d["x_ref"].copy_to_device(np.ascontiguousarray(x_built))
-        self._nbr_host, self._reduced = (start, nbr), None
-        return start, self.d["nbr"][:int(start[-1])]
+        self.sim._x_built = self.d["x_ref"]
+        self._nbr_host, self._reduced = None, None
+        return self.d["start"], self.d["nbr"][:int(start[-1])]
 
     def neighbours_on_host(self):
-        """(start, nbr) as host arrays, for host hooks and diagnostics (copied once per rebuild)."""
+        """(start, nbr) as host arrays in the original particle order, for host hooks and
+        diagnostics (copied once per rebuild)."""
         if self._nbr_host is None:
             start = self.d["start"].copy_to_host()
-            self._nbr_host = (start, self.d["nbr"].copy_to_host()[:int(start[-1])])
+            start, nbr = start, self.d["nbr"].copy_to_host()[:int(start[-1])]
+            if self.sim.reorder:
+                ids = self.ids()
+                _, inv = working_index({}, ids)
+                start, nbr = permute_csr(start, nbr, inv, ids)
+            self._nbr_host = (start, nbr)
         return self._nbr_host
 
     def nbytes(self) -> int:

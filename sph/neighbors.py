@@ -202,6 +202,12 @@ class NeighborGrid:
         """Return (start, nbr, order): CSR neighbours of every particle (self excluded) and
         the cell-sorted particle order (for reordering arrays to improve locality)."""
         cell_of, order, cell_start, xs = self.sort(x)
+        start, nbr = self.csr(x, xs, order, cell_start, cell_of)
+        return start, nbr, order
+
+    def csr(self, x, xs, order, cell_start, cell_of):
+        """(start, nbr) from a cell sort (:meth:`sort`); after the particles themselves were
+        reordered by cell, ``xs = x`` and ``order = arange(n)``."""
         n = x.shape[0]
         start = np.zeros(n + 1, dtype=np.int64)
         dummy = np.empty(0, dtype=np.int32)
@@ -209,7 +215,26 @@ class NeighborGrid:
         np.cumsum(start, out=start)
         nbr = np.empty(start[-1], dtype=np.int32)
         _csr(x, xs, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of, False, start, nbr)
-        return start, nbr, order
+        return start, nbr
+
+
+@njit(cache=True)
+def permute_csr(start, nbr, inv, ids):
+    """The CSR list of particles in working order (slot s = original particle ids[s]) in the
+    original order: row o is slot inv[o]'s row with every neighbour slot mapped through ids."""
+    n = start.shape[0] - 1
+    out_start = np.zeros(n + 1, dtype=np.int64)
+    for o in range(n):
+        s = inv[o]
+        out_start[o + 1] = out_start[o] + start[s + 1] - start[s]
+    out = np.empty(out_start[n], dtype=np.int32)
+    for o in range(n):
+        s = inv[o]
+        p = out_start[o]
+        for q in range(start[s], start[s + 1]):
+            out[p] = ids[nbr[q]]
+            p += 1
+    return out_start, out
 
 
 def brute_force_pairs(x: np.ndarray, r_cut: float, box_len=None):

@@ -164,18 +164,40 @@ def _is_image_set(f) -> bool:
     return all(hasattr(f, k) for k in ("index", "source", "offset", "sign"))
 
 
+def _host_view(name: str):
+    """An attribute shown in the original particle order and current: reading it brings the
+    backend's state back first (``engine.to_host()``: free when nothing changed since; the CPU
+    backend puts reordered arrays back in place, the CUDA backend copies what a launch wrote)."""
+    def get(self):
+        eng = self.__dict__.get("engine")
+        if eng is not None:
+            eng.to_host()
+        return self.__dict__[name]
+
+    def set_(self, value):
+        self.__dict__[name] = value
+
+    return property(get, set_)
+
+
 class Simulation:
     """A particle set, its physics and its domain; :meth:`run` steps it to t_end.
 
     The step is written once over a :class:`sph.backend.Backend` held in ``self.engine``:
     ``backend="cpu"`` (prange loops) or ``"cuda"`` (kernels of the same rows, state on the
     device, :mod:`sph.cuda`).  What runs is ``self.plan`` (:func:`sph.plan.make_plan`).
-    ``self.backend`` is the backend's name."""
+    ``self.backend`` is the backend's name.
+
+    ``pa``, ``acc``, ``drho``, ``dH`` and ``L`` are host views in the original particle order,
+    current whenever read (particles are reordered by cell inside the backend, see
+    sph.backend.CpuBackend); the solver itself uses the backend's arrays."""
+
+    pa, acc, drho, dH, L = (_host_view(k) for k in ("_pa", "_acc", "_drho", "_dH", "_L"))
 
     def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
                  moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
                  alpha_thermal: float = 0.0, skin: float = 0.3, wall_temperature=None,
-                 backend: str | None = None, integrator: str = "kdk"):
+                 backend: str | None = None, integrator: str = "kdk", reorder: bool | None = None):
         # wall_temperature: optional temperatures the conduction term uses for walls (fluid
         # entries = their own T), letting walls present an image temperature (a mirrored
         # Dirichlet or insulated boundary) while their own T stays fixed, as the wall pass does
@@ -192,7 +214,10 @@ class Simulation:
             raise ValueError("integrator pec steps moving particles; a static scene (move=False) uses kdk")
         self.backend = backend
         self.integrator = integrator
-        self.pa = particles
+        # particles sorted by cell at every neighbour rebuild (sph.backend.CpuBackend): default in
+        # moving scenes (SPH_REORDER=0 turns it off); a static scene keeps its (lattice) order
+        self.reorder = (physics.move and os.environ.get("SPH_REORDER", "1") != "0") if reorder is None else reorder
+        self._pa = particles
         self.ph = physics
         dim = particles.dim
         kern = get_kernel(physics.kernel)
@@ -241,10 +266,10 @@ class Simulation:
             self.index[f"moving_wall_{k}"] = np.flatnonzero(w.mask).astype(np.int64)
         if _is_image_set(wall_temperature):
             self.index["images"] = np.arange(np.size(wall_temperature.index), dtype=np.int64)
-        self.acc = np.zeros((n, dim))
-        self.drho = np.zeros(n)
-        self.dH = np.zeros(n)
-        self.L = np.zeros((n, dim, dim)) if physics.gradient_correction else np.zeros((1, dim, dim))
+        self._acc = np.zeros((n, dim))
+        self._drho = np.zeros(n)
+        self._dH = np.zeros(n)
+        self._L = np.zeros((n, dim, dim)) if physics.gradient_correction else np.zeros((1, dim, dim))
         # PEC keeps the state at t_n for its corrector
         pec = integrator == "pec"
         self._x0 = np.zeros((n, dim)) if pec else np.zeros((1, dim))
@@ -272,9 +297,9 @@ class Simulation:
 
     def host_arrays(self) -> dict:
         """Every array a pass may name, as host arrays (what a backend starts from)."""
-        pa, g = self.pa, self.grid
+        pa, g = self._pa, self.grid
         a = dict(x=pa.x, v=pa.v, vv=pa.vv, rho=pa.rho, p=pa.p, m=pa.m, kind=pa.kind, T=pa.T, H=pa.H, k=pa.k,
-                 cp=pa.cp, aw=pa.aw, acc=self.acc, drho=self.drho, dH=self.dH, L=self.L, prm=self.prm,
+                 cp=pa.cp, aw=pa.aw, acc=self._acc, drho=self._drho, dH=self._dH, L=self._L, prm=self.prm,
                  x_n=self._x0, v_n=self._v0, rho_n=self._rho0, lo=g.lo, box_len=g.box_len,
                  Tc=pa.T if self._Tc is None else self._Tc,
                  start=np.zeros(2, dtype=np.int64), nbr=np.zeros(1, dtype=np.int32))
@@ -289,8 +314,8 @@ class Simulation:
     @property
     def neighbours(self):
         """(start, nbr) CSR neighbour list of the last evaluation, as host arrays."""
-        if self._nbrs is None or self.backend == "cpu":
-            return self._nbrs
+        if self._nbrs is None:
+            return None
         return self.engine.neighbours_on_host()
 
     def to_host(self, names=None) -> None:
@@ -353,7 +378,8 @@ class Simulation:
             if hasattr(hook, "passes"):  # a term on the backend: no copies
                 hook(self)
                 continue
-            eng.to_host(getattr(hook, "reads", None))
+            reads = getattr(hook, "reads", None)
+            eng.to_host(None if reads is None else tuple(reads) + tuple(getattr(hook, "writes", ("acc",))))
             hook(self)
             eng.to_device(getattr(hook, "writes", ("acc",)))
 
@@ -496,10 +522,10 @@ class Simulation:
         restored by :meth:`load_state` continues with the first output after its t."""
         from tqdm import tqdm
 
-        if on_output is not None and self.backend != "cpu":
+        if on_output is not None:
             user_output = on_output
 
-            def on_output(sim):  # outputs read host arrays: bring the state back first
+            def on_output(sim):  # outputs read host arrays: bring the state back (original order) first
                 sim.to_host()
                 return user_output(sim)   # a case's row (cases._common.run_simulation collects it)
 
@@ -577,17 +603,21 @@ class Simulation:
         built at (rebuilding it would order the pairs, hence the sums, the same way, but storing
         it costs little and needs no argument), the statistics, and the running numbers (int/float
         attributes) of the force hooks, e.g. a heat ledger's accumulated heat."""
-        if self.backend == "cuda":  # every array a launch wrote (L, PEC's x_n, ... too), and the list
-            self.to_host(tuple(self.engine.arrays()))
+        # every array a launch wrote (L, PEC's x_n, ... too), in the original particle order; the
+        # working order (reordered particles), its list and build positions beside them
+        self.to_host(tuple(self.engine.arrays()))
         cp = np.copy
-        nbrs = self.neighbours  # host arrays on either backend
+        work = self.engine.working_state() if self._nbrs is not None else {"ids": None, "nbrs": None,
+                                                                            "x_built": None}
+        nbrs = work["nbrs"]
         return {"n": self.pa.n, "integrator": self.integrator, "t": self.t, "step_no": self.step_no,
                 "pa": {k: cp(a) for k, a in self.pa.arrays().items()},
                 "pa_extra": {k: cp(a) for k, a in self.pa.extra.items() if isinstance(a, np.ndarray)},
                 "acc": cp(self.acc), "drho": cp(self.drho), "dH": cp(self.dH), "L": cp(self.L),
                 "x0": cp(self._x0), "v0": cp(self._v0), "rho0": cp(self._rho0),
                 "nbrs": None if nbrs is None else tuple(cp(a) for a in nbrs),
-                "x_built": None if self._x_built is None else cp(self._x_built), "n_builds": self.n_builds,
+                "x_built": None if work["x_built"] is None else cp(work["x_built"]), "n_builds": self.n_builds,
+                "ids": None if work["ids"] is None else cp(work["ids"]),
                 "stats": {k: (dict(v) if isinstance(v, dict) else v) for k, v in vars(self.stats).items()},
                 "hooks": [{k: v for k, v in vars(h).items() if isinstance(v, (int, float, np.integer, np.floating))}
                           if hasattr(h, "__dict__") else {} for h in self.force_hooks]}
@@ -614,12 +644,13 @@ class Simulation:
             put(lambda n: getattr(self, n), lambda n, a: setattr(self, n, a), name, d[k])
         self.t, self.step_no, self.n_builds = d["t"], d["step_no"], d["n_builds"]
         self._nbrs = None if d["nbrs"] is None else tuple(np.array(a) for a in d["nbrs"])
-        self._x_built = None if d["x_built"] is None else np.array(d["x_built"])
+        x_built = None if d["x_built"] is None else np.array(d["x_built"])
+        self._x_built = None
         # the backend's argument arrays: the restored ones (a rebound array; on CUDA uploaded) and
         # the restored list with the positions it was built at
         self.engine = type(self.engine)(self)
         if self._nbrs is not None:
-            self._nbrs = self.engine.restore_neighbours(self._nbrs, self._x_built)
+            self._nbrs = self.engine.restore_neighbours(self._nbrs, x_built, d.get("ids"))
         self.stats = RunStats(**d["stats"])
         for h, numbers in zip(self.force_hooks, d["hooks"]):
             vars(h).update(numbers)

@@ -39,8 +39,7 @@ def compare(name: str, make, steps: int) -> dict:
         sim.evaluate()
         for _ in range(steps):
             sim.step(sim.stable_dt()[0])
-        if backend == "cuda":
-            sim.to_host()
+        sim.to_host()  # the host view, in the original particle order (both backends reorder by cell)
         sims[backend] = sim
     a, b = sims["cpu"], sims["cuda"]
     out = {"scene": name, "particles": a.pa.n, "steps": steps, "backend": b.engine.name,

@@ -53,3 +53,31 @@ def test_outside_grid_is_rejected():
 def test_periodic_axis_too_short():
     with pytest.raises(ValueError, match="must hold 3 kernel supports"):
         NeighborGrid((0, 0), (0.25, 1), 0.1, (True, False))
+
+
+def test_reorder_by_cell_keeps_the_original_order_outside():
+    """Issue 12 item 3: particles sorted by cell at every rebuild (CPU backend), the host view in
+    the original order: same state as without reordering up to round-off (summation order),
+    working order sorted by cell, the host neighbour list the pairs of the host positions."""
+    from cases import _dam_break, get_case
+    from sph.simulation import Simulation
+
+    cfg = get_case("dam-break-2d").Config(n_across=6).resolved()
+    sims = []
+    for reorder in (True, False):
+        s0 = _dam_break.make_simulation(cfg, 2)
+        sim = Simulation(s0.pa, s0.ph, s0.grid.lo, s0.grid.hi, cfl=s0.cfl, reorder=reorder)
+        sim.run(0.12, progress=False)
+        sims.append(sim)
+    a, b = sims
+    assert a.n_builds >= 3 and a.reorder and not b.reorder
+    ids = a.engine.ids
+    assert sorted(ids.tolist()) == list(range(a.pa.n)) and not np.array_equal(ids, np.arange(a.pa.n))
+    for k in ("x", "v", "rho", "kind", "m"):
+        np.testing.assert_allclose(getattr(a.pa, k), getattr(b.pa, k), rtol=1e-9, atol=1e-12, err_msg=k)
+    # the working order is the cell order of the positions at the last build
+    cell_of, order, _, _ = a.grid.sort(a._x_built)
+    assert np.all(np.diff(cell_of) >= 0) and np.array_equal(order, np.arange(a.pa.n))
+    x_host = np.empty_like(a._x_built)
+    x_host[ids] = a._x_built
+    assert csr_pairs(*a.neighbours) == brute_force_pairs(x_host, a.grid.r_cut)
