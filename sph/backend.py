@@ -150,7 +150,7 @@ class CpuBackend:
         self.sim = sim
         self._a = sim.host_arrays()
         self._reduced = None  # the packed reductions of the current state (a launch clears it)
-        n = sim._pa.n
+        n = self.n = sim._pa.n
         self.ids = np.arange(n, dtype=np.int64)  # working slot -> original particle
         self._canon, self._pp = particle_names(self._a, n)
         self._by_id = {id(self._a[k]): k for k in self._pp}
@@ -192,7 +192,7 @@ class CpuBackend:
                                   ph.v_limit)[1])
             wall = self._idx["wall"]
             w2 = float(np.einsum("ij,ij->i", v[wall], v[wall]).max()) if sim.any_moving_walls and wall.size else 0.0
-            self._reduced = (vmax * vmax, amax * amax, disp * disp, bad if bad >= 0 else sim._pa.n, w2)
+            self._reduced = (vmax * vmax, amax * amax, disp * disp, bad if bad >= 0 else self.n, w2)
         return self._reduced
 
     def extrema(self) -> tuple[float, float]:
@@ -204,7 +204,7 @@ class CpuBackend:
 
     def first_failure(self) -> int:
         bad = self.reduce()[3]
-        return -1 if bad >= self.sim._pa.n else int(bad)
+        return -1 if bad >= self.n else int(bad)
 
     def to_host(self, names=None) -> None:
         """The host view in the original order: every per-particle array put back (whatever

@@ -119,6 +119,9 @@ def cmd_run(args) -> int:
         if reason:
             return _fail(f"--backend cuda: {reason}")
         set_default_backend("cuda")
+    from sph.simulation import set_default_precision
+
+    set_default_precision(getattr(args, "precision", None))  # None: the default (float64)
     with checkpoint.control(out, every or math.inf, restart=bool(args.restart), info=run_info) as ctl:
         res = mod.run(cfg, out_dir=out, vtk=vtk, progress=not args.no_progress)
         res.write(out)
@@ -214,6 +217,8 @@ def make_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.add_argument("--backend", default="cpu", choices=("cpu", "cuda"),
                    help="where the passes run (cuda: numba-cuda kernels of the same row functions)")
+    r.add_argument("--precision", default=None, choices=("float64", "float32"),
+                   help="storage of x, v, rho, p (default float64; float32: sums and rates stay float64)")
     r.add_argument("--checkpoint-every", type=float, default=600.0, metavar="SECONDS",
                    help="checkpoint into DIR/checkpoint/ every SECONDS of wall time (default 600; 0 = never)")
     r.add_argument("--restart", metavar="DIR", help="continue the run checkpointed in DIR (case and config from DIR)")

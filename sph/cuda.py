@@ -288,7 +288,7 @@ class CudaBackend:
         # reordering (sim.reorder): ids[s] = original index of the particle in slot s, on the device
         # (a host copy fetched when a host view needs it); index sets and index-valued arrays of the
         # original particles, remapped to slots at every reorder
-        n = sim._pa.n
+        n = self.n = sim._pa.n
         self._canon, self._pp = particle_names(self._host, n)
         self._ids = cuda.to_device(np.arange(n, dtype=np.int64))
         self._ids_host = np.arange(n, dtype=np.int64)
@@ -346,7 +346,7 @@ class CudaBackend:
         device state: one kernel and one copy of 5 numbers, reused until the next launch (the
         step reads it once, see Simulation.check and _step_speed)."""
         if self._reduced is None:
-            d, n = self.d, self.sim._pa.n
+            d, n = self.d, self.n
             self._red.copy_to_device(np.array([0.0, 0.0, 0.0, float(n), 0.0]))
             reduce_kernel()[_grid(n)](d["x"], d["v"], d["rho"], d["H"], d["acc"], d["kind"], d["x_ref"],
                                       d["box_len"], d["lo"], d["hi"], self._chk, self._red)
@@ -363,13 +363,13 @@ class CudaBackend:
 
     def first_failure(self) -> int:
         bad = self.reduce()[3]
-        return -1 if bad >= self.sim._pa.n else int(bad)
+        return -1 if bad >= self.n else int(bad)
 
     # ------------------------------------------------------------ neighbours
     def _reorder(self, order) -> None:
         """Permute every per-particle device array by ``order`` (slot s takes old slot order[s]),
         ids with them; the index sets and index-valued arrays follow (sph.backend.working_index)."""
-        k, d, n = sort_kernels(), self.d, self.sim._pa.n
+        k, d, n = sort_kernels(), self.d, self.n
         g = _grid(n)
         for c in self._pp:
             a = d[c]
@@ -402,7 +402,7 @@ class CudaBackend:
         of pairs (to size the list) and the first particle outside the grid.
         Returns (start, nbr) on the device."""
         sim, d = self.sim, self.d
-        g, n = sim.grid, sim._pa.n
+        g, n = sim.grid, self.n
         k, grid = sort_kernels(), _grid(n)
         cell_of = cuda.device_array(n, dtype=np.int64)
         cell_start = cuda.to_device(np.zeros(g.n_cells + 1, dtype=np.int64))

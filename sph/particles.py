@@ -36,6 +36,20 @@ class Particles:
     aw: np.ndarray = None         # (N, d) prescribed wall acceleration (Adami's g - a_w)
     extra: dict = field(default_factory=dict)
 
+    def __getattribute__(self, name):
+        # a Simulation's backend may hold the arrays in another (cell) order or on a device:
+        # reading a field through this object brings them back first (sph.simulation._host_view)
+        if name in _FIELDS:
+            sync = object.__getattribute__(self, "__dict__").get("_sync")
+            if sync is not None:
+                sync()
+        return object.__getattribute__(self, name)
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state.pop("_sync", None)
+        return state
+
     def __post_init__(self):
         self.x = np.ascontiguousarray(self.x, dtype=np.float64)
         n, d = self.x.shape
@@ -85,6 +99,9 @@ class Particles:
 
     def nbytes(self) -> int:
         return sum(a.nbytes for a in self.arrays().values())
+
+
+_FIELDS = frozenset(f.name for f in fields(Particles))
 
 
 def lattice(lo, hi, dx: float) -> np.ndarray:

@@ -35,6 +35,21 @@ PHASES = ("neighbours", "density", "forces", "integrate", "checks", "output")
 BACKENDS = ("cpu", "cuda")
 INTEGRATORS = ("kdk", "pec")  # sph.integrate: staggered kick-drift-kick (2 passes) | predict-evaluate-correct (1)
 _DEFAULT_BACKEND = [None]
+PRECISIONS = ("float64", "float32")
+STORED_FLOAT32 = ("x", "v", "rho", "p")  # the particle arrays --precision float32 stores in float32
+_DEFAULT_PRECISION = [None]
+
+
+def default_precision() -> str:
+    """The storage precision a Simulation gets when none is named: set_default_precision (``sph run
+    --precision``), else the SPH_PRECISION environment variable, else float64."""
+    return _DEFAULT_PRECISION[0] or os.environ.get("SPH_PRECISION", "float64")
+
+
+def set_default_precision(name: str | None) -> None:
+    if name is not None and name not in PRECISIONS:
+        raise ValueError(f"precision must be one of {PRECISIONS}, got {name!r}")
+    _DEFAULT_PRECISION[0] = name
 
 
 def default_backend() -> str:
@@ -197,7 +212,8 @@ class Simulation:
     def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
                  moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
                  alpha_thermal: float = 0.0, skin: float = 0.3, wall_temperature=None,
-                 backend: str | None = None, integrator: str = "kdk", reorder: bool | None = None):
+                 backend: str | None = None, integrator: str = "kdk", reorder: bool | None = None,
+                 precision: str | None = None):
         # wall_temperature: optional temperatures the conduction term uses for walls (fluid
         # entries = their own T), letting walls present an image temperature (a mirrored
         # Dirichlet or insulated boundary) while their own T stays fixed, as the wall pass does
@@ -218,6 +234,16 @@ class Simulation:
         # moving scenes (SPH_REORDER=0 turns it off); a static scene keeps its (lattice) order
         self.reorder = (physics.move and os.environ.get("SPH_REORDER", "1") != "0") if reorder is None else reorder
         self._pa = particles
+        # storage precision (issue 12 item 4): float32 stores x, v, rho, p in float32 (rebound on
+        # the Particles); every row accumulates its pair sums, rates and reductions in float64
+        # locals and writes forces, drho/dt, enthalpy in float64 arrays, so only the stored state
+        # is rounded to 24 bits
+        self.precision = precision or default_precision()
+        if self.precision not in PRECISIONS:
+            raise ValueError(f"precision must be one of {PRECISIONS}, got {self.precision!r}")
+        if self.precision == "float32":
+            for k in STORED_FLOAT32:
+                setattr(particles, k, np.ascontiguousarray(getattr(particles, k), dtype=np.float32))
         self.ph = physics
         dim = particles.dim
         kern = get_kernel(physics.kernel)
@@ -294,6 +320,8 @@ class Simulation:
             self.engine = CpuBackend(self)
         for w in self.moving_walls:
             self._apply_wall_motion(w, 0.0)
+        # whoever holds the Particles (a case's closure, a test) reads them current and in order
+        self._pa.__dict__["_sync"] = self.engine.to_host
 
     def host_arrays(self) -> dict:
         """Every array a pass may name, as host arrays (what a backend starts from)."""
@@ -649,6 +677,7 @@ class Simulation:
         # the backend's argument arrays: the restored ones (a rebound array; on CUDA uploaded) and
         # the restored list with the positions it was built at
         self.engine = type(self.engine)(self)
+        self._pa.__dict__["_sync"] = self.engine.to_host
         if self._nbrs is not None:
             self._nbrs = self.engine.restore_neighbours(self._nbrs, x_built, d.get("ids"))
         self.stats = RunStats(**d["stats"])

@@ -83,3 +83,32 @@ def test_restart_on_cuda_equals_uninterrupted():
     assert d["backend"] == "cuda" and d["status"] == ["ok", "interrupted", "ok"], d
     assert d["n_steps"][1] == d["stop"] < d["n_steps"][0] == d["n_steps"][2], d
     assert all(d["same_state"].values()) and d["metrics_differ"] == [], d
+
+
+@pytest.mark.slow
+def test_float32_storage():
+    """Issue 12 item 4: --precision float32 (x, v, rho, p stored in float32, sums in float64) moves
+    the dam-break front and the hydrostatic slope by less than the bounds of reports/thresholds.toml
+    (reports/precision.py, four quick runs on the CPU, ~3 min)."""
+    from reports.precision import compare
+    from reports.thresholds import check
+
+    for name, figures in compare().items():
+        verdicts = check(name, figures, "quick")
+        assert len(verdicts) >= 2 and all(v.passed for v in verdicts), [v.line() for v in verdicts]
+
+
+def test_float32_stores_the_state_in_float32():
+    """The storage option itself: the four arrays float32, the force and rate arrays float64."""
+    import numpy as np
+
+    from sph.particles import Particles
+    from sph.simulation import Physics, Simulation
+
+    x = np.array([[0.1, 0.1], [0.2, 0.1]])
+    pa = Particles(x=x, v=np.zeros_like(x), m=1.0, rho=1000.0, kind=0)
+    sim = Simulation(pa, Physics(h=0.1, c0=10.0), (0, 0), (1, 1), precision="float32")
+    assert all(getattr(sim.pa, k).dtype == np.float32 for k in ("x", "v", "rho", "p"))
+    assert sim.acc.dtype == sim.drho.dtype == np.float64 and sim.pa.m.dtype == np.float64
+    with pytest.raises(ValueError, match="precision"):
+        Simulation(pa, Physics(h=0.1, c0=10.0), (0, 0), (1, 1), precision="float16")
