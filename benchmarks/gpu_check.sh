@@ -5,7 +5,8 @@
 # 2. the CUDA backend against the real device: whole-state comparison with the CPU on every scene
 #    (tests/cuda_compare.py) and every case end to end through `sph run --backend cuda`
 #    (tests/cuda_cases.py; on a device the step may contract a*b+c into FMAs, so the differences
-#    are recorded, round-off expected, not asserted to 1e-9);
+#    are recorded, round-off expected, not asserted to 1e-9); device-to-host copies per step
+#    (tests/cuda_copies.py) and a checkpoint/restart on the device (tests/cuda_restart.py);
 # 3. `sph bench --backend cuda` on the 2D dam break at 1e5, 1e6 and 4e6 particles and on the
 #    largest 3D dam break that fits (tried from 8e6 down), and the CPU bench on the same machine;
 # 4. one JSON, OUT_DIR/gpu_check_<host>_<utc time>.json: GPU model, driver, and per bench
@@ -47,6 +48,10 @@ for n in 8000000 4000000 2000000 1000000; do  # the largest 3D scene that fits
 done
 stage cpu_2d_100000 45 $PY -m sph bench --particles 100000 --steps 50 --json
 stage cpu_2d_1000000 60 $PY -m sph bench --particles 1000000 --steps 20 --json
+# last, in the time left: device-to-host copies per step (<= 1 on a plain step) and a checkpoint
+# + restart on the device (bit for bit)
+stage copies 30 $PY tests/cuda_copies.py 3
+stage restart 40 $PY tests/cuda_restart.py dam-break-2d
 
 $PY - "$LOG" "$OUT" <<'PYEOF'
 import json, pathlib, socket, sys, time
@@ -69,7 +74,7 @@ for rc in sorted(log.glob("*.rc")):
                 "particle_steps_per_s_median_step", "interactions_per_s", "compile_s", "bytes_per_particle",
                 "device_bytes_per_particle", "step_ms", "split_fraction", "neighbour_rebuilds")
         res["benches"].append({k: b.get(k) for k in keep})
-    elif name in ("compare", "cases"):
+    elif name in ("compare", "cases", "copies", "restart"):
         rows = [json.loads(l) for l in text.strip().splitlines() if l.startswith("{")]
         st["results"] = rows
     if st["exit_code"] != 0:

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 import sys
 import tempfile
 from pathlib import Path
@@ -15,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 # (case, overrides of its quick configuration, stop after step): a few steps the simulator affords,
 # the stop between two outputs
@@ -22,17 +22,9 @@ SCENES = {"dam-break-2d": (dict(n_across=6, t_end=6e-4, output_every=3e-4), 2),
           "tsunami-bowl": (dict(dx=0.1, t_end=4e-3, output_every=2e-3), 2)}  # moving walls (not in CI)
 
 
-def _run(mod, cfg, out, **ctl):
-    from sph import checkpoint
-
-    info = {"case": mod.NAME, "config": dataclasses.asdict(cfg), "vtk": False}
-    with checkpoint.control(out, math.inf, info=info, **ctl):
-        res = mod.run(cfg, out_dir=out, progress=False)
-        final = checkpoint.load(out)
-    return res, final
-
-
 def main(argv) -> int:
+    from test_robust_restart import _run  # the CPU restart test's run under a checkpoint control
+
     from cases import get_case
     from sph.simulation import set_default_backend
 
