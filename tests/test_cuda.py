@@ -59,10 +59,11 @@ def test_backend_cuda_without_device_is_refused(tmp_path):
 def test_one_device_read_per_step():
     """Issue 12 item 3: a plain step (no neighbour rebuild, no output) reads the device once, the
     packed reductions (dt limits, Verlet bound, divergence check); copies counted by wrapping the
-    device arrays' copy_to_host (tests/cuda_copies.py).  Before the packing: 6 (KDK), 4 (PEC)."""
+    device arrays' copy_to_host (tests/cuda_copies.py: also PEC and the moving walls of tsunami-bowl,
+    outside CI).  Before the packing: 6 (KDK), 4 (PEC)."""
     pytest.importorskip("numba_cuda")
     env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", NUMBA_NUM_THREADS="1", PYTHONPATH=str(ROOT))
-    r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_copies.py"), "3", "dam-break-2d", "tsunami-bowl"],
+    r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_copies.py"), "3", "dam-break-2d"],
                        capture_output=True, text=True, env=env, cwd=ROOT, timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     for d in map(json.loads, r.stdout.strip().splitlines()):
