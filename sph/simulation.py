@@ -35,6 +35,21 @@ PHASES = ("neighbours", "density", "forces", "integrate", "checks", "output")
 BACKENDS = ("cpu", "cuda")
 INTEGRATORS = ("kdk", "pec")  # sph.integrate: staggered kick-drift-kick (2 passes) | predict-evaluate-correct (1)
 _DEFAULT_BACKEND = [None]
+PRECISIONS = ("float64", "float32")
+STORED_FLOAT32 = ("x", "v", "rho", "p")  # the particle arrays --precision float32 stores in float32
+_DEFAULT_PRECISION = [None]
+
+
+def default_precision() -> str:
+    """The storage precision a Simulation gets when none is named: set_default_precision (``sph run
+    --precision``), else the SPH_PRECISION environment variable, else float64."""
+    return _DEFAULT_PRECISION[0] or os.environ.get("SPH_PRECISION", "float64")
+
+
+def set_default_precision(name: str | None) -> None:
+    if name is not None and name not in PRECISIONS:
+        raise ValueError(f"precision must be one of {PRECISIONS}, got {name!r}")
+    _DEFAULT_PRECISION[0] = name
 
 
 def default_backend() -> str:
@@ -164,18 +179,41 @@ def _is_image_set(f) -> bool:
     return all(hasattr(f, k) for k in ("index", "source", "offset", "sign"))
 
 
+def _host_view(name: str):
+    """An attribute shown in the original particle order and current: reading it brings the
+    backend's state back first (``engine.to_host()``: free when nothing changed since; the CPU
+    backend puts reordered arrays back in place, the CUDA backend copies what a launch wrote)."""
+    def get(self):
+        eng = self.__dict__.get("engine")
+        if eng is not None:
+            eng.to_host()
+        return self.__dict__[name]
+
+    def set_(self, value):
+        self.__dict__[name] = value
+
+    return property(get, set_)
+
+
 class Simulation:
     """A particle set, its physics and its domain; :meth:`run` steps it to t_end.
 
     The step is written once over a :class:`sph.backend.Backend` held in ``self.engine``:
     ``backend="cpu"`` (prange loops) or ``"cuda"`` (kernels of the same rows, state on the
     device, :mod:`sph.cuda`).  What runs is ``self.plan`` (:func:`sph.plan.make_plan`).
-    ``self.backend`` is the backend's name."""
+    ``self.backend`` is the backend's name.
+
+    ``pa``, ``acc``, ``drho``, ``dH`` and ``L`` are host views in the original particle order,
+    current whenever read (particles are reordered by cell inside the backend, see
+    sph.backend.CpuBackend); the solver itself uses the backend's arrays."""
+
+    pa, acc, drho, dH, L = (_host_view(k) for k in ("_pa", "_acc", "_drho", "_dH", "_L"))
 
     def __init__(self, particles: Particles, physics: Physics, lo, hi, periodic=(), *,
                  moving_walls=(), force_hooks=(), cfl: float = 0.25, dt: float = 0.0,
                  alpha_thermal: float = 0.0, skin: float = 0.3, wall_temperature=None,
-                 backend: str | None = None, integrator: str = "kdk"):
+                 backend: str | None = None, integrator: str = "kdk", reorder: bool | None = None,
+                 precision: str | None = None):
         # wall_temperature: optional temperatures the conduction term uses for walls (fluid
         # entries = their own T), letting walls present an image temperature (a mirrored
         # Dirichlet or insulated boundary) while their own T stays fixed, as the wall pass does
@@ -192,7 +230,20 @@ class Simulation:
             raise ValueError("integrator pec steps moving particles; a static scene (move=False) uses kdk")
         self.backend = backend
         self.integrator = integrator
-        self.pa = particles
+        # particles sorted by cell at every neighbour rebuild (sph.backend.CpuBackend): default in
+        # moving scenes (SPH_REORDER=0 turns it off); a static scene keeps its (lattice) order
+        self.reorder = (physics.move and os.environ.get("SPH_REORDER", "1") != "0") if reorder is None else reorder
+        self._pa = particles
+        # storage precision (issue 12 item 4): float32 stores x, v, rho, p in float32 (rebound on
+        # the Particles); every row accumulates its pair sums, rates and reductions in float64
+        # locals and writes forces, drho/dt, enthalpy in float64 arrays, so only the stored state
+        # is rounded to 24 bits
+        self.precision = precision or default_precision()
+        if self.precision not in PRECISIONS:
+            raise ValueError(f"precision must be one of {PRECISIONS}, got {self.precision!r}")
+        if self.precision == "float32":
+            for k in STORED_FLOAT32:
+                setattr(particles, k, np.ascontiguousarray(getattr(particles, k), dtype=np.float32))
         self.ph = physics
         dim = particles.dim
         kern = get_kernel(physics.kernel)
@@ -241,10 +292,10 @@ class Simulation:
             self.index[f"moving_wall_{k}"] = np.flatnonzero(w.mask).astype(np.int64)
         if _is_image_set(wall_temperature):
             self.index["images"] = np.arange(np.size(wall_temperature.index), dtype=np.int64)
-        self.acc = np.zeros((n, dim))
-        self.drho = np.zeros(n)
-        self.dH = np.zeros(n)
-        self.L = np.zeros((n, dim, dim)) if physics.gradient_correction else np.zeros((1, dim, dim))
+        self._acc = np.zeros((n, dim))
+        self._drho = np.zeros(n)
+        self._dH = np.zeros(n)
+        self._L = np.zeros((n, dim, dim)) if physics.gradient_correction else np.zeros((1, dim, dim))
         # PEC keeps the state at t_n for its corrector
         pec = integrator == "pec"
         self._x0 = np.zeros((n, dim)) if pec else np.zeros((1, dim))
@@ -257,6 +308,11 @@ class Simulation:
         self._nbrs = None
         self._x_built = None
         self.n_builds = 0
+        # Verlet check without a device read inside the step: an upper bound on the largest
+        # displacement since the last build, exact after each step's reductions (check) and
+        # raised by dt' * (bound on speed) at each drift of dt' (see _step_speed)
+        self._disp = math.inf
+        self._speed = math.inf
         if backend == "cuda":
             from .cuda import CudaBackend
             self.engine = CudaBackend(self)
@@ -264,12 +320,14 @@ class Simulation:
             self.engine = CpuBackend(self)
         for w in self.moving_walls:
             self._apply_wall_motion(w, 0.0)
+        # whoever holds the Particles (a case's closure, a test) reads them current and in order
+        self._pa.__dict__["_sync"] = self.engine.to_host
 
     def host_arrays(self) -> dict:
         """Every array a pass may name, as host arrays (what a backend starts from)."""
-        pa, g = self.pa, self.grid
+        pa, g = self._pa, self.grid
         a = dict(x=pa.x, v=pa.v, vv=pa.vv, rho=pa.rho, p=pa.p, m=pa.m, kind=pa.kind, T=pa.T, H=pa.H, k=pa.k,
-                 cp=pa.cp, aw=pa.aw, acc=self.acc, drho=self.drho, dH=self.dH, L=self.L, prm=self.prm,
+                 cp=pa.cp, aw=pa.aw, acc=self._acc, drho=self._drho, dH=self._dH, L=self._L, prm=self.prm,
                  x_n=self._x0, v_n=self._v0, rho_n=self._rho0, lo=g.lo, box_len=g.box_len,
                  Tc=pa.T if self._Tc is None else self._Tc,
                  start=np.zeros(2, dtype=np.int64), nbr=np.zeros(1, dtype=np.int32))
@@ -284,8 +342,8 @@ class Simulation:
     @property
     def neighbours(self):
         """(start, nbr) CSR neighbour list of the last evaluation, as host arrays."""
-        if self._nbrs is None or self.backend == "cpu":
-            return self._nbrs
+        if self._nbrs is None:
+            return None
         return self.engine.neighbours_on_host()
 
     def to_host(self, names=None) -> None:
@@ -307,10 +365,11 @@ class Simulation:
         if self._nbrs is not None:
             if not self.ph.move and not self.any_moving_walls:
                 return self._nbrs
-            if self.engine.displacement() < 0.5 * self.skin:
+            if self._disp < 0.5 * self.skin:
                 return self._nbrs
         t0 = time.perf_counter()
         start, nbr = self.engine.rebuild()
+        self._disp = 0.0
         self._nbrs = (start, nbr)
         self.n_builds += 1
         self.stats.n_pairs_last = int(nbr.shape[0])
@@ -347,7 +406,8 @@ class Simulation:
             if hasattr(hook, "passes"):  # a term on the backend: no copies
                 hook(self)
                 continue
-            eng.to_host(getattr(hook, "reads", None))
+            reads = getattr(hook, "reads", None)
+            eng.to_host(None if reads is None else tuple(reads) + tuple(getattr(hook, "writes", ("acc",))))
             hook(self)
             eng.to_device(getattr(hook, "writes", ("acc",)))
 
@@ -386,16 +446,37 @@ class Simulation:
                          nu=self.ph.nu if self.ph.viscosity != "none" else 0.0,
                          alpha_thermal=self.alpha_thermal if self.ph.conduction else 0.0)
 
+    def _step_speed(self, dt: float) -> None:
+        """A bound on every particle's speed during the step from t to t + dt, from the packed
+        reductions of the state at t (no further device read): a fluid particle drifts with
+        v + dt/2 a (KDK's half-kicked, PEC's predicted velocity), so |v| <= vmax + dt/2 amax; a
+        wall with its velocity at t (the reduction) or the prescribed one at t + dt/2, t + dt.
+        update_neighbours compares the displacement it implies with half the skin: it rebuilds
+        no later than the exact check would, at most one step earlier."""
+        r = self.engine.reduce()
+        s = math.sqrt(r[0]) + 0.5 * dt * math.sqrt(r[1])
+        wall = math.sqrt(r[4])
+        for w in self.moving_walls:
+            for t in (self.t + 0.5 * dt, self.t + dt):
+                wall = max(wall, float(np.linalg.norm(w.velocity(t))))
+        self._speed = max(s, wall) if self.any_moving_walls else s
+
+    def _drifted(self, dt: float) -> None:
+        """Positions advanced by dt at most at the bounded speed (for the Verlet check)."""
+        self._disp += dt * self._speed
+
     def step(self, dt: float) -> None:
         if self.integrator == "pec":
             return self._step_pec(dt)
         ph, eng = self.ph, self.engine
         t0 = time.perf_counter()
         if ph.move:
+            self._step_speed(dt)
             eng.launch(_int.KICK, dt=0.5 * dt)
             for w in self.moving_walls:
                 self._apply_wall_motion(w, self.t + 0.5 * dt)
             eng.launch(_int.DRIFT, dt=0.5 * dt)
+            self._drifted(0.5 * dt)
             eng.sync()
             t0 = self._timed("integrate", t0)
             if self.plan.density_rate is not None:
@@ -403,13 +484,16 @@ class Simulation:
                 t0 = time.perf_counter()
                 eng.launch(_int.ADVANCE_DENSITY, dt=dt)
             eng.launch(_int.DRIFT, dt=0.5 * dt)
+            self._drifted(0.5 * dt)
         self._finish_step(dt, t0, kick=ph.move)
 
     def _step_pec(self, dt: float) -> None:
         """Predict-evaluate-correct: one fused neighbour pass per step (see sph.integrate)."""
         eng = self.engine
         t0 = time.perf_counter()
+        self._step_speed(dt)
         eng.launch(_int.PEC_PREDICT, dt=0.5 * dt)
+        self._drifted(0.5 * dt)  # x* = x_n + dt/2 v_n; the corrector's move is checked by the next reductions
         for w in self.moving_walls:
             self._apply_wall_motion(w, self.t + 0.5 * dt)
         eng.sync()
@@ -442,6 +526,10 @@ class Simulation:
         self._timed("checks", t0)
 
     def check(self) -> None:
+        """The step's reductions (one packed device read on CUDA): divergence, and the exact
+        displacement since the last neighbour build for the next step's Verlet check."""
+        r = self.engine.reduce()
+        self._disp = math.sqrt(r[2])
         if self.engine.first_failure() < 0:
             return
         self.to_host()  # name the failure from the host copy
@@ -462,10 +550,10 @@ class Simulation:
         restored by :meth:`load_state` continues with the first output after its t."""
         from tqdm import tqdm
 
-        if on_output is not None and self.backend != "cpu":
+        if on_output is not None:
             user_output = on_output
 
-            def on_output(sim):  # outputs read host arrays: bring the state back first
+            def on_output(sim):  # outputs read host arrays: bring the state back (original order) first
                 sim.to_host()
                 return user_output(sim)   # a case's row (cases._common.run_simulation collects it)
 
@@ -543,16 +631,21 @@ class Simulation:
         built at (rebuilding it would order the pairs, hence the sums, the same way, but storing
         it costs little and needs no argument), the statistics, and the running numbers (int/float
         attributes) of the force hooks, e.g. a heat ledger's accumulated heat."""
-        if self.backend == "cuda":
-            self.to_host()
+        # every array a launch wrote (L, PEC's x_n, ... too), in the original particle order; the
+        # working order (reordered particles), its list and build positions beside them
+        self.to_host(tuple(self.engine.arrays()))
         cp = np.copy
+        work = self.engine.working_state() if self._nbrs is not None else {"ids": None, "nbrs": None,
+                                                                            "x_built": None}
+        nbrs = work["nbrs"]
         return {"n": self.pa.n, "integrator": self.integrator, "t": self.t, "step_no": self.step_no,
                 "pa": {k: cp(a) for k, a in self.pa.arrays().items()},
                 "pa_extra": {k: cp(a) for k, a in self.pa.extra.items() if isinstance(a, np.ndarray)},
                 "acc": cp(self.acc), "drho": cp(self.drho), "dH": cp(self.dH), "L": cp(self.L),
                 "x0": cp(self._x0), "v0": cp(self._v0), "rho0": cp(self._rho0),
-                "nbrs": None if self._nbrs is None else tuple(cp(a) for a in self._nbrs),
-                "x_built": None if self._x_built is None else cp(self._x_built), "n_builds": self.n_builds,
+                "nbrs": None if nbrs is None else tuple(cp(a) for a in nbrs),
+                "x_built": None if work["x_built"] is None else cp(work["x_built"]), "n_builds": self.n_builds,
+                "ids": None if work["ids"] is None else cp(work["ids"]),
                 "stats": {k: (dict(v) if isinstance(v, dict) else v) for k, v in vars(self.stats).items()},
                 "hooks": [{k: v for k, v in vars(h).items() if isinstance(v, (int, float, np.integer, np.floating))}
                           if hasattr(h, "__dict__") else {} for h in self.force_hooks]}
@@ -562,8 +655,6 @@ class Simulation:
         if d["n"] != self.pa.n or d["integrator"] != self.integrator or len(d["hooks"]) != len(self.force_hooks):
             raise ValueError(f"checkpoint of {d['n']} particles ({d['integrator']}) does not fit this "
                              f"simulation of {self.pa.n} ({self.integrator})")
-        if self.backend == "cuda":
-            raise ValueError("restart on the cuda backend is not supported; restart with --backend cpu")
         # in place: whoever holds a particle array (a case's closure, a hook) sees the restored values
         def put(get, set_, k, src):
             dst = get(k)
@@ -581,12 +672,14 @@ class Simulation:
             put(lambda n: getattr(self, n), lambda n, a: setattr(self, n, a), name, d[k])
         self.t, self.step_no, self.n_builds = d["t"], d["step_no"], d["n_builds"]
         self._nbrs = None if d["nbrs"] is None else tuple(np.array(a) for a in d["nbrs"])
-        self._x_built = None if d["x_built"] is None else np.array(d["x_built"])
-        # the backend's argument arrays: the restored ones (a rebound array) and the restored list
+        x_built = None if d["x_built"] is None else np.array(d["x_built"])
+        self._x_built = None
+        # the backend's argument arrays: the restored ones (a rebound array; on CUDA uploaded) and
+        # the restored list with the positions it was built at
         self.engine = type(self.engine)(self)
+        self._pa.__dict__["_sync"] = self.engine.to_host
         if self._nbrs is not None:
-            a = self.engine.arrays()
-            a["start"], a["nbr"] = self._nbrs
+            self._nbrs = self.engine.restore_neighbours(self._nbrs, x_built, d.get("ids"))
         self.stats = RunStats(**d["stats"])
         for h, numbers in zip(self.force_hooks, d["hooks"]):
             vars(h).update(numbers)
