@@ -230,9 +230,13 @@ class Simulation:
             raise ValueError("integrator pec steps moving particles; a static scene (move=False) uses kdk")
         self.backend = backend
         self.integrator = integrator
-        # particles sorted by cell at every neighbour rebuild (sph.backend.CpuBackend): default in
-        # moving scenes (SPH_REORDER=0 turns it off); a static scene keeps its (lattice) order
-        self.reorder = (physics.move and os.environ.get("SPH_REORDER", "1") != "0") if reorder is None else reorder
+        # particles sorted by cell at every neighbour rebuild (sph.backend.CpuBackend): default on
+        # the CUDA backend in moving scenes (neighbour reads coalesce); off on the CPU, where it was
+        # measured side by side to gain nothing at 1e5 and to cost 7 % at 1e6 particles (2026-12-15).
+        # SPH_REORDER=1 or 0 forces it; a static scene keeps its (lattice) order
+        env = os.environ.get("SPH_REORDER", "")
+        wanted = env == "1" if env in ("0", "1") else backend == "cuda"
+        self.reorder = (physics.move and wanted) if reorder is None else reorder
         self._pa = particles
         # storage precision (issue 12 item 4): float32 stores x, v, rho, p in float32 (rebound on
         # the Particles); every row accumulates its pair sums, rates and reductions in float64
