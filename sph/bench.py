@@ -8,6 +8,13 @@ particle (arrays held by the simulation, and the process's peak resident set).
 
 The scene is the same ``cases._dam_break`` builds for ``sph run dam-break-2d``; the steps
 measured are the first S after release (the column collapsing), at the adaptive dt.
+
+Time to solution is reported beside the throughput: a faster step that must be taken more
+often is no gain to a user.  ``steps_per_sim_s`` = S / sum(dt) over the timed steps (the
+scene's dt, set by its sound speed and time-step factor), ``wall_s_per_sim_s`` = wall / sum(dt),
+and ``wall_s_to_t_end_estimate`` = that times the scene's t_end (an estimate at the early
+dt: later in the run dt shrinks a little as the flow speeds up).  ``fluid_particle_steps_per_s``
+counts fluid particles only (walls are cheaper and are not what a user asks for).
 """
 from __future__ import annotations
 
@@ -74,15 +81,21 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
     builds0 = sim.n_builds
     pairs = 0
     step_s = []
+    sim_time = 0.0
+    limits = {}
     t0 = time.perf_counter()
     for _ in range(steps):
         t1 = time.perf_counter()
-        sim.step(sim.stable_dt()[0])
+        dt, limit = sim.stable_dt()
+        sim.step(dt)
         step_s.append(time.perf_counter() - t1)
+        sim_time += dt
+        limits[limit] = limits.get(limit, 0) + 1
         pairs += sim.stats.n_pairs_last  # listed pairs (no copy of a device list)
     wall = time.perf_counter() - t0
     step_median = sorted(step_s)[len(step_s) // 2]
     n = pa.n
+    n_fluid = int(pa.fluid.sum())
     nbytes = pa.nbytes() + sim.acc.nbytes + sim.drho.nbytes + sim.dH.nbytes + sim.L.nbytes
     nbytes += sim._x0.nbytes + sim._v0.nbytes + sim._rho0.nbytes  # the PEC corrector's copy of t_n
     n_listed = sim.stats.n_pairs_last
@@ -98,10 +111,14 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         "case": case, "backend": backend, "threads": numba.get_num_threads(), "particles": n,
         "integrator": integrator, "neighbour_passes_per_step": passes,
         "cuda_simulator": backend == "cuda" and os.environ.get("NUMBA_ENABLE_CUDASIM", "0") == "1",
-        "fluid_particles": int(pa.fluid.sum()), "dx": cfg.dx, "h_factor": cfg.h_factor, "kernel": cfg.kernel,
+        "fluid_particles": n_fluid, "dx": cfg.dx, "h_factor": cfg.h_factor, "kernel": cfg.kernel,
         "steps": steps, "wall_s": wall, "step_ms": 1e3 * wall / steps,
         "particle_steps_per_s": n * steps / wall,
         "particle_steps_per_s_median_step": n / step_median,  # robust to a shared machine's hiccups
+        "fluid_particle_steps_per_s": n_fluid * steps / wall,
+        "cfl": cfg.cfl, "c0": cfg.c0, "dt_mean_s": sim_time / steps, "dt_limits": limits,
+        "steps_per_sim_s": steps / sim_time, "wall_s_per_sim_s": wall / sim_time,
+        "t_end_s": cfg.t_end, "wall_s_to_t_end_estimate": wall / sim_time * cfg.t_end,
         "interactions_per_s": passes * pairs / wall,
         "neighbours_per_particle": n_listed / n,
         "neighbour_rebuilds": sim.n_builds - builds0,
@@ -120,6 +137,10 @@ def _print(r: dict) -> None:
           f"({r['fluid_particles']} fluid), {r['steps']} steps")
     print(f"  {r['particle_steps_per_s'] / 1e6:.3f} M particle-steps/s   {r['step_ms']:.2f} ms/step   "
           f"{r['interactions_per_s'] / 1e6:.1f} M interactions/s   {r['neighbours_per_particle']:.1f} listed neighbours")
+    print(f"  {r['fluid_particle_steps_per_s'] / 1e6:.3f} M fluid particle-steps/s   time to solution: "
+          f"{r['steps_per_sim_s']:.4g} steps per simulated s (dt {r['dt_mean_s']:.3g} s, cfl {r['cfl']:g}, "
+          f"c0 {r['c0']:.3g} m/s), {r['wall_s_per_sim_s']:.3g} wall s per simulated s, "
+          f"about {r['wall_s_to_t_end_estimate']:.3g} s to t_end = {r['t_end_s']:.3g} s")
     print(f"  compile/cache load {r['compile_s']:.1f} s   memory {r['bytes_per_particle']:.0f} B/particle "
           f"(peak RSS {r['peak_rss_bytes_per_particle']:.0f} B/particle)   rebuilds {r['neighbour_rebuilds']}, "
           f"one rebuild {r['neighbour_build_ms']:.1f} ms")
@@ -157,7 +178,8 @@ def scaling(args) -> int:
         rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
         r = rows[-1]
         print(f"N={r['particles']:>8d} threads={r['threads']}  {r['particle_steps_per_s'] / 1e6:7.3f} M p-steps/s  "
-              f"{1e9 / r['particle_steps_per_s']:8.1f} ns/particle-step  nbr {100 * r['split_fraction']['neighbours']:.0f}%  "
+              f"{1e9 / r['particle_steps_per_s']:8.1f} ns/particle-step  "
+              f"{r['fluid_particle_steps_per_s'] / 1e6:7.3f} M fluid p-steps/s  nbr {100 * r['split_fraction']['neighbours']:.0f}%  "
               f"{r['bytes_per_particle']:.0f} B/p", flush=True)
     if args.json:
         print(json.dumps(rows))

@@ -3,6 +3,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 
 def test_bench_json_fields():
     r = subprocess.run([sys.executable, "-m", "sph", "bench", "--particles", "3000", "--steps", "3", "--json"],
@@ -14,6 +16,17 @@ def test_bench_json_fields():
         assert key in out
     assert set(out["split"]) == {"neighbours", "density", "forces", "integrate", "checks", "output"}
     assert out["particle_steps_per_s"] > 0 and 2000 < out["particles"] < 4500
+    # time to solution (issue 16): the fluid share of the throughput and the steps a simulated second takes
+    for key in ("fluid_particle_steps_per_s", "steps_per_sim_s", "wall_s_per_sim_s", "dt_mean_s", "dt_limits"):
+        assert key in out
+    assert 0 < out["fluid_particle_steps_per_s"] < out["particle_steps_per_s"]
+    assert out["fluid_particle_steps_per_s"] / out["particle_steps_per_s"] == pytest.approx(
+        out["fluid_particles"] / out["particles"])
+    # the early steps are acoustic-CFL limited: dt = cfl h / (c0 + vmax) with vmax << c0
+    h = out["h_factor"] * out["dx"]
+    assert out["dt_mean_s"] == pytest.approx(out["cfl"] * h / out["c0"], rel=0.05)
+    assert out["steps_per_sim_s"] == pytest.approx(1.0 / out["dt_mean_s"])
+    assert sum(out["dt_limits"].values()) == out["steps"]
 
 
 def test_bench_cuda_backend_on_the_simulator():
