@@ -296,6 +296,9 @@ def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: b
                "mach_max": float(front.max_speed.max()) / cfg.c0 if len(front) else math.nan,
                "n_fluid": int(fluid.sum()), "T_end": cfg.t_end * math.sqrt(2.0 * cfg.g / cfg.a),
                "T_front_at_far_wall": T_wall if math.isfinite(T_wall) else -1.0}
+    # which time-step limit set dt, as a share of the steps (issue 16: limits that bind for a reason)
+    for limit in ("cfl", "force"):
+        metrics[f"dt_limit_share_{limit}"] = out.stats.dt_limit_shares().get(limit, 0.0) if out.stats else math.nan
     # the experiments are for a column twice as high as wide (Martin & Moyce's n^2 = 2)
     # and a diverged run's partial record must not pass for a comparison
     if (out.status == "ok" and len(front) > 1 and np.all(np.isfinite(front.x_front))

@@ -23,10 +23,21 @@ together there (one fused pass), correct the full step from t_n with those midpo
     x^{n+1} = x^n + dt v*,  v^{n+1} = v^n + dt a^{n+1/2},  rho^{n+1} = rho^n + dt drho^{n+1/2}
 
 (p and the rates held by the simulation are then those of the last midpoint.)  The price of
-the single pass is a smaller stable step: on the dam break at n_across = 15 PEC diverges from
-cfl = 0.75 while KDK still runs at 1.0 (same front to 1e-4), so at each method's largest
-stable step both cost about the same per simulated second; at the cases' cfl = 0.25 PEC is
-1.4x faster for the same front error (tests/test_dam_break.py).  Kicking rho and v together
+the single pass is a smaller stable step, and it is the scheme's, not a factor to tune: its
+predictor uses the rates of the *last* midpoint, so on an undamped acoustic mode y' = i w y one
+step is the two-level map [y, g] -> [[1 + z, z/2], [z, z/2]] [y, g] (z = i w dt, g = dt times
+the last rate), whose larger eigenvalue has |mu| - 1 = (w dt)^4 / 4 + ... > 0 at every dt
+(|mu| = 1.03 at w dt = 0.5, 1.15 at 0.7, 1.52 at 1): PEC lives on the dissipation of artificial
+viscosity and delta-SPH, which the amplification outgrows as dt rises.  KDK is a staggered
+leapfrog for those waves (|mu| = 1 exactly up to w dt = 2).  Measured on the dam break at
+n_across = 20 to T = 3 (``benchmarks/stable_step.py``, 2026-12-15): PEC runs at cfl 0.5 and
+diverges from 0.6; KDK runs at every cfl up to the parameter's maximum 1.5 with the front
+error unchanged to 1e-4 (0.0741) and the acoustic CFL setting dt on every step.  The
+predictor's use of dt/2 for x, v and rho and the density-before-EOS order are PySPH's; neither
+is the cause.  A one-pass scheme whose rates are all fresh cannot exist here: the density rate
+needs the velocities the same step's forces produce.  So at each method's largest stable step
+KDK (2 passes, about 1.5x the cost of PEC's one) reaches a simulated second about 2x sooner.
+Kicking rho and v together
 with one evaluation per step would be forward Euler for those waves: unconditionally
 unstable, which is what a first version of this module did (the still tank blew up
 within 0.1 s).  Heat (particles at rest) uses forward Euler under the diffusive limit.

@@ -139,6 +139,12 @@ class RunStats:
     n_evaluations: int = 0
     n_pairs_last: int = 0
 
+    def dt_limit_shares(self) -> dict:
+        """Fraction of the steps whose dt each limit set ({"cfl": 0.93, "force": 0.07}; sph.integrate.time_step),
+        output-time hits counted with the limit that would have applied: why a run takes the steps it does."""
+        n = sum(self.dt_limit_counts.values())
+        return {k: c / n for k, c in sorted(self.dt_limit_counts.items())} if n else {}
+
 
 @njit(cache=True, inline="always")
 def _own_temperature_row(i, cfg, T, Tc):

@@ -39,3 +39,11 @@ def test_bench_cuda_backend_on_the_simulator():
     out = json.loads(r.stdout.strip().splitlines()[-1])
     assert out["backend"] == "cuda" and out["cuda_simulator"] is True
     assert out["device_bytes_per_particle"] > 0 and out["particle_steps_per_s"] > 0
+
+
+def test_dt_limit_shares_count_which_limit_set_the_step():
+    from sph.simulation import RunStats
+
+    st = RunStats(dt_limit_counts={"force": 1, "cfl": 3})
+    assert st.dt_limit_shares() == {"cfl": 0.75, "force": 0.25}
+    assert RunStats().dt_limit_shares() == {}
