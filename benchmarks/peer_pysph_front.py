@@ -166,11 +166,16 @@ def worker(argv) -> int:
 # ----------------------------------------------------------------------------------------
 # driver: runs with our venv's python (imports cases._dam_break)
 # ----------------------------------------------------------------------------------------
-def run_ours(py, n_across, out_dir, timeout):
+def run_ours(py, n_across, out_dir, timeout, sets=(), threads=None):
     cmd = [py, "-m", "sph", "run", "dam-break-2d", "--set", f"n_across={n_across}", "--out", str(out_dir),
            "--no-progress"]
+    for kv in sets:
+        cmd += ["--set", kv]
+    env = dict(os.environ, PYTHONPATH=str(REPO))  # this checkout's sph, whichever venv runs it
+    if threads:
+        env["NUMBA_NUM_THREADS"] = str(threads)
     t0 = time.perf_counter()
-    out = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=timeout)
+    out = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=timeout, env=env)
     elapsed = time.perf_counter() - t0
     if out.returncode != 0:
         raise SystemExit(f"ours failed ({out.returncode}): {' '.join(cmd)}\n{out.stderr[-3000:]}")
@@ -230,6 +235,116 @@ def pysph_front_metrics(npz_path, a_override=None):
     return m, front
 
 
+# ----------------------------------------------------------------------------------------
+# --sweep: accuracy against cost, both codes at several spacings (issue 16)
+# ----------------------------------------------------------------------------------------
+# ours' variants: label -> --set values; "defaults" is what `sph run dam-break-2d` does today
+OURS_VARIANTS = {"defaults": (), "c_factor 20, cfl 0.25 (before issue 16)": ("c_factor=20", "cfl=0.25")}
+
+
+def _load() -> float:
+    return os.getloadavg()[0]
+
+
+def _machine() -> dict:
+    import platform
+
+    cpu = "?"
+    try:
+        for ln in Path("/proc/cpuinfo").read_text().splitlines():
+            if ln.startswith("model name"):
+                cpu = ln.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"host": platform.node(), "cpu": cpu, "cores": os.cpu_count(), "os": platform.platform()}
+
+
+def _versions(ours_py, pysph_py) -> dict:
+    def ask(py, code):
+        r = subprocess.run([py, "-c", code], capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=str(REPO)))
+        return r.stdout.strip() or r.stderr.strip().splitlines()[-1:]
+
+    git = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    return {"ours": f"git {git.stdout.strip()}, "
+                    + str(ask(ours_py, "import numba, numpy, sys; print(f'numba {numba.__version__}, numpy "
+                                       "{numpy.__version__}, python {sys.version.split()[0]}')")),
+            "pysph": str(ask(pysph_py, "import pysph, numpy, Cython, sys; print(f'PySPH {pysph.__version__}, numpy "
+                                       "{numpy.__version__}, Cython {Cython.__version__}, python "
+                                       "{sys.version.split()[0]}')"))}
+
+
+def sweep(a, log) -> int:
+    """Both codes at each n_across of a.sweep, to T = 3 on a.threads threads, one run at a time
+    (ours' variants, then PySPH, per spacing, so each spacing's runs see the same load); the rows
+    go to benchmarks/results/peer_front_sweep.{csv,json,png}."""
+    import pandas as pd
+
+    sys.path.insert(0, str(REPO))
+    from reports import peer_section
+
+    out_dir = Path(a.results)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    keys = ("front_rel_error_ko", "front_rel_error_mm", "height_rel_error_mm", "Z_front_T2_5")
+    rows = []
+    t_start, load0 = time.perf_counter(), _load()
+    with tempfile.TemporaryDirectory(prefix="pysph-sweep-") as tmp:
+        tmp = Path(tmp)
+        for label, sets in OURS_VARIANTS.items():  # compile (or load) ours' loops once, untimed
+            run_ours(a.ours_python, 10, tmp / "warm", a.timeout, sets + ("t_end=0.01",), a.threads)
+        for n in a.sweep:
+            for label, sets in OURS_VARIANTS.items():
+                l0 = _load()
+                log(f"ours [{label}] n_across {n} ...")
+                m = run_ours(a.ours_python, n, tmp / f"ours_{n}", a.timeout, sets, a.threads)
+                if m.get("status") != "ok":
+                    raise SystemExit(f"ours [{label}] at {n} across: {m.get('status')} {m.get('reason')}")
+                prm = m["params"]
+                rows.append({"code": "ours", "variant": label, "n_across": n, "threads": a.threads,
+                             "particles": m["n_particles"], "fluid_particles": m["metrics"].get("n_fluid"),
+                             "steps": m["n_steps"], "wall_s": m["wall_time_s"],
+                             **{k: m["metrics"].get(k) for k in keys}, "c0": prm["c0"], "cfl": prm["cfl"],
+                             "alpha": prm["alpha"], "load_before": l0, "load_after": _load(),
+                             "command": m["source"] + f" (NUMBA_NUM_THREADS={a.threads})"})
+                log(f"  {rows[-1]['steps']} steps, {rows[-1]['wall_s']:.1f} s, KO {rows[-1]['front_rel_error_ko']:.4f}")
+            l0 = _load()
+            dx = 1.0 / (n - 1)
+            log(f"pysph n_across {n} (dx {dx:.5g}) ...")
+            w = tmp / f"pysph_{n}"
+            w.mkdir()
+            os.environ["OMP_NUM_THREADS"] = str(a.threads)
+            ps, npz = run_pysph(a.pysph_python, a.pysph_home, dx, 1.5, 3.0, 0.05, str(w), a.threads > 1, a.timeout)
+            if not ps["finite"]:
+                raise SystemExit(f"PySPH at {n} across ended with non-finite positions")
+            pm, _ = pysph_front_metrics(npz)
+            rows.append({"code": "pysph", "variant": f"1.0b2 example defaults{' --openmp' if a.threads > 1 else ''}",
+                         "n_across": n, "threads": a.threads, "particles": ps["particles"],
+                         "fluid_particles": ps["fluid_particles"], "steps": ps["steps"], "wall_s": ps["wall_s"],
+                         **{k: pm.get(k) for k in keys}, "c0": ps["c0"], "cfl": math.nan, "alpha": ps["alpha"],
+                         "load_before": l0, "load_after": _load(),
+                         "command": f"pysph dam_break_2d --scheme wcsph --dx {dx:.6g} --hdx 1.5"
+                                    f"{' --openmp' if a.threads > 1 else ''} (OMP_NUM_THREADS={a.threads}; m/h fix)"})
+            log(f"  {ps['steps']} steps, {ps['wall_s']:.1f} s, KO {rows[-1]['front_rel_error_ko']:.4f}")
+    df = pd.DataFrame(rows, columns=peer_section.COLUMNS)
+    stem = out_dir / peer_section.STEM
+    df.to_csv(f"{stem}.csv", index=False, float_format="%.6g")
+    meta = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "machine": _machine(),
+            "versions": _versions(a.ours_python, a.pysph_python),
+            "command": "benchmarks/peer_pysph_front.py --sweep " + " ".join(map(str, a.sweep))
+                       + f" --threads {a.threads}",
+            "load": f"1-min load average {load0:.1f} at the start, {_load():.1f} at the end "
+                    "(2 cores shared with other work: wall times are inflated, ratios of runs one after "
+                    "the other less so)",
+            "total_s": round(time.perf_counter() - t_start, 1)}
+    Path(f"{stem}.json").write_text(json.dumps(meta, indent=1) + "\n")
+    peer_section.chart(df, Path(f"{stem}.png"))
+    print(df.drop(columns=["command"]).to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    for r in peer_section.ratios(df):
+        print(", ".join(f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}" for k, v in r.items()))
+    print(f"-> {stem}.csv, .json, .png")
+    return 0
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] == "--_worker":
@@ -251,8 +366,15 @@ def main(argv=None) -> int:
     p.add_argument("--ours-python", default=DEFAULT_OURS_PYTHON)
     p.add_argument("--timeout", type=float, default=3600, help="seconds per run")
     p.add_argument("--json", action="store_true")
+    p.add_argument("--sweep", type=int, nargs="+", default=None, metavar="N",
+                   help="accuracy against cost: both codes at each N across to T = 3 (ours' variants: "
+                        "OURS_VARIANTS), results to --results")
+    p.add_argument("--threads", type=int, default=2, help="--sweep: threads of both codes")
+    p.add_argument("--results", default=str(REPO / "benchmarks" / "results"), help="--sweep: output folder")
     a = p.parse_args(argv)
     log = (lambda *s: print(*s, file=sys.stderr, flush=True))
+    if a.sweep:
+        return sweep(a, log)
 
     tmp = None
     if a.work is None:

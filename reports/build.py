@@ -439,6 +439,8 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
     from reports import long_runs, openfoam_section
     sections.append(long_runs.section(out_dir, quick, failed_lines))
     sections.append(openfoam_section.render(out_dir, fig_dir))
+    from reports import peer_section  # SPH beside PySPH from benchmarks/results (issue 16; no PySPH needed)
+    sections.append(peer_section.render(out_dir, fig_dir))
 
     elapsed = time.perf_counter() - t_start
     summary = pd.DataFrame(summary_rows)

@@ -1,0 +1,151 @@
+"""The report's "SPH beside PySPH" section: accuracy against cost of the 2D dam break, drawn
+from the stored results of ``benchmarks/peer_pysph_front.py --sweep`` alone
+(``benchmarks/results/peer_front_sweep.csv`` and ``.json``), so the report needs no PySPH.
+
+Every error in the CSV was measured by OUR functions (``cases._dam_break.measure`` and
+``compare``) on both codes' particle positions; this module holds no physics, only the chart,
+the table and the ratios (time to solution at equal spacing, wall time at equal front error).
+"""
+from __future__ import annotations
+
+import html
+import json
+import math
+from pathlib import Path
+
+RESULTS = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+STEM = "peer_front_sweep"
+ERRORS = {"front_rel_error_ko": "front vs Koshizuka & Oka", "front_rel_error_mm": "front vs Martin & Moyce",
+          "height_rel_error_mm": "height vs Martin & Moyce"}
+COLUMNS = ("code", "variant", "n_across", "threads", "particles", "fluid_particles", "steps", "wall_s",
+           "front_rel_error_ko", "front_rel_error_mm", "height_rel_error_mm", "Z_front_T2_5", "c0", "cfl",
+           "alpha", "load_before", "load_after", "command")
+
+
+def load(root: Path = RESULTS):
+    """(rows as a DataFrame, provenance dict), or (None, None) when nothing is stored."""
+    import pandas as pd
+
+    csv, meta = Path(root) / f"{STEM}.csv", Path(root) / f"{STEM}.json"
+    if not csv.exists():
+        return None, None
+    return pd.read_csv(csv), (json.loads(meta.read_text()) if meta.exists() else {})
+
+
+def lines(df):
+    """{(code, variant): rows sorted by spacing (coarse first)}."""
+    return {key: g.sort_values("n_across") for key, g in df.groupby(["code", "variant"], sort=False)}
+
+
+def chart(df, path: Path) -> Path:
+    """Each error against wall time (log axes), one line per code and variant, points labelled
+    with the particles across the column; one panel per error."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(ERRORS), figsize=(14, 4.2))
+    styles = ["-o", "--s", ":^", "-.D", "-v", "--P"]
+    for ax, (metric, text) in zip(axes, ERRORS.items()):
+        for k, ((code, variant), g) in enumerate(lines(df).items()):
+            ok = g[g[metric] > 0]
+            ax.loglog(ok.wall_s, ok[metric], styles[k % len(styles)], color=f"C{k}", mfc="none",
+                      label=f"{code}: {variant}")
+            for w, e, n in zip(ok.wall_s, ok[metric], ok.n_across):
+                ax.annotate(str(int(n)), (w, e), textcoords="offset points", xytext=(3, 3), fontsize=6)
+        ax.set(xlabel="wall time to T = 3 [s]", ylabel="mean relative error", title=text)
+        ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("2D dam break, accuracy against cost (labels: particles across the column)", fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _wall_at_error(g, metric: str, e: float) -> float:
+    """Wall time a line needs for error e: log(wall) interpolated linearly in the error on the first
+    segment between successive spacings that brackets e; nan when none does."""
+    w, err = g.wall_s.to_numpy(), g[metric].to_numpy()
+    for k in range(len(w) - 1):
+        lo, hi = sorted((err[k], err[k + 1]))
+        if lo <= e <= hi and hi > lo:
+            f = (e - err[k]) / (err[k + 1] - err[k])
+            return math.exp(math.log(w[k]) + f * (math.log(w[k + 1]) - math.log(w[k])))
+    return math.nan
+
+
+def ratios(df, reference: str = "pysph") -> list[dict]:
+    """Per variant of the other codes, per spacing: PySPH's wall time over ours at the same
+    spacing (time to solution; > 1 means ours is faster) with the error differences (ours minus
+    PySPH, in points), and PySPH's wall time over ours at PySPH's front error (KO)."""
+    ls = lines(df)
+    refs = [g for (code, _), g in ls.items() if code == reference]
+    if not refs:
+        return []
+    ref = refs[0].set_index("n_across")
+    out = []
+    for (code, variant), g in ls.items():
+        if code == reference:
+            continue
+        for _, r in g.iterrows():
+            n = r.n_across
+            if n not in ref.index:
+                continue
+            q = ref.loc[n]
+            w_eq = _wall_at_error(g, "front_rel_error_ko", q.front_rel_error_ko)
+            out.append({"variant": f"{code}: {variant}", "n_across": int(n),
+                        "speed-up at equal spacing": q.wall_s / r.wall_s,
+                        "KO front err diff [pt]": 100 * (r.front_rel_error_ko - q.front_rel_error_ko),
+                        "MM front err diff [pt]": 100 * (r.front_rel_error_mm - q.front_rel_error_mm),
+                        "MM height err diff [pt]": 100 * (r.height_rel_error_mm - q.height_rel_error_mm),
+                        "speed-up at PySPH's KO front error": q.wall_s / w_eq if w_eq == w_eq else math.nan})
+    return out
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return "-" if math.isnan(v) else f"{v:.3g}"
+    return html.escape(str(v))
+
+
+def _html_table(rows: list[dict], cols) -> str:
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+    body = "".join("<tr>" + "".join(f"<td>{_fmt(r.get(c))}</td>" for c in cols) + "</tr>" for r in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+INTRO = ("The 2D dam break in PySPH 1.0b2 (its own example <code>dam_break_2d</code>, scheme wcsph, PECIntegrator, "
+         "with the m/h fix of benchmarks/README.md) and in ours, at the same particles across the column, both to "
+         "T = 3 on the same threads, one run after the other. Both codes' fronts and heights are measured by our "
+         "functions and compared with Koshizuka &amp; Oka and Martin &amp; Moyce. Wall time is the solve loop "
+         "(compilation excluded in both). Stored results of <code>benchmarks/peer_pysph_front.py --sweep</code>; "
+         "PySPH is not needed to draw this section. The front error against these experiments does not fall with "
+         "the spacing (both codes converge onto a front that leads the experiments; see dam-break-2d's notes), so "
+         "'equal front error' compares where the curves overlap and is undefined elsewhere.")
+
+
+def render(out_dir: Path, fig_dir: Path, root: Path = RESULTS) -> str:
+    """The section's HTML; the chart is drawn from the stored CSV into ``fig_dir``."""
+    out_dir, fig_dir = Path(out_dir), Path(fig_dir)
+    parts = [f'<h2 id="sph-and-pysph">SPH beside PySPH</h2><p>{INTRO}</p>']
+    df, meta = load(root)
+    if df is None:
+        parts.append('<p class="warn">no stored PySPH comparison (run <code>benchmarks/peer_pysph_front.py '
+                     '--sweep</code>)</p>')
+        return "\n".join(parts)
+    png = chart(df, fig_dir / f"{STEM}.png")
+    parts.append(f'<img src="{png.relative_to(out_dir).as_posix()}" alt="accuracy against cost, ours and PySPH">')
+    cols = ("code", "variant", "n_across", "particles", "steps", "wall_s") + tuple(ERRORS) + ("c0", "cfl", "alpha")
+    parts.append(_html_table(df.to_dict("records"), cols))
+    rt = ratios(df)
+    if rt:
+        parts.append("<p>Ratios (PySPH's wall time over ours; error differences ours minus PySPH, in points):</p>")
+        parts.append(_html_table(rt, list(rt[0])))
+    if meta:
+        prov = "; ".join(f"{html.escape(str(k))}: {html.escape(str(v))}" for k, v in meta.items())
+        parts.append(f"<p><small>{prov}</small></p>")
+    return "\n".join(parts)
