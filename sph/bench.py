@@ -105,6 +105,9 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
     for _ in range(3):  # one full rebuild, timed apart: the skin makes rebuilds rare early in the run
         sim.grid.build(pa.x)
     build_ms = 1e3 * (time.perf_counter() - t0) / 3
+    start, _ = sim.neighbours  # pairs listed in fluid rows: the work a user's fluid costs
+    fi = sim.index["fluid"]
+    fluid_pairs = int((start[fi + 1] - start[fi]).sum())
     split = {k: v / steps for k, v in sim.stats.split.items()}
     passes = 2 if sim.plan.density_rate is not None else 1  # kdk: density + force pass; pec: one fused pass
     return {
@@ -121,6 +124,9 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
         "t_end_s": cfg.t_end, "wall_s_to_t_end_estimate": wall / sim_time * cfg.t_end,
         "interactions_per_s": passes * pairs / wall,
         "neighbours_per_particle": n_listed / n,
+        # fluid rows' listed pairs x passes per second (the last list; walls' rows are the rest)
+        "fluid_interactions_per_s": passes * fluid_pairs * steps / wall,
+        "fluid_row_pair_fraction": fluid_pairs / max(1, n_listed),
         "neighbour_rebuilds": sim.n_builds - builds0,
         "neighbour_build_ms": build_ms,
         "compile_s": compile_s, "scene_build_s": t_build,

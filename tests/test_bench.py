@@ -47,3 +47,32 @@ def test_dt_limit_shares_count_which_limit_set_the_step():
     st = RunStats(dt_limit_counts={"force": 1, "cfl": 3})
     assert st.dt_limit_shares() == {"cfl": 0.75, "force": 0.25}
     assert RunStats().dt_limit_shares() == {}
+
+
+def test_peer_section_ratios_and_render(tmp_path):
+    """The PySPH section's arithmetic on a small frame: speed-up at equal spacing is PySPH's wall time
+    over ours; at PySPH's front error, ours' wall time is interpolated (log wall, linear error) on
+    the segment that brackets it; the section renders from stored files alone."""
+    import math
+
+    import pandas as pd
+
+    from reports import peer_section
+
+    rows = [dict(code="ours", variant="v", n_across=n, wall_s=w, front_rel_error_ko=e, front_rel_error_mm=e,
+                 height_rel_error_mm=0.01) for n, w, e in ((25, 1.0, 0.06), (50, 4.0, 0.10))]
+    rows += [dict(code="pysph", variant="d", n_across=n, wall_s=w, front_rel_error_ko=e, front_rel_error_mm=e,
+                  height_rel_error_mm=0.02) for n, w, e in ((25, 3.0, 0.08), (50, 20.0, 0.09))]
+    df = pd.DataFrame(rows, columns=peer_section.COLUMNS)
+    r = {x["n_across"]: x for x in peer_section.ratios(df)}
+    assert r[25]["speed-up at equal spacing"] == pytest.approx(3.0)
+    assert r[50]["speed-up at equal spacing"] == pytest.approx(5.0)
+    assert r[50]["MM height err diff [pt]"] == pytest.approx(-1.0)
+    # PySPH's 0.08 at 25 across lies halfway from 0.06 to 0.10 on ours: wall exp(mean(log 1, log 4)) = 2
+    assert r[25]["speed-up at PySPH's KO front error"] == pytest.approx(3.0 / 2.0)
+    assert math.isnan(peer_section._wall_at_error(df[df.code == "ours"], "front_rel_error_ko", 0.2))
+    df.to_csv(tmp_path / f"{peer_section.STEM}.csv", index=False)
+    out = tmp_path / "report"
+    html = peer_section.render(out, out / "figures", root=tmp_path)
+    assert '<img src="figures/peer_front_sweep.png"' in html and (out / "figures" / "peer_front_sweep.png").exists()
+    assert "no stored PySPH comparison" in peer_section.render(out, out / "figures", root=tmp_path / "none")
