@@ -56,9 +56,12 @@ WALL_HEIGHT = 1.5         # tank walls rise to 1.5 x the column height
 class DamBreakConfig(StepConfig):
     """Parameters of both dam breaks; 0 in ``dx``, ``tank_length``, ``t_end``, ``output_every``
     means the scale-free default (a / n_across, 5 a, T = 3, every 0.05 in T), so the scene is
-    the same for any a.  :meth:`resolved` gives the values actually used."""
+    the same for any a; 0 in ``cfl`` means the integrator's own factor (``CFL_AUTO``).  :meth:`resolved` gives the values actually used."""
 
     dim: ClassVar[int] = 2
+    #: the time-step factor cfl = 0 stands for, per integrator (benchmarks/stable_step.py measures
+    #: the largest stable one); the base keeps 0.25, the 2D case uses its measured margins
+    CFL_AUTO: ClassVar[dict] = {"kdk": 0.25, "pec": 0.25}
 
     a: float = param(0.146, positive=True, help="column width [m] (Koshizuka & Oka 1996: 0.146 m)")
     height: float = param(0.0, nonnegative=True, help="column height [m] (0 = 2 a)")
@@ -75,6 +78,9 @@ class DamBreakConfig(StepConfig):
     wall_no_tension: bool = param(True,
                                   help="fluid-wall pressure pairs never attract (sph/terms/wall_contact.py)")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    cfl: float = param(0.0, nonnegative=True, max=1.5,
+                       help="time-step factor (acoustic CFL and force limit); 0 = the integrator's own "
+                            "(CFL_AUTO: a margin below its measured largest stable step)")
     integrator: str = param("kdk", choices=("kdk", "pec"),
                             help="kdk: staggered kick-drift-kick, 2 neighbour passes a step; pec: "
                                  "predict-evaluate-correct (PySPH's WCSPH step), 1 pass")
@@ -90,6 +96,7 @@ class DamBreakConfig(StepConfig):
             height=self.height or 2.0 * a,
             tank_length=self.tank_length or 5.0 * a,
             dx=self.dx or a / self.n_across,
+            cfl=self.cfl or self.CFL_AUTO[self.integrator],
             t_end=self.t_end or T_END_DEFAULT * t_scale,
             output_every=self.output_every or DT_OUT_DEFAULT * t_scale)
 

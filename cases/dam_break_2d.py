@@ -3,14 +3,22 @@ experiments of Koshizuka & Oka (1996) and Martin & Moyce (1952).
 
 A column a wide and 2a high stands at rest (hydrostatic density) against the left wall of a
 tank 5a long; at t = 0 it is released.  Weakly-compressible SPH: continuity density with
-delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS with c0 = c_factor sqrt(g 2a) (20, so
-c0 is about 13 times the largest flow speed), pressure force (eq. 4), Monaghan artificial
-viscosity (alpha = 0.01), gravity (eq. 9), Adami dummy walls.  The artificial viscosity acts
-like a kinematic viscosity alpha h c0 / 8 (Monaghan 2005), so it grows with c0 and shrinks with
-h: alpha = 0.01 at c_factor 20 dissipates as much as 0.02 at 10.  Measured at a/20, Z(T = 2.5)
-moves by 0.2 % between those two (the compressibility effect) but drops 1.5 % with alpha = 0.02
-at c_factor 20 (the dissipation effect); the same dissipation, shrinking with h, is why the
-front speeds up as dx shrinks.
+delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS with c0 = c_factor sqrt(g 2a) (10, so
+c0 is about 7 times the largest flow speed and the density varies by about 1 %), pressure force
+(eq. 4), Monaghan artificial viscosity (alpha = 0.02), gravity (eq. 9), Adami dummy walls.  The
+artificial viscosity acts like a kinematic viscosity alpha h c0 / 8 (Monaghan 2005), so it grows
+with c0 and shrinks with h: alpha = 0.02 at c_factor 10 dissipates as much as 0.01 at 20, the
+defaults before issue 16.  Why 10 and not 20 (the sound speed a scene needs, not more): the step
+is set by the acoustic CFL limit on every step, so halving c0 halves the steps; measured at a/50
+to T = 3 (benchmarks/stable_step.py, 2026-12-15) c_factor 10 at the same alpha 0.01 moves the
+front errors by +0.7 (KO) and +0.9 (MM) points (less dissipation, not compressibility) and the
+height error from 1.4 % to 0.8 %; at the same dissipation (alpha 0.02) the front moves by the
+compressibility effect alone (Z(T = 2.5) by 0.2 % at a/20).  With alpha = 0.02 at c_factor 20,
+Z(T = 2.5) drops 1.5 % (the dissipation effect); the same dissipation, shrinking with h, is why
+the front speeds up as dx shrinks.  The defaults together (c_factor 10, alpha 0.02, cfl 0.75)
+against the ones before (20, 0.01, 0.25), at a/50 to T = 3: 1503 steps instead of 8446, front
+error 0.0921 instead of 0.0908 (KO) and 0.119 instead of 0.117 (MM), height error 0.010 instead
+of 0.014; the acoustic CFL limit set dt on every step (``dt_limit_share_cfl``).
 No physical viscosity and no surface tension: at these scales the flow is inertial (Re ~ 1e5).
 Measured every 0.05 in T = t sqrt(2g/a): the surge front Z = x_front / a (the furthest point of
 the connected bulk, see ``cases/_dam_break.py``) and the residual height at the left wall
@@ -46,8 +54,10 @@ left wall (``wall_no_tension=false`` shows it).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 from sph.case import CaseResult
+from sph.config import param
 
 from ._dam_break import DamBreakConfig, plot_front, run_dam_break
 
@@ -60,6 +70,16 @@ MEDIA = True
 
 @dataclass(frozen=True)
 class Config(DamBreakConfig):
+    # Time to solution (issue 16), measured at n_across = 50 to T = 3 (benchmarks/stable_step.py,
+    # 2026-12-15): KDK runs at cfl 1.0 and diverges at 1.5 (at n_across 20 it runs at 1.5), with
+    # the front error the same to 1e-4 from cfl 0.25 to 1.0; PEC runs at 0.5 and diverges from
+    # 0.6 (n_across 20).  Each integrator gets about 3/4 of its largest stable factor.
+    CFL_AUTO: ClassVar[dict] = {"kdk": 0.75, "pec": 0.35}
+    c_factor: float = param(10.0, min=5.0, max=100.0,
+                            help="c0 = c_factor sqrt(g height) (about 7x the largest flow speed at 10)")
+    alpha: float = param(0.02, nonnegative=True, max=1.0,
+                         help="Monaghan artificial viscosity (its viscosity ~ alpha h c0 / 8 grows with c0)")
+
     @classmethod
     def quick(cls):
         return cls(n_across=20)
@@ -75,7 +95,7 @@ def plot(result: CaseResult):
 
 SWEEP = dict(metric="front_rel_error_ko", dx=(0.146 / 25, 0.146 / 35, 0.146 / 50),
              quick_dx=(0.146 / 16, 0.146 / 20, 0.146 / 25),
-             variants={"alpha=0.01": {}, "alpha=0.02": {"alpha": 0.02}}, order=None)
+             variants={"alpha=0.02": {}, "alpha=0.04": {"alpha": 0.04}}, order=None)
 
 
 if __name__ == "__main__":
