@@ -239,7 +239,8 @@ def pysph_front_metrics(npz_path, a_override=None):
 # --sweep: accuracy against cost, both codes at several spacings (issue 16)
 # ----------------------------------------------------------------------------------------
 # ours' variants: label -> --set values; "defaults" is what `sph run dam-break-2d` does today
-OURS_VARIANTS = {"defaults": (), "c_factor 20, cfl 0.25 (before issue 16)": ("c_factor=20", "cfl=0.25")}
+OURS_VARIANTS = {"defaults": (), "c_factor 20, alpha 0.01, cfl 0.25 (before issue 16)": ("c_factor=20", "alpha=0.01", "cfl=0.25"),
+                 "pec (integrator=pec, its cfl 0.35)": ("integrator=pec",)}
 
 
 def _load() -> float:
