@@ -239,7 +239,8 @@ def pysph_front_metrics(npz_path, a_override=None):
 # --sweep: accuracy against cost, both codes at several spacings (issue 16)
 # ----------------------------------------------------------------------------------------
 # ours' variants: label -> --set values; "defaults" is what `sph run dam-break-2d` does today
-OURS_VARIANTS = {"defaults": (), "c_factor 20, alpha 0.01, cfl 0.25 (before issue 16)": ("c_factor=20", "alpha=0.01", "cfl=0.25"),
+OURS_VARIANTS = {"defaults": (),
+                 "c_factor 20, alpha 0.01, cfl 0.25 (before issue 16)": ("c_factor=20", "alpha=0.01", "cfl=0.25"),
                  "pec (integrator=pec, its cfl 0.35)": ("integrator=pec",)}
 
 
@@ -302,9 +303,9 @@ def sweep(a, log) -> int:
                     raise SystemExit(f"ours [{label}] at {n} across: {m.get('status')} {m.get('reason')}")
                 prm = m["params"]
                 rows.append({"code": "ours", "variant": label, "n_across": n, "threads": a.threads,
-                             "particles": m["n_particles"], "fluid_particles": m["metrics"].get("n_fluid"),
+                             "particles": m["n_particles"], "fluid_particles": m.get("n_fluid"),
                              "steps": m["n_steps"], "wall_s": m["wall_time_s"],
-                             **{k: m["metrics"].get(k) for k in keys}, "c0": prm["c0"], "cfl": prm["cfl"],
+                             **{k: m.get(k) for k in keys}, "c0": prm["c0"], "cfl": prm["cfl"],
                              "alpha": prm["alpha"], "load_before": l0, "load_after": _load(),
                              "command": m["source"] + f" (NUMBA_NUM_THREADS={a.threads})"})
                 log(f"  {rows[-1]['steps']} steps, {rows[-1]['wall_s']:.1f} s, KO {rows[-1]['front_rel_error_ko']:.4f}")

@@ -56,7 +56,8 @@ WALL_HEIGHT = 1.5         # tank walls rise to 1.5 x the column height
 class DamBreakConfig(StepConfig):
     """Parameters of both dam breaks; 0 in ``dx``, ``tank_length``, ``t_end``, ``output_every``
     means the scale-free default (a / n_across, 5 a, T = 3, every 0.05 in T), so the scene is
-    the same for any a; 0 in ``cfl`` means the integrator's own factor (``CFL_AUTO``).  :meth:`resolved` gives the values actually used."""
+    the same for any a; 0 in ``cfl`` means the integrator's own factor (``CFL_AUTO``).
+    :meth:`resolved` gives the values actually used."""
 
     dim: ClassVar[int] = 2
     #: the time-step factor cfl = 0 stands for, per integrator (benchmarks/stable_step.py measures

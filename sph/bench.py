@@ -185,7 +185,8 @@ def scaling(args) -> int:
         r = rows[-1]
         print(f"N={r['particles']:>8d} threads={r['threads']}  {r['particle_steps_per_s'] / 1e6:7.3f} M p-steps/s  "
               f"{1e9 / r['particle_steps_per_s']:8.1f} ns/particle-step  "
-              f"{r['fluid_particle_steps_per_s'] / 1e6:7.3f} M fluid p-steps/s  nbr {100 * r['split_fraction']['neighbours']:.0f}%  "
+              f"{r['fluid_particle_steps_per_s'] / 1e6:7.3f} M fluid p-steps/s  "
+              f"nbr {100 * r['split_fraction']['neighbours']:.0f}%  "
               f"{r['bytes_per_particle']:.0f} B/p", flush=True)
     if args.json:
         print(json.dumps(rows))
