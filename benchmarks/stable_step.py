@@ -64,10 +64,10 @@ def main(argv=None) -> int:
     ap.add_argument("--cfl", type=float, nargs="+", default=[0.25, 0.5, 0.75, 1.0, 1.25, 1.5])
     ap.add_argument("--integrators", nargs="+", default=["kdk", "pec"], choices=["kdk", "pec"])
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="another dam-break parameter (float), e.g. c_factor=10")
+                    help="another dam-break parameter (a number), e.g. c_factor=10")
     ap.add_argument("--csv", help="write the rows here as well")
     args = ap.parse_args(argv)
-    extra = {k: float(v) for k, v in (s.split("=", 1) for s in args.set)}
+    extra = {k: (int(v) if v.lstrip("-").isdigit() else float(v)) for k, v in (s.split("=", 1) for s in args.set)}
     rows = []
     for integ in args.integrators:
         for cfl in sorted(args.cfl):

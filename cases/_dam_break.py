@@ -85,6 +85,8 @@ class DamBreakConfig(StepConfig):
     integrator: str = param("kdk", choices=("kdk", "pec"),
                             help="kdk: staggered kick-drift-kick, 2 neighbour passes a step; pec: "
                                  "predict-evaluate-correct (PySPH's WCSPH step), 1 pass")
+    wall_layers: int = param(0, min=0, max=10,
+                             help="wall particle layers (0 = enough to fill the kernel support: ceil(2h/dx))")
     t_end: float = param(0.0, nonnegative=True, help="end time [s] (0 = until T = t sqrt(2g/a) = 3)")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = every 0.05 in T)")
 
@@ -98,6 +100,8 @@ class DamBreakConfig(StepConfig):
             tank_length=self.tank_length or 5.0 * a,
             dx=self.dx or a / self.n_across,
             cfl=self.cfl or self.CFL_AUTO[self.integrator],
+            wall_layers=self.wall_layers or wall_layers(self.h_factor * (self.dx or a / self.n_across),
+                                                        self.dx or a / self.n_across),
             t_end=self.t_end or T_END_DEFAULT * t_scale,
             output_every=self.output_every or DT_OUT_DEFAULT * t_scale)
 
@@ -107,7 +111,7 @@ class DamBreakConfig(StepConfig):
 
     def n_particles_estimate(self) -> float:
         r = self.resolved()
-        nl = wall_layers(r.h, r.dx) + 1
+        nl = r.wall_layers + 1
         cells = (r.tank_length / r.dx + 2 * nl) * (WALL_HEIGHT * r.height / r.dx + nl)
         return cells * ((r.tank_width_used() / r.dx + 2 * nl) if self.dim == 3 else 1.0)
 
@@ -148,7 +152,7 @@ def build(cfg: DamBreakConfig, dim: int, tank_width: float = 0.0) -> Particles:
     fluid = lattice(lo, hi, dx)
     p = cfg.rho0 * cfg.g * (cfg.height - fluid[:, up])
     rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
-    walls = box_walls(np.zeros(dim), tank, dx, wall_layers(h, dx), open_faces=("top",))
+    walls = box_walls(np.zeros(dim), tank, dx, cfg.wall_layers, open_faces=("top",))
     fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * dx**dim, rho=rho, kind=FLUID, p=p)
     wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * dx**dim, rho=cfg.rho0, kind=WALL)
     return Particles.concat(fl, wa)
@@ -252,7 +256,7 @@ def make_simulation(cfg: DamBreakConfig, dim: int) -> Simulation:
     gravity = (0.0, -cfg.g) if dim == 2 else (0.0, 0.0, -cfg.g)
     ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
                  gravity=gravity, v_limit=5.0 * v_scale, wall_no_tension=cfg.wall_no_tension)
-    margin = (wall_layers(h, cfg.dx) + 2) * cfg.dx
+    margin = (cfg.wall_layers + 2) * cfg.dx
     lo = [-margin] * dim
     hi = [cfg.tank_length + margin] + ([tank_width + margin] if dim == 3 else []) + [3.0 * cfg.height]
     return Simulation(pa, ph, lo, hi, cfl=cfg.cfl, dt=cfg.dt, integrator=cfg.integrator)
@@ -260,7 +264,7 @@ def make_simulation(cfg: DamBreakConfig, dim: int) -> Simulation:
 
 def estimate_particles(cfg: DamBreakConfig, dim: int) -> int:
     """Particle count (fluid and walls) of the scene, without building it."""
-    nl = wall_layers(cfg.h, cfg.dx)
+    nl = cfg.wall_layers
     n_a = round(cfg.a / cfg.dx)
     n_h = round(cfg.height / cfg.dx)
     n_l = round(cfg.tank_length / cfg.dx)

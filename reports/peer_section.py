@@ -122,7 +122,8 @@ INTRO = ("The 2D dam break in PySPH 1.0b2 (its own example <code>dam_break_2d</c
          "with the m/h fix of benchmarks/README.md) and in ours, at the same particles across the column, both to "
          "T = 3 on the same threads, one run after the other. Both codes' fronts and heights are measured by our "
          "functions and compared with Koshizuka &amp; Oka and Martin &amp; Moyce. Wall time is the solve loop "
-         "(compilation excluded in both). Stored results of <code>benchmarks/peer_pysph_front.py --sweep</code>; "
+         "(compilation excluded in both; ours' includes loading its compiled loops from the cache and the front "
+         "measurement at each output, PySPH's the writing of its output files). Stored results of <code>benchmarks/peer_pysph_front.py --sweep</code>; "
          "PySPH is not needed to draw this section. The front error against these experiments does not fall with "
          "the spacing (both codes converge onto a front that leads the experiments; see dam-break-2d's notes), so "
          "'equal front error' compares where the curves overlap and is undefined elsewhere.")
