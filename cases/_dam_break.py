@@ -63,6 +63,10 @@ class DamBreakConfig(StepConfig):
     #: the time-step factor cfl = 0 stands for, per integrator (benchmarks/stable_step.py measures
     #: the largest stable one); the base keeps 0.25, the 2D case uses its measured margins
     CFL_AUTO: ClassVar[dict] = {"kdk": 0.25, "pec": 0.25}
+    #: wall_layers = 0 stands for what the kernel reaches from fluid at dx/2 off a wall surface
+    #: (depth 2h - dx/2: ceil(2h/dx) - 1 layers, TRIM_WALLS) or the layers that fill a whole support
+    #: (ceil(2h/dx), fluid at the surface itself); the base keeps the full support
+    TRIM_WALLS: ClassVar[bool] = False
 
     a: float = param(0.146, positive=True, help="column width [m] (Koshizuka & Oka 1996: 0.146 m)")
     height: float = param(0.0, nonnegative=True, help="column height [m] (0 = 2 a)")
@@ -86,7 +90,7 @@ class DamBreakConfig(StepConfig):
                             help="kdk: staggered kick-drift-kick, 2 neighbour passes a step; pec: "
                                  "predict-evaluate-correct (PySPH's WCSPH step), 1 pass")
     wall_layers: int = param(0, min=0, max=10,
-                             help="wall particle layers (0 = enough to fill the kernel support: ceil(2h/dx))")
+                             help="wall particle layers (0 = the case's own: what the kernel reaches, TRIM_WALLS)")
     t_end: float = param(0.0, nonnegative=True, help="end time [s] (0 = until T = t sqrt(2g/a) = 3)")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = every 0.05 in T)")
 
@@ -100,8 +104,8 @@ class DamBreakConfig(StepConfig):
             tank_length=self.tank_length or 5.0 * a,
             dx=self.dx or a / self.n_across,
             cfl=self.cfl or self.CFL_AUTO[self.integrator],
-            wall_layers=self.wall_layers or wall_layers(self.h_factor * (self.dx or a / self.n_across),
-                                                        self.dx or a / self.n_across),
+            wall_layers=self.wall_layers or max(1, wall_layers(self.h_factor * (self.dx or a / self.n_across),
+                                                               self.dx or a / self.n_across) - self.TRIM_WALLS),
             t_end=self.t_end or T_END_DEFAULT * t_scale,
             output_every=self.output_every or DT_OUT_DEFAULT * t_scale)
 

@@ -75,6 +75,11 @@ class Config(DamBreakConfig):
     # the front error the same to 1e-4 from cfl 0.25 to 1.0; PEC runs at 0.5 and diverges from
     # 0.6 (n_across 20).  Each integrator gets about 3/4 of its largest stable factor.
     CFL_AUTO: ClassVar[dict] = {"kdk": 0.75, "pec": 0.35}
+    # Walls trimmed to what the kernel reaches (2 layers at h = 1.5 dx instead of 3): measured to
+    # T = 3 (2026-12-15), front and height errors the same to 1e-5 at a/20 and a/50, penetration 0,
+    # 8 % fewer particles at a/50 (16 % at a/20).  The 3D case keeps 3 (at a/6 its thin tongue
+    # sinks 0.072 dx into a 2-layer floor against 0.061 dx; a/12 not measured).
+    TRIM_WALLS: ClassVar[bool] = True
     c_factor: float = param(10.0, min=5.0, max=100.0,
                             help="c0 = c_factor sqrt(g height) (about 7x the largest flow speed at 10)")
     alpha: float = param(0.02, nonnegative=True, max=1.0,
