@@ -35,8 +35,8 @@ def _metrics(res):
 
 
 SCENES = {
-    "dam-break kdk": (dam_break_2d, dict(t_end=0.03)),
-    "dam-break pec": (dam_break_2d, dict(t_end=0.03, integrator="pec")),
+    "dam-break kdk": (dam_break_2d, dict(t_end=0.03, cfl=0.25)),   # cfl pinned: enough steps to stop at
+    "dam-break pec": (dam_break_2d, dict(t_end=0.03, cfl=0.25, integrator="pec")),
     "tsunami piston": (tsunami_bowl, dict(dx=0.05, t_end=0.15)),   # the piston moves from t = 0
     "conduction": (conduction_2d, dict(t_end=12.0)),
 }
