@@ -32,7 +32,8 @@ viscosity and delta-SPH, which the amplification outgrows as dt rises.  KDK is a
 leapfrog for those waves (|mu| = 1 exactly up to w dt = 2).  Measured on the dam break at
 n_across = 20 to T = 3 (``benchmarks/stable_step.py``, 2026-12-15): PEC runs at cfl 0.5 and
 diverges from 0.6; KDK runs at every cfl up to the parameter's maximum 1.5 with the front
-error unchanged to 1e-4 (0.0741) and the acoustic CFL setting dt on every step.  The
+error unchanged to 1e-4 (0.0741) and the acoustic CFL setting dt on every step (at n_across 50
+it runs at 1.0 and diverges at 1.5 with c_factor 20, runs at 1.5 with c_factor 10).  The
 predictor's use of dt/2 for x, v and rho and the density-before-EOS order are PySPH's; neither
 is the cause.  A one-pass scheme whose rates are all fresh cannot exist here: the density rate
 needs the velocities the same step's forces produce.  So at each method's largest stable step
