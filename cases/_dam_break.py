@@ -56,9 +56,17 @@ WALL_HEIGHT = 1.5         # tank walls rise to 1.5 x the column height
 class DamBreakConfig(StepConfig):
     """Parameters of both dam breaks; 0 in ``dx``, ``tank_length``, ``t_end``, ``output_every``
     means the scale-free default (a / n_across, 5 a, T = 3, every 0.05 in T), so the scene is
-    the same for any a.  :meth:`resolved` gives the values actually used."""
+    the same for any a; 0 in ``cfl`` means the integrator's own factor (``CFL_AUTO``).
+    :meth:`resolved` gives the values actually used."""
 
     dim: ClassVar[int] = 2
+    #: the time-step factor cfl = 0 stands for, per integrator (benchmarks/stable_step.py measures
+    #: the largest stable one); the base keeps 0.25, the 2D case uses its measured margins
+    CFL_AUTO: ClassVar[dict] = {"kdk": 0.25, "pec": 0.25}
+    #: wall_layers = 0 stands for what the kernel reaches from fluid at dx/2 off a wall surface
+    #: (depth 2h - dx/2: ceil(2h/dx) - 1 layers, TRIM_WALLS) or the layers that fill a whole support
+    #: (ceil(2h/dx), fluid at the surface itself); the base keeps the full support
+    TRIM_WALLS: ClassVar[bool] = False
 
     a: float = param(0.146, positive=True, help="column width [m] (Koshizuka & Oka 1996: 0.146 m)")
     height: float = param(0.0, nonnegative=True, help="column height [m] (0 = 2 a)")
@@ -75,9 +83,14 @@ class DamBreakConfig(StepConfig):
     wall_no_tension: bool = param(True,
                                   help="fluid-wall pressure pairs never attract (sph/terms/wall_contact.py)")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    cfl: float = param(0.0, nonnegative=True, max=1.5,
+                       help="time-step factor (acoustic CFL and force limit); 0 = the integrator's own "
+                            "(CFL_AUTO: a margin below its measured largest stable step)")
     integrator: str = param("kdk", choices=("kdk", "pec"),
                             help="kdk: staggered kick-drift-kick, 2 neighbour passes a step; pec: "
                                  "predict-evaluate-correct (PySPH's WCSPH step), 1 pass")
+    wall_layers: int = param(0, min=0, max=10,
+                             help="wall particle layers (0 = the case's own: what the kernel reaches, TRIM_WALLS)")
     t_end: float = param(0.0, nonnegative=True, help="end time [s] (0 = until T = t sqrt(2g/a) = 3)")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = every 0.05 in T)")
 
@@ -90,6 +103,9 @@ class DamBreakConfig(StepConfig):
             height=self.height or 2.0 * a,
             tank_length=self.tank_length or 5.0 * a,
             dx=self.dx or a / self.n_across,
+            cfl=self.cfl or self.CFL_AUTO[self.integrator],
+            wall_layers=self.wall_layers or max(1, wall_layers(self.h_factor * (self.dx or a / self.n_across),
+                                                               self.dx or a / self.n_across) - self.TRIM_WALLS),
             t_end=self.t_end or T_END_DEFAULT * t_scale,
             output_every=self.output_every or DT_OUT_DEFAULT * t_scale)
 
@@ -99,7 +115,7 @@ class DamBreakConfig(StepConfig):
 
     def n_particles_estimate(self) -> float:
         r = self.resolved()
-        nl = wall_layers(r.h, r.dx) + 1
+        nl = r.wall_layers + 1
         cells = (r.tank_length / r.dx + 2 * nl) * (WALL_HEIGHT * r.height / r.dx + nl)
         return cells * ((r.tank_width_used() / r.dx + 2 * nl) if self.dim == 3 else 1.0)
 
@@ -140,7 +156,7 @@ def build(cfg: DamBreakConfig, dim: int, tank_width: float = 0.0) -> Particles:
     fluid = lattice(lo, hi, dx)
     p = cfg.rho0 * cfg.g * (cfg.height - fluid[:, up])
     rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
-    walls = box_walls(np.zeros(dim), tank, dx, wall_layers(h, dx), open_faces=("top",))
+    walls = box_walls(np.zeros(dim), tank, dx, cfg.wall_layers, open_faces=("top",))
     fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * dx**dim, rho=rho, kind=FLUID, p=p)
     wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * dx**dim, rho=cfg.rho0, kind=WALL)
     return Particles.concat(fl, wa)
@@ -244,7 +260,7 @@ def make_simulation(cfg: DamBreakConfig, dim: int) -> Simulation:
     gravity = (0.0, -cfg.g) if dim == 2 else (0.0, 0.0, -cfg.g)
     ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, delta=cfg.delta, alpha=cfg.alpha,
                  gravity=gravity, v_limit=5.0 * v_scale, wall_no_tension=cfg.wall_no_tension)
-    margin = (wall_layers(h, cfg.dx) + 2) * cfg.dx
+    margin = (cfg.wall_layers + 2) * cfg.dx
     lo = [-margin] * dim
     hi = [cfg.tank_length + margin] + ([tank_width + margin] if dim == 3 else []) + [3.0 * cfg.height]
     return Simulation(pa, ph, lo, hi, cfl=cfg.cfl, dt=cfg.dt, integrator=cfg.integrator)
@@ -252,7 +268,7 @@ def make_simulation(cfg: DamBreakConfig, dim: int) -> Simulation:
 
 def estimate_particles(cfg: DamBreakConfig, dim: int) -> int:
     """Particle count (fluid and walls) of the scene, without building it."""
-    nl = wall_layers(cfg.h, cfg.dx)
+    nl = cfg.wall_layers
     n_a = round(cfg.a / cfg.dx)
     n_h = round(cfg.height / cfg.dx)
     n_l = round(cfg.tank_length / cfg.dx)
@@ -296,6 +312,9 @@ def run_dam_break(cfg: DamBreakConfig, name: str, dim: int, out_dir=None, vtk: b
                "mach_max": float(front.max_speed.max()) / cfg.c0 if len(front) else math.nan,
                "n_fluid": int(fluid.sum()), "T_end": cfg.t_end * math.sqrt(2.0 * cfg.g / cfg.a),
                "T_front_at_far_wall": T_wall if math.isfinite(T_wall) else -1.0}
+    # which time-step limit set dt, as a share of the steps (issue 16: limits that bind for a reason)
+    for limit in ("cfl", "force"):
+        metrics[f"dt_limit_share_{limit}"] = out.stats.dt_limit_shares().get(limit, 0.0) if out.stats else math.nan
     # the experiments are for a column twice as high as wide (Martin & Moyce's n^2 = 2)
     # and a diverged run's partial record must not pass for a comparison
     if (out.status == "ok" and len(front) > 1 and np.all(np.isfinite(front.x_front))

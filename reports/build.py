@@ -463,6 +463,8 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
     sections.append(openfoam_section.render(out_dir, fig_dir))
     from reports import precision  # issue 12 item 4: float32 storage against float64
     sections.append(precision.section(out_dir, quick, failed_lines))
+    from reports import peer_section  # SPH beside PySPH from benchmarks/results (issue 16; no PySPH needed)
+    sections.append(peer_section.render(out_dir, fig_dir))
 
     elapsed = time.perf_counter() - t_start
     summary = pd.DataFrame(summary_rows)
