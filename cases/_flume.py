@@ -54,7 +54,7 @@ from sph.boundary import (
     wall_layers,
 )
 from sph.config import ConfigError, StepConfig, param
-from sph.kernels import get_kernel
+from sph.kernels import SUPPORT, get_kernel
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.passes import KERNEL_ID, kernel_w
 from sph.simulation import MovingWall, Physics, Simulation
@@ -441,80 +441,150 @@ def make_simulation(spec: FlumeSpec, cfg: FlumeNumerics, integrator: str = "kdk"
 
 # ---------------------------------------------------------------------------- gauges
 @njit(cache=True)
-def _kernel_sum(rows, q, vol, kid, n):
-    """out[rows[k]] += vol[k] w(q[k]) (the dimensionless kernel of id kid: 0 Wendland C2, 1 cubic)."""
-    out = np.zeros(n)
-    for k in range(rows.shape[0]):
-        out[rows[k]] += vol[k] * kernel_w(kid, q[k])
+def _colour_sorted(points, xs, vol, inv_h, kid, reach):
+    """sum_j vol_j w(|p - x_j| / h) at each point over particles ``xs`` sorted by their first
+    coordinate (a binary search finds the strip |x_p - x_j| < reach; w is dimensionless)."""
+    n, dim = xs.shape[0], xs.shape[1]
+    out = np.zeros(points.shape[0])
+    for a in range(points.shape[0]):
+        lo = np.searchsorted(xs[:, 0], points[a, 0] - reach)
+        hi = np.searchsorted(xs[:, 0], points[a, 0] + reach)
+        c = 0.0
+        for j in range(lo, min(hi, n)):
+            r2 = 0.0
+            for k in range(dim):
+                d = points[a, k] - xs[j, k]
+                r2 += d * d
+            q = math.sqrt(r2) * inv_h
+            if q < SUPPORT:
+                c += vol[j] * kernel_w(kid, q)
+        out[a] = c
     return out
+
+
+class SortedCloud:
+    """Particles sorted by x, so that a colour function at a point sums only the strip of the
+    kernel's reach around it (no tree built per call: the flume evaluates hundreds of gauges at
+    every output)."""
+
+    def __init__(self, x: np.ndarray, vol: np.ndarray):
+        order = np.argsort(x[:, 0], kind="stable")
+        self.x = np.ascontiguousarray(x[order], dtype=float)
+        self.vol = np.ascontiguousarray(vol[order], dtype=float)
+
+    def colour(self, points: np.ndarray, h: float, kernel: str = "wendland") -> np.ndarray:
+        kern = get_kernel(kernel)
+        if points.shape[0] == 0 or self.x.shape[0] == 0:
+            return np.zeros(points.shape[0])
+        c = _colour_sorted(np.ascontiguousarray(points, dtype=float), self.x, self.vol, 1.0 / h,
+                           KERNEL_ID[kernel], kern.support * h)
+        return c * kern.norm_w(h, self.x.shape[1])
 
 
 def colour(points: np.ndarray, x: np.ndarray, vol: np.ndarray, h: float, kernel: str = "wendland") -> np.ndarray:
     """Colour function C(r) = sum_j V_j W(r - r_j) at ``points`` (Shepard's denominator): 1 inside
     the water, 1/2 on a flat free surface, 0 in the air (Monaghan 1992)."""
-    from scipy.spatial import cKDTree
-
-    kern = get_kernel(kernel)
-    if points.shape[0] == 0 or x.shape[0] == 0:
-        return np.zeros(points.shape[0])
-    pairs = cKDTree(points).sparse_distance_matrix(cKDTree(x), kern.support * h, output_type="coo_matrix")
-    c = _kernel_sum(pairs.row.astype(np.int64), pairs.data / h, vol[pairs.col], KERNEL_ID[kernel], points.shape[0])
-    return c * kern.norm_w(h, x.shape[1])
+    return SortedCloud(x, vol).colour(points, h, kernel)
 
 
-def surface_elevation(xg: float, x: np.ndarray, vol: np.ndarray, h: float, z_bed: float, z_top: float,
-                      level: float, kernel: str = "wendland", x_solid: np.ndarray = None,
-                      vol_solid: np.ndarray = None) -> float:
-    """Free-surface elevation above still water at x = xg: the highest z where the colour function
-    C(xg, z) crosses SURFACE_COLOUR, linear between samples dz = h/8 apart; NaN when dry.
+@njit(cache=True)
+def _surface_levels(xgs, z_beds, xs, vol, xw, volw, inv_h, kid, reach, nw, z_top, level, colour_level):
+    """The colour-function level set over each gauge (see :func:`surface_elevations`): fluid
+    ``xs`` and solid ``xw`` sorted by x; NaN where no fluid lies within ``reach`` or all is air."""
+    h = 1.0 / inv_h
+    dim = xs.shape[1]
+    out = np.full(xgs.shape[0], np.nan)
+    for g in range(xgs.shape[0]):
+        xg, zb = xgs[g], z_beds[g]
+        lo = np.searchsorted(xs[:, 0], xg - 2.0 * h)
+        hi = np.searchsorted(xs[:, 0], xg + 2.0 * h)
+        if hi <= lo:
+            continue
+        # the highest crossing lies within the support of the highest fluid particle over the gauge
+        top = zb
+        for j in range(lo, hi):
+            if abs(xs[j, 0] - xg) < h and xs[j, dim - 1] > top:
+                top = xs[j, dim - 1]
+        z_hi = min(top + 2.0 * h, z_top)
+        z0 = max(zb, z_hi - 5.0 * h)
+        nz = int(math.ceil((z_hi + h / 16 - z0) / (h / 8)))
+        if nz <= 0:
+            continue
+        pts = np.zeros((nz, dim))
+        for a in range(nz):
+            pts[a, 0] = xg
+            pts[a, dim - 1] = z0 + a * (h / 8)
+        c = _colour_sorted(pts, xs[lo:hi], vol[lo:hi], inv_h, kid, reach)
+        if xw.shape[0] > 0:
+            c += _colour_sorted(pts, xw, volw, inv_h, kid, reach)
+        k = -1
+        for a in range(nz):
+            if c[a] * nw >= colour_level:
+                k = a
+        if k < 0:
+            continue
+        if k + 1 >= nz:
+            out[g] = pts[nz - 1, dim - 1] - level
+        else:
+            ck, ck1 = c[k] * nw, c[k + 1] * nw
+            out[g] = pts[k, dim - 1] + (ck - colour_level) / (ck - ck1) * (h / 8) - level
+    return out
+
+
+def surface_elevations(xgs, z_beds, fluid: SortedCloud, h: float, z_top: float, level: float,
+                       kernel: str = "wendland", solid: SortedCloud = None) -> np.ndarray:
+    """Free-surface elevation above still water at each gauge x (``xgs``, beds at ``z_beds``): the
+    highest z where the colour function C(xg, z) crosses SURFACE_COLOUR, linear between samples
+    dz = h/8 apart from the bed (or 5 h below) up to 2 h above the highest fluid particle within
+    h of the gauge; NaN when dry.
 
     Why a colour-function level set and not a kernel-weighted height: C is a partition-of-unity
     sum that a lone droplet cannot lift past 1/2 (its peak is V W(0) ~ 0.14 at h = 2 dx), it
     needs no window width, and on still water it puts the surface half a spacing above the top
     row, where the particle volumes end (:func:`tests.test_flume` checks it on a known wave).
 
-    ``x_solid``, ``vol_solid``: wall particles whose volume counts as filled (not air), so that in
-    water shallower than the kernel support the bed does not pull the level set down; on a dry
-    bed the level set then lies on the bed's surface."""
-    near = np.abs(x[:, 0] - xg) < 2.0 * h
-    if not near.any():
-        return math.nan
-    # the highest crossing lies within the support of the highest fluid particle over the gauge
-    z_hi = min(float(x[near & (np.abs(x[:, 0] - xg) < h), -1].max(initial=z_bed)) + 2.0 * h, z_top)
-    zs = np.arange(max(z_bed, z_hi - 5.0 * h), z_hi + h / 16, h / 8)
-    pts = np.zeros((zs.size, x.shape[1]))
-    pts[:, 0] = xg
-    pts[:, -1] = zs
-    c = colour(pts, x[near], vol[near], h, kernel)
-    if x_solid is not None:
-        ns = np.abs(x_solid[:, 0] - xg) < 2.0 * h
-        c += colour(pts, x_solid[ns], vol_solid[ns], h, kernel)
-    wet = np.flatnonzero(c >= SURFACE_COLOUR)
-    if wet.size == 0:
-        return math.nan
-    k = wet[-1]
-    if k + 1 >= zs.size:
-        return float(zs[-1] - level)
-    z = zs[k] + (c[k] - SURFACE_COLOUR) / (c[k] - c[k + 1]) * (zs[k + 1] - zs[k])
-    return float(z - level)
+    ``solid``: wall particles whose volume counts as filled (not air), so that in water shallower
+    than the kernel support the bed does not pull the level set down; on a dry bed the level set
+    then lies on the bed's surface."""
+    kern = get_kernel(kernel)
+    xgs = np.atleast_1d(np.asarray(xgs, dtype=float))
+    z_beds = np.broadcast_to(np.asarray(z_beds, dtype=float), xgs.shape).copy()
+    dim = fluid.x.shape[1] if fluid.x.ndim == 2 else 2
+    xw = solid.x if solid is not None else np.zeros((0, dim))
+    vw = solid.vol if solid is not None else np.zeros(0)
+    if fluid.x.shape[0] == 0:
+        return np.full(xgs.shape, math.nan)
+    return _surface_levels(xgs, z_beds, fluid.x, fluid.vol, xw, vw, 1.0 / h, KERNEL_ID[kernel], kern.support * h,
+                           kern.norm_w(h, dim), z_top, level, SURFACE_COLOUR)
 
 
-def contact_line(x: np.ndarray, vol: np.ndarray, x_wall: np.ndarray, vol_wall: np.ndarray, outline: np.ndarray,
-                 x_lo: float, x_hi: float, h: float, dx: float, kernel: str = "wendland") -> tuple[float, float]:
+def surface_elevation(xg: float, x: np.ndarray, vol: np.ndarray, h: float, z_bed: float, z_top: float,
+                      level: float, kernel: str = "wendland", x_solid: np.ndarray = None,
+                      vol_solid: np.ndarray = None) -> float:
+    """:func:`surface_elevations` at one gauge x = xg over the bed z_bed (particles unsorted)."""
+    solid = SortedCloud(x_solid, vol_solid) if x_solid is not None else None
+    return float(surface_elevations([xg], [z_bed], SortedCloud(x, vol), h, z_top, level, kernel, solid)[0])
+
+
+def contact_line(x, vol, x_wall, vol_wall, outline: np.ndarray, x_lo: float, x_hi: float, h: float, dx: float,
+                 kernel: str = "wendland") -> tuple[float, float]:
     """(x, z) of the wet contact line on a beach between x_lo (always wet, offshore) and x_hi.
 
     Probes dx/4 apart along the bed, a quarter spacing above it; a probe is wet where water fills
     at least WET_FRACTION of the part of its kernel support the solid leaves free,
     C_fluid >= WET_FRACTION (1 - C_wall) (C: colour functions of the fluid and of the wall
     particles, which together make a partition of unity under water).  The line is the last probe
-    of the run of wet probes that starts at x_lo, so a droplet landed further up does not count."""
+    of the run of wet probes that starts at x_lo, so a droplet landed further up does not count.
+    ``x``, ``vol`` (and the wall's) may be given as one :class:`SortedCloud` each (``vol`` None)."""
+    fluid = x if isinstance(x, SortedCloud) else SortedCloud(x, vol)
+    wall = x_wall if isinstance(x_wall, SortedCloud) else SortedCloud(x_wall, vol_wall)
     xs = np.arange(x_lo, x_hi, 0.25 * dx)
     zb = ground_profile(outline, xs)
-    probes = np.zeros((xs.size, x.shape[1]))
+    probes = np.zeros((xs.size, fluid.x.shape[1]))
     probes[:, 0] = xs
     probes[:, -1] = zb + 0.25 * dx
-    cf = colour(probes, x, vol, h, kernel)
-    cw = colour(probes, x_wall, vol_wall, h, kernel)
+    cf = fluid.colour(probes, h, kernel)
+    cw = wall.colour(probes, h, kernel)
     dry = np.flatnonzero(cf < WET_FRACTION * np.maximum(1.0 - cw, 0.0) + 1e-12)
     k = max((dry[0] - 1) if dry.size else xs.size - 1, 0)
     return float(xs[k]), float(zb[k])
@@ -556,23 +626,26 @@ class Probe:
         self.z_top = float(spec.bed[-1, 1])
         self.memo = {"z_shore": None}   # the contact line at rest (a dict: checkpointed with the rows)
         near_bed = ~self.fluid & ~sc.paddle
-        self.x_wall = sim.pa.x[near_bed]
-        self.vol_wall = sim.pa.m[near_bed] / sim.pa.rho[near_bed]
+        # the bed and end wall never move: sorted once (the paddle's particles are left out)
+        self.wall = SortedCloud(sim.pa.x[near_bed], sim.pa.m[near_bed] / sim.pa.rho[near_bed])
+        self.gauge_x = np.array(list(spec.gauges.values()), dtype=float)
+        self.gauge_zb = ground_profile(spec.bed, self.gauge_x) if self.gauge_x.size else np.zeros(0)
 
     def row(self, s) -> dict:
         spec, cfg, dx, h = self.sc.spec, self.cfg, self.cfg.dx, self.cfg.h
         x = s.pa.x[self.fluid]
         vol = s.pa.m[self.fluid] / s.pa.rho[self.fluid]
         out = {"t": s.t, "t_clock": s.t + spec.t_clock}
-        for name, xg in spec.gauges.items():
-            zb = float(ground_profile(spec.bed, np.array([xg]))[0])
-            out[name] = surface_elevation(xg, x, vol, h, zb, self.z_top, self.level, cfg.kernel, self.x_wall,
-                                          self.vol_wall)
+        water = SortedCloud(x, vol)
+        if self.gauge_x.size:   # every gauge in one compiled call
+            eta = surface_elevations(self.gauge_x, self.gauge_zb, water, h, self.z_top, self.level, cfg.kernel,
+                                     self.wall)
+            out.update(zip(spec.gauges, eta.tolist()))
         if spec.wall_x is not None:
             lo, hi = spec.wall_window or (spec.wall_x - 2.0 * dx, spec.wall_x + dx)
             out["wall"] = wall_runup(x, lo, hi, self.sc.dz) - self.level
         if spec.beach is not None:
-            xc, zc = contact_line(x, vol, self.x_wall, self.vol_wall, spec.bed, *spec.beach, h, dx, cfg.kernel)
+            xc, zc = contact_line(water, None, self.wall, None, spec.bed, *spec.beach, h, dx, cfg.kernel)
             if self.memo["z_shore"] is None:
                 # the particles' water ends about a spacing below the still-water shoreline (no particle
                 # fits where the water is shallower than dx): run-up is measured from this rest line
