@@ -83,6 +83,8 @@ class FlumeNumerics(StepConfig):
                             help="particle shifting coefficient A (Lind et al. 2012; dr = -A h^2 grad C; 0 = off)")
     bed_particles: str = param("polyline", choices=("polyline", "lattice"),
                                help="bed wall particles: rows along the outline, or a lattice staircase")
+    wall_slip: str = param("no-slip", choices=("no-slip", "free-slip"),
+                           help="walls: no-slip (artificial viscosity on fluid-wall pairs) or free-slip (fluid pairs only)")
 
 
 # ---------------------------------------------------------------------------- input files
@@ -416,7 +418,8 @@ def make_simulation(spec: FlumeSpec, cfg: FlumeNumerics, integrator: str = "kdk"
                  gravity=(0.0, -cfg.g), v_limit=0.5 * c0,
                  # Monaghan's (1994) wall repulsion, D = 5 g depth: zero at rest, keeps thin films out of walls
                  wall_repulsion=((cfg.repulsion_range * dx, 5.0 * cfg.g * sc.spec.depth)
-                                 if cfg.repulsion_range > 0 else ()))
+                                 if cfg.repulsion_range > 0 else ()),
+                 slip_walls=cfg.wall_slip == "free-slip")
     walls = []
     wave = spec.wave
     if wave is not None:
@@ -590,6 +593,33 @@ def contact_line(x, vol, x_wall, vol_wall, outline: np.ndarray, x_lo: float, x_h
     return float(xs[k]), float(zb[k])
 
 
+def tongue_tip(x: np.ndarray, outline: np.ndarray, x_lo: float, x_hi: float, h: float, dx: float
+               ) -> tuple[float, float]:
+    """(x, z) of the run-up tongue's tip on a beach between x_lo (always wet, offshore) and x_hi:
+    the furthest fluid particle on the bed (within 1.5 dx of the outline) that the water body
+    reaches through a chain of bed particles each within the kernel support (2 h) of the next,
+    taken half a spacing further (the particle's own extent), on the bed there.
+
+    Why, beside :func:`contact_line`: a tongue thinner than a spacing is a sparse chain of single
+    particles whose colour function stays under any wet fraction between them, so the colour
+    reader stops at the first gap although the chain runs on; particles further apart than the
+    support do not interact and are a separate body (a droplet), which is where the chain ends."""
+    on = (x[:, 0] >= x_lo) & (x[:, 0] <= x_hi)
+    pts = x[on]
+    pts = pts[polyline_distance(pts, outline) < 1.5 * dx] if pts.shape[0] else pts
+    if pts.shape[0] == 0:
+        return x_lo, float(ground_profile(outline, np.array([x_lo]))[0])
+    pts = pts[np.argsort(pts[:, 0], kind="stable")]
+    reach = SUPPORT * h
+    if pts[0, 0] - x_lo > reach:   # the beach is dry from x_lo on
+        k = -1
+    else:
+        gaps = np.flatnonzero(np.linalg.norm(np.diff(pts, axis=0), axis=1) > reach)
+        k = int(gaps[0]) if gaps.size else pts.shape[0] - 1
+    xt = min(float(pts[k, 0]) + 0.5 * dx, x_hi) if k >= 0 else x_lo
+    return xt, float(ground_profile(outline, np.array([xt]))[0])
+
+
 def wall_runup(x: np.ndarray, x_lo: float, x_hi: float, dz: float) -> float:
     """Highest fluid at a wall face: the top particle with x_lo <= x <= x_hi (the flume takes 2 dx
     seaward of the face to the face) plus dz/2 (its half spacing); NaN when none is there."""
@@ -651,6 +681,8 @@ class Probe:
                 # fits where the water is shallower than dx): run-up is measured from this rest line
                 self.memo["z_shore"] = zc
             out["shore_x"], out["runup"] = xc, zc - self.memo["z_shore"]
+            xt, zt = tongue_tip(x, spec.bed, *spec.beach, h, dx)
+            out["tip_x"], out["runup_tip"] = xt, zt - self.level
         if self.over is not None:
             out["overtopped_volume"], out["landed_volume"] = self.over(x)
         paddle = self.sc.paddle

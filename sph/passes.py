@@ -46,9 +46,10 @@ N_PRM = 18
 
 # slots of the selection tuple cfg (ints; see make_cfg for their meaning)
 FLAG_NAMES = ("dim", "kernel", "pressure", "artvisc", "viscosity", "conduction", "correction", "gravity",
-              "wall_no_tension", "wall_repulsion", "density_rate", "delta", "move_walls", "wall_pressure", "curvature")
+              "wall_no_tension", "wall_repulsion", "density_rate", "delta", "move_walls", "wall_pressure", "curvature",
+              "slip_walls")
 (F_DIM, F_KID, F_PRES, F_AV, F_VISC, F_COND, F_CORR, F_GRAV, F_WNT, F_REP, F_DENS, F_DELTA, F_MOVEW,
- F_WALLP, F_CURV) = range(len(FLAG_NAMES))
+ F_WALLP, F_CURV, F_SLIP) = range(len(FLAG_NAMES))
 
 KERNEL_ID = {"wendland": 0, "cubic": 1}
 VISC_NONE, VISC_MORRIS, VISC_LAPLACIAN = 0, 1, 2
@@ -283,7 +284,7 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, Tc, k, start, nbr, box_len, L, 
     cfg[F_DENS] (the one-pass PEC step), drho_i/dt in the same loop."""
     DIM, KID, PRES, AV, VISC = cfg[F_DIM], cfg[F_KID], cfg[F_PRES], cfg[F_AV], cfg[F_VISC]
     COND, CORR, GRAV, WNT, REP = cfg[F_COND], cfg[F_CORR], cfg[F_GRAV], cfg[F_WNT], cfg[F_REP]
-    DENS, DELTA = cfg[F_DENS], cfg[F_DELTA]
+    DENS, DELTA, SLIP = cfg[F_DENS], cfg[F_DELTA], cfg[F_SLIP]
     if kind[i] != 0:
         return
     h, ng = prm[P_H], prm[P_NG]
@@ -336,12 +337,14 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, Tc, k, start, nbr, box_len, L, 
         if DENS:
             dr += density_rate_pair(DELTA, vx, f, m[j], rho[i], rho[j], kind[j] == 0, g0 * x0 + g1 * x1 + g2 * x2,
                                     h, rho0, c0, gamma, delta)
-        if AV:
+        # free-slip walls (Adami et al. 2012, sec. 2.3): no viscous interaction with wall particles
+        viscous_pair = not (SLIP and kind[j] != 0)
+        if AV and viscous_pair:
             ca = monaghan_coef(m[j], vx, r2, h, c0, 0.5 * (rho[i] + rho[j]), alpha, eta2)
             a0 += ca * gw0
             a1 += ca * gw1
             a2 += ca * gw2
-        if VISC != 0:
+        if VISC != 0 and viscous_pair:
             if kind[j] == 0:
                 u0 = v[i, 0] - v[j, 0]
                 u1 = v[i, 1] - v[j, 1]
@@ -410,7 +413,8 @@ between fluid pairs only (Fourtakas et al. 2019)."""
 FORCES = Pass("forces", force_row,
               reads=("x", "v", "vv", "rho", "p", "m", "kind", "Tc", "k", "start", "nbr", "box_len", "L", "prm"),
               writes=("acc", "dH", "drho"), over="fluid",
-              flags=(F_DIM, F_KID, F_PRES, F_AV, F_VISC, F_COND, F_CORR, F_GRAV, F_WNT, F_REP, F_DENS, F_DELTA))
+              flags=(F_DIM, F_KID, F_PRES, F_AV, F_VISC, F_COND, F_CORR, F_GRAV, F_WNT, F_REP, F_DENS, F_DELTA,
+                     F_SLIP))
 """The fused right-hand side of momentum and energy for fluid particles: one loop over
 each i's neighbours accumulates dv_i/dt and dH_i/dt from the selected terms (sph.terms).
 
@@ -418,7 +422,9 @@ Walls enter as neighbours j with their extrapolated p, rho (wall pass), their
 prescribed velocity v_j (artificial viscosity) and their no-slip ghost velocity vv_j
 (physical viscosity).  Optional wall terms: fluid-wall pressure pairs that would attract
 are dropped (sph/terms/wall_contact.py), and Monaghan's short-range repulsion from wall
-particles (sph/terms/wall_repulsion.py).  cfg[F_DENS] also accumulates drho_i/dt
+particles (sph/terms/wall_repulsion.py); cfg[F_SLIP]: free-slip walls, the artificial and
+physical viscosities act between fluid pairs only (Adami, Hu & Adams 2012, sec. 2.3; walls still
+push through the pressure and enter the continuity sum).  cfg[F_DENS] also accumulates drho_i/dt
 (continuity, with delta-SPH when cfg[F_DELTA]) in the same loop, for the one-pass PEC step.
 ``Tc`` is the temperature eq. (10) sees: the particles' own, or the walls' images."""
 

@@ -47,7 +47,8 @@ def make_plan(physics, dim: int, has_walls: bool, integrator: str = "kdk", gravi
                    artvisc=ph.alpha > 0, viscosity=VISCOSITY_ID[ph.viscosity], conduction=ph.conduction,
                    correction=ph.gradient_correction, gravity=gravity_on,
                    wall_no_tension=ph.wall_no_tension and ph.pressure, wall_repulsion=bool(ph.wall_repulsion),
-                   density_rate=continuity and pec, delta=ph.delta > 0, move_walls=moving_walls)
+                   density_rate=continuity and pec, delta=ph.delta > 0, move_walls=moving_walls,
+                   slip_walls=ph.slip_walls)
     passes = []
     if ph.density == "summation":
         passes.append(_ps.SUMMATION)

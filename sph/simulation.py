@@ -105,6 +105,7 @@ class Physics:
     wall_no_tension: bool = False         # fluid-wall pressure pairs never attract (sph/terms/wall_contact.py)
     wall_repulsion: tuple = ()            # (r0 [m], D [m^2/s^2]): Monaghan 1994 wall repulsion; empty = off
     eta2: float = 0.01                    # eta^2/h^2 in the Morris and Monaghan denominators (Morris 1997)
+    slip_walls: bool = False              # free-slip walls: no artificial/physical viscosity on fluid-wall pairs
 
     def __post_init__(self):
         if self.density not in ("continuity", "summation", "fixed"):
