@@ -331,3 +331,34 @@ def test_shifting_row_restores_order_and_spares_the_surface():
     assert np.abs(out[interior]).max() < 1e-12 * dx
     top = far & (x[:, 1] > 0.1 - dx) & (x[:, 0] > 2.5 * h) & (x[:, 0] < 0.2 - 2.5 * h)
     assert np.abs(out[top, 1]).max() < 1e-12 * dx    # no shift out of (or into) the free surface
+
+
+# ---------------------------------------------------------------------------- free-slip walls
+def test_free_slip_bed_has_no_wall_friction():
+    """A layer sliding at uniform speed u over a bed (periodic in x, hydrostatic, the flume's terms):
+    the no-slip wall's artificial viscosity decelerates the rows next to the bed, a free-slip wall
+    (wall_slip=free-slip: viscous terms between fluid pairs only, Adami et al. 2012 sec. 2.3) leaves
+    them unbraked (the bed still pushes through the pressure: only the viscous pairs go)."""
+    from sph.particles import FLUID, WALL, Particles, lattice
+    from sph.simulation import Physics, Simulation
+
+    dx, depth, u, g, rho0 = 0.02, 0.1, 1.0, 9.81, 1000.0
+    length = 20 * dx
+    h, c0 = 1.5 * dx, 15.0
+    water = lattice((0.0, 0.0), (length, depth), dx)
+    bed = lattice((0.0, -3 * dx), (length, 0.0), dx)
+    p = rho0 * g * (depth - water[:, 1])
+    fluid = Particles(x=water, v=np.tile([u, 0.0], (water.shape[0], 1)), m=rho0 * dx**2, rho=rho0, kind=FLUID, p=p)
+    walls = Particles(x=bed, v=np.zeros_like(bed), m=rho0 * dx**2, rho=rho0, kind=WALL)
+    acc = {}
+    for slip in (False, True):
+        pa = Particles.concat(fluid, walls)
+        ph = Physics(h=h, rho0=rho0, c0=c0, delta=0.1, alpha=0.02, gravity=(0.0, -g),
+                     wall_repulsion=(0.75 * dx, 5 * g * depth), slip_walls=slip)
+        sim = Simulation(pa, ph, (0.0, -0.2), (length, 0.3), periodic=(True,))
+        sim.evaluate()
+        acc[slip] = sim.acc[pa.kind == FLUID].copy()
+    first, second = water[:, 1] < dx, (water[:, 1] > dx) & (water[:, 1] < 2 * dx)
+    assert acc[False][first, 0].max() < -0.1 * g     # braked by the bed (measured -1.11 m/s^2)
+    assert acc[False][second, 0].max() < 0.0         # the next row too (-0.042), through the support
+    np.testing.assert_allclose(acc[True][:, 0], 0.0, atol=1e-9)
