@@ -52,6 +52,8 @@ def _lab_file(name: str) -> str:
 
 @dataclass(frozen=True)
 class Config(fl.FlumeNumerics):
+    wall_slip: str = param("free-slip", choices=("no-slip", "free-slip"),
+                           help="walls: free-slip (the lab's smooth concrete bed; no viscous pairs with walls) or no-slip")
     case: str = param("B", choices=("A", "B", "custom"),
                       help="lab case A (H/d 0.039) or B (0.264), or custom (your own paddle file)")
     paddle: str = param("", help="paddle trajectory CSV (columns t,x: face position [m] vs time [s] on the "

@@ -64,6 +64,8 @@ class Config(fl.FlumeNumerics):
                             help="initial: BP4's sech^2 wave with u = eta sqrt(g/d); piston: Goring (1978) paddle")
     dx: float = param(0.01, positive=True, help="particle spacing [m]")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    wall_slip: str = param("free-slip", choices=("no-slip", "free-slip"),
+                           help="walls: free-slip (the lab's smooth beach; no viscous pairs with walls) or no-slip")
     t_end: float = param(0.0, nonnegative=True, help="end time on the lab clock [s] (0 = 45 sqrt(d/g))")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = sqrt(d/g)/2)")
 
@@ -158,9 +160,12 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     profiles = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=["t_over_T", "x_over_d",
                                                                                         "eta_over_d"])
     shore = pd.DataFrame({"t_over_T": t_lab, "x_over_d": (ge["x_shore"] - h.shore_x) / d,
-                          "runup_over_d": h.runup / d})
-    runup = float(np.nanmax(h.runup[t_lab >= 0])) / d if (t_lab >= 0).any() else math.nan
-    metrics = {"runup_over_d": runup, "runup_law_over_d": cfg.law(),
+                          "runup_over_d": h.runup / d, "tip_x_over_d": (ge["x_shore"] - h.tip_x) / d,
+                          "runup_tip_over_d": h.runup_tip / d})
+    after = t_lab >= 0
+    runup = float(np.nanmax(h.runup[after])) / d if after.any() else math.nan
+    runup_tip = float(np.nanmax(h.runup_tip[after])) / d if after.any() else math.nan
+    metrics = {"runup_over_d": runup, "runup_tip_over_d": runup_tip, "runup_law_over_d": cfg.law(),
                "runup_rel_error_law": (abs(runup - cfg.law()) / cfg.law() if cfg.H_over_d <= LAW_MAX_H_OVER_D
                                        else math.nan),
                "max_speed": float(h.max_speed.max()),
