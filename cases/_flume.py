@@ -16,12 +16,33 @@ tsunami-bowl (the paper's sea wall):
   or none with an initial solitary wave (:func:`initial_solitary`: sech^2 surface with the long-wave
   velocity u = eta sqrt(g/d), w from continuity);
 * gauges: the free-surface elevation from a colour-function level set
-  (:func:`surface_elevation`), the wet contact line on a beach (:func:`contact_line`), the highest
-  fluid at a wall face (:func:`wall_runup`), overtopping volume over a crest (:class:`Overtopping`).
+  (:func:`surface_elevations`, every gauge in one compiled call over the particles sorted by x),
+  the wet contact line on a beach (:func:`contact_line`) and the tip of the run-up tongue
+  (:func:`tongue_tip`), the highest fluid at a wall face (:func:`wall_runup`), overtopping volume
+  over a crest (:class:`Overtopping`).
 
 Scheme: weakly compressible SPH as tsunami-bowl (continuity density with delta-SPH, Tait EOS,
 Monaghan artificial viscosity, gravity, Adami dummy walls with a moving piston, Monaghan's wall
 repulsion), plus optional particle shifting (:mod:`sph.terms.shifting`, Lind et al. 2012).
+Walls (``wall_slip``): no-slip, the artificial viscosity acting on fluid-wall pairs with the wall's
+own velocity, or free-slip, viscous terms between fluid pairs only (Adami, Hu & Adams 2012, sec. 2.3;
+the walls still push through their extrapolated pressure).  On a bed the no-slip AV is a friction of
+effective viscosity alpha h c0 / 8 (2D), about 1e-3 m^2/s at BP4's dx = 1 cm, a thousand times
+water's: it stops a run-up tongue one particle thick.  Measured (2026-12-15, BP4 H/d = 0.3, to
+t/T = 40): at dx = 0.02 the no-slip tongue stalls at x/d = -2.3 from t/T = 28 on while the free-slip
+one runs past -5 (R/d 0.259 -> 0.291 by the colour contact line); at dx = 0.01, R/d 0.310 -> 0.433, the
+tongue at t/T = 30 at x/d = -5.5 (lab -6.1; no-slip -4.2), profiles unchanged (0.029 d); BP5 case B at
+dx = 0.04: wall run-up 0.048 -> 0.083 m, gauge peak error 0.65 -> 0.37.  The NTHMP cases use free-slip
+(their lab beds are smooth); tsunami-bowl keeps no-slip (its bounds were measured so).
+Cost (2026-12-15, loaded 2 cores, 1 thread): the gauges were evaluated with one cKDTree per gauge per
+output (BP4 quick: 21 of 61 s, 440 gauges x 91 outputs); now one compiled call (0.2 s in all, levels
+identical to 1e-16).  What remains is the two neighbour passes of the KDK step (80 % of the wall time;
+neighbour list 8 %, integration and checks 6 %); dt is always the acoustic CFL, 0.25 h / (c0 + v),
+with c0 = c_factor (10) x the case's speed scale: BP4's c0 = 15.8 m/s is 13.8 x the largest particle
+speed and 1.3 x the hydrostatic minimum 10 sqrt(g d), so a smaller c_factor would break one of the
+two.  The PEC step (one fused pass) diverged at BP4 quick (t/T = 40): KDK stays.  The first run after
+an edit of sph/ or cases/ also compiles every loop (50 s quiet, 200 s under load: the cache folder is
+keyed by the sources' hash), which is in a case's wall_time_s.
 Measured (2026-12-15, benchmarks/flume_decay.py: H/d = 0.3 over 12 d of flat bed, d = 0.15 m, h = 1.5 dx):
 the solitary wave loses 0.0198 H per depth travelled at d/dx = 7.5 and 0.0140 at d/dx = 10, the same
 with alpha = 0.02 and 0 (0.0202): the loss is the spacing's, not the artificial viscosity's; without
