@@ -18,7 +18,24 @@ Measurements at every output (every T/2, T = sqrt(d/g)): the surface elevation o
 wet contact line (cases/_flume.contact_line).  profiles.csv interpolates the profiles linearly in time
 to the lab times (t/T = 15, 20, 25, 30 for H/d = 0.3; 30..70 for H/d = 0.0185) and every 5 T.
 
-Metrics: ``runup_over_d`` (highest contact line / d), ``runup_rel_error_law`` (against Synolakis'
+Run-up, two readers (both in shoreline.csv): ``runup_over_d``, the colour-function wet contact line
+(cases/_flume.contact_line) from its rest position (the particles' water ends about a spacing below the
+still-water shoreline), and ``runup_tip_over_d``, the tip of the tongue (cases/_flume.tongue_tip: the
+furthest bed particle the water reaches through particles within the kernel support of each other,
+half a spacing on) above the still-water level, uncorrected.  They bracket the discretisation's
+reading: the rest offset (0.067 d at dx = 0.01) is most of their gap.  The lab's 0.55 (the issue's)
+is a maximum; its profiles show the tongue at x/d = -6.1 (R/d 0.31) at t/T = 30, their last time.
+
+Walls are free-slip by default (``wall_slip``; cases/_flume's docstring): the no-slip walls' artificial
+viscosity is a bed friction a thousand times water's that stalls the thin tongue.  Measured 2026-12-15
+(H/d = 0.3, 1 thread, loaded machine; CPU seconds): dx = 0.01, 7664 particles, 25163 steps, 174 s:
+R/d = 0.433 (tip 0.376; no-slip 0.310), profiles 0.029 d; dx = 0.02, 2560 particles, 12224 steps, 28 s:
+R/d = 0.291 (tip 0.242; no-slip 0.259), profiles 0.058 d.  At dx = 0.02 (and to a lesser degree 0.01) the
+tongue beyond x/d = -5 is a chain of single particles with gaps wider than the support.  Variants at
+dx = 0.02 (R/d colour / tip): no wall repulsion 0.309 / 0.251, alpha = 0 0.267 / 0.213 (the tongue breaks
+up), the PEC step diverged.
+
+Metrics: ``runup_over_d`` (highest contact line / d), ``runup_tip_over_d``, ``runup_rel_error_law`` (against Synolakis'
 R/d = 2.831 sqrt(cot beta) (H/d)^(5/4), for non-breaking H/d <= 0.045, else NaN), ``runup_rel_error_lab``
 (H/d = 0.3: against the issue's lab R/d = 0.55), ``profile_error_lab`` (mean |eta_sph - eta_lab| / H over
 the lab points, for a lab H/d) and ``profile_error_lab_over_d`` (the same / d).
