@@ -21,6 +21,15 @@ Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], and for A and B agai
 ``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10), the peaks taken over the
 common time window.  c0 = c_factor sqrt(g d) (1 + H/d), H/d the lab's measured wave (custom: the long-wave
 piston height of the file's fastest stroke, U d / sqrt(g d)).
+
+Walls are free-slip by default (``wall_slip``; cases/_flume's docstring: the no-slip walls' artificial
+viscosity is a bed friction a thousand times water's, and BP5's shallow water lies within the kernel
+support of the bed for most of its way).  Measured 2026-12-15, case B, 1 thread (CPU seconds): dx = 0.04
+(quick, to the run-up), 4386 particles, 26483 steps, about 60 s: wall run-up 0.083 m (no-slip 0.048;
+lab 0.457), gauge peaks 0.37 low on average (no-slip 0.65), arrival within 0.85 s (1.1); dx = 0.03
+(default), 7226 particles, 46753 steps, 260 s: 0.080 m, 0.31 (G10, the last gauge before the wall,
+within 2 %), 0.9 s.  The wall run-up is what misses: the lab's 0.46 m is a jet of about 3 m/s from a
+bore ten times lower, where the water at the wall is 1.5 particles deep and SPH moves at 0.65 m/s.
 """
 from __future__ import annotations
 

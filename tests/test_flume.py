@@ -296,8 +296,9 @@ def test_solitary_beach_default():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue-14 targets not met at dx = 0.03 (H/dx = 1.9): the wave loses most of "
-                                       "its height before G5; thresholds.toml gives the spacing needed (GPU)")
+@pytest.mark.xfail(strict=True, reason="issue-14 targets not met at dx = 0.03 (H/dx = 1.9): wall run-up 0.08 m against "
+                                       "0.46 m, gauge peaks 31 % low (measured 2026-12-15); thresholds.toml gives the "
+                                       "spacing needed (GPU)")
 def test_composite_beach_default():
     r = cb.run(cb.Config(), progress=False)
     assert r.status == "ok", r.reason
