@@ -25,7 +25,7 @@ piston height of the file's fastest stroke, U d / sqrt(g d)).
 Walls are free-slip by default (``wall_slip``; cases/_flume's docstring: the no-slip walls' artificial
 viscosity is a bed friction a thousand times water's, and BP5's shallow water lies within the kernel
 support of the bed for most of its way).  Measured 2026-12-15, case B, 1 thread (CPU seconds): dx = 0.04
-(quick, to the run-up), 4386 particles, 26483 steps, about 60 s: wall run-up 0.083 m (no-slip 0.048;
+(quick, to the run-up), 4386 particles, 26483 steps, 198 s of wall time under load: wall run-up 0.083 m (no-slip 0.048;
 lab 0.457), gauge peaks 0.37 low on average (no-slip 0.65), arrival within 0.85 s (1.1); dx = 0.03
 (default), 7226 particles, 46753 steps, 260 s: 0.080 m, 0.31 (G10, the last gauge before the wall,
 within 2 %), 0.9 s.  The wall run-up is what misses: the lab's 0.46 m is a jet of about 3 m/s from a
