@@ -105,7 +105,8 @@ class FlumeNumerics(StepConfig):
     bed_particles: str = param("polyline", choices=("polyline", "lattice"),
                                help="bed wall particles: rows along the outline, or a lattice staircase")
     wall_slip: str = param("no-slip", choices=("no-slip", "free-slip"),
-                           help="walls: no-slip (artificial viscosity on fluid-wall pairs) or free-slip (fluid pairs only)")
+                           help="walls: no-slip (artificial viscosity on fluid-wall pairs) "
+                                "or free-slip (fluid pairs only)")
 
 
 # ---------------------------------------------------------------------------- input files

@@ -24,12 +24,14 @@ piston height of the file's fastest stroke, U d / sqrt(g d)).
 
 Walls are free-slip by default (``wall_slip``; cases/_flume's docstring: the no-slip walls' artificial
 viscosity is a bed friction a thousand times water's, and BP5's shallow water lies within the kernel
-support of the bed for most of its way).  Measured 2026-12-15, case B, 1 thread (CPU seconds): dx = 0.04
-(quick, to the run-up), 4386 particles, 26483 steps, 198 s of wall time under load: wall run-up 0.083 m (no-slip 0.048;
-lab 0.457), gauge peaks 0.37 low on average (no-slip 0.65), arrival within 0.85 s (1.1); dx = 0.03
-(default), 7226 particles, 46753 steps, 260 s: 0.080 m, 0.31 (G10, the last gauge before the wall,
-within 2 %), 0.9 s.  The wall run-up is what misses: the lab's 0.46 m is a jet of about 3 m/s from a
-bore ten times lower, where the water at the wall is 1.5 particles deep and SPH moves at 0.65 m/s.
+support of the bed for most of its way).  Measured 2026-12-15, case B, 1 thread:
+  * dx = 0.04 (quick, to the run-up), 4386 particles, 26483 steps, 198 s of wall time under load: wall
+    run-up 0.083 m (no-slip 0.048; lab 0.457), gauge peaks 0.37 low on average (no-slip 0.65), peak
+    arrival within 0.85 s (no-slip 1.1);
+  * dx = 0.03 (default), 7226 particles, 46753 steps, 260 s of CPU: 0.080 m, 0.31 (G10, the last gauge
+    before the wall, within 2 %), 0.9 s.
+The wall run-up is what misses: the lab's 0.46 m is a jet of about 3 m/s from a bore ten times lower,
+where the water at the wall is 1.5 particles deep and SPH moves at 0.65 m/s.
 """
 from __future__ import annotations
 
@@ -62,7 +64,8 @@ def _lab_file(name: str) -> str:
 @dataclass(frozen=True)
 class Config(fl.FlumeNumerics):
     wall_slip: str = param("free-slip", choices=("no-slip", "free-slip"),
-                           help="walls: free-slip (the lab's smooth concrete bed; no viscous pairs with walls) or no-slip")
+                           help="walls: free-slip (the lab's smooth concrete bed; no viscous pairs with walls) "
+                                "or no-slip")
     case: str = param("B", choices=("A", "B", "custom"),
                       help="lab case A (H/d 0.039) or B (0.264), or custom (your own paddle file)")
     paddle: str = param("", help="paddle trajectory CSV (columns t,x: face position [m] vs time [s] on the "
