@@ -30,7 +30,10 @@ Walls are free-slip by default (``wall_slip``; cases/_flume's docstring): the no
 viscosity is a bed friction a thousand times water's that stalls the thin tongue.  Measured 2026-12-15
 (H/d = 0.3, 1 thread, loaded machine; CPU seconds): dx = 0.01, 7664 particles, 25163 steps, 174 s:
 R/d = 0.433 (tip 0.376; no-slip 0.310), profiles 0.029 d; dx = 0.02, 2560 particles, 12224 steps, 28 s:
-R/d = 0.291 (tip 0.242; no-slip 0.259), profiles 0.058 d.  At dx = 0.02 (and to a lesser degree 0.01) the
+R/d = 0.291 (tip 0.242; no-slip 0.259), profiles 0.058 d; dx = 0.0075 to t/T = 32, 12465 particles, 23667
+steps, 240 s: R/d = 0.425 (tip 0.375) and still rising at t/T = 32, the tongue at t/T = 30 at the lab's
+x/d = -6.1, profiles 0.028 d.  The wave reaches the toe with its height (crest 0.312 d at t/T = 5 and 10,
+dx = 0.01); the free-slip shoreline creeps 0.04 d up the beach as the still water settles before it.  At dx = 0.02 (and to a lesser degree 0.01) the
 tongue beyond x/d = -5 is a chain of single particles with gaps wider than the support.  Variants at
 dx = 0.02 (R/d colour / tip): no wall repulsion 0.309 / 0.251, alpha = 0 0.267 / 0.213 (the tongue breaks
 up), the PEC step diverged.
