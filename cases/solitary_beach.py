@@ -86,6 +86,9 @@ class Config(fl.FlumeNumerics):
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
     wall_slip: str = param("free-slip", choices=("no-slip", "free-slip"),
                            help="walls: free-slip (the lab's smooth beach; no viscous pairs with walls) or no-slip")
+    repulsion_range: float = param(0.0, nonnegative=True, max=1.0,
+                                   help="Monaghan (1994) wall repulsion range r0 / dx (0 = off: the bed's "
+                                        "pressure holds the tongue, the repulsion's bumps brake it)")
     t_end: float = param(0.0, nonnegative=True, help="end time on the lab clock [s] (0 = 45 sqrt(d/g))")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = sqrt(d/g)/2)")
 
