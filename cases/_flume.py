@@ -33,7 +33,9 @@ t/T = 40): at dx = 0.02 the no-slip tongue stalls at x/d = -2.3 from t/T = 28 on
 one runs past -5 (R/d 0.259 -> 0.291 by the colour contact line); at dx = 0.01, R/d 0.310 -> 0.433, the
 tongue at t/T = 30 at x/d = -5.5 (lab -6.1; no-slip -4.2), profiles unchanged (0.029 d); BP5 case B at
 dx = 0.04: wall run-up 0.048 -> 0.083 m, gauge peak error 0.65 -> 0.37.  The NTHMP cases use free-slip
-(their lab beds are smooth); tsunami-bowl keeps no-slip (its bounds were measured so).
+(their lab beds are smooth); tsunami-bowl keeps no-slip (its bounds were measured so).  The wall
+repulsion brakes a tongue one particle thick too (its 0.75 dx range makes each bed particle a bump):
+BP4 at dx = 0.01 runs up to R/d = 0.51 without it against 0.43 with it, so solitary-beach has it off.
 Cost (2026-12-15, loaded 2 cores, 1 thread): the gauges were evaluated with one cKDTree per gauge per
 output (BP4 quick: 21 of 61 s, 440 gauges x 91 outputs); now one compiled call (0.2 s in all, levels
 identical to 1e-16).  What remains is the two neighbour passes of the KDK step (80 % of the wall time;

@@ -27,7 +27,14 @@ reading: the rest offset (0.067 d at dx = 0.01) is most of their gap.  The lab's
 is a maximum; its profiles show the tongue at x/d = -6.1 (R/d 0.31) at t/T = 30, their last time.
 
 Walls are free-slip by default (``wall_slip``; cases/_flume's docstring): the no-slip walls' artificial
-viscosity is a bed friction a thousand times water's that stalls the thin tongue.  Measured 2026-12-15
+viscosity is a bed friction a thousand times water's that stalls the thin tongue.  Monaghan's wall
+repulsion is off by default (``repulsion_range`` = 0): the tongue slides one particle thick over the
+bed's particles, and the repulsion's range (0.75 dx) turns each of them into a bump that brakes it; the
+bed's Adami pressure holds the water without it.  Measured (2026-12-15, defaults: free-slip, no
+repulsion, dx = 0.01, 7664 particles, 24955 steps, 137 s of CPU): R/d = 0.511 (error 0.07 against the
+lab's 0.55; tip 0.499), the tongue at t/T = 30 at x/d = -6.4 (lab -6.1), profiles 0.029 d; up to 38
+fluid centres (of 6000) dip under the bed outline, none closer than 0.34 dx to a bed particle; dx = 0.02:
+R/d = 0.309 (tip 0.251), profiles 0.058 d, 17 s.  The figures below are with the repulsion on.  Measured 2026-12-15
 (H/d = 0.3, 1 thread, loaded machine; CPU seconds): dx = 0.01, 7664 particles, 25163 steps, 174 s:
 R/d = 0.433 (tip 0.376; no-slip 0.310), profiles 0.029 d; dx = 0.02, 2560 particles, 12224 steps, 28 s:
 R/d = 0.291 (tip 0.242; no-slip 0.259), profiles 0.058 d; dx = 0.0075 to t/T = 32, 12465 particles, 23667
