@@ -31,7 +31,8 @@ support of the bed for most of its way).  Measured 2026-12-15, case B, 1 thread:
   * dx = 0.03 (default), 7226 particles, 46753 steps, 260 s of CPU: 0.080 m, 0.31 (G10, the last gauge
     before the wall, within 2 %), 0.9 s.
 The wall run-up is what misses: the lab's 0.46 m is a jet of about 3 m/s from a bore ten times lower,
-where the water at the wall is 1.5 particles deep and SPH moves at 0.65 m/s.
+where the water at the wall is 1.5 particles deep and SPH moves at 0.65 m/s.  Without the wall
+repulsion (off in solitary-beach) the quick run reads the same (0.082 m, 0.365, 0.8 s): it stays on here.
 """
 from __future__ import annotations
 
