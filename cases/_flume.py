@@ -16,12 +16,35 @@ tsunami-bowl (the paper's sea wall):
   or none with an initial solitary wave (:func:`initial_solitary`: sech^2 surface with the long-wave
   velocity u = eta sqrt(g/d), w from continuity);
 * gauges: the free-surface elevation from a colour-function level set
-  (:func:`surface_elevation`), the wet contact line on a beach (:func:`contact_line`), the highest
-  fluid at a wall face (:func:`wall_runup`), overtopping volume over a crest (:class:`Overtopping`).
+  (:func:`surface_elevations`, every gauge in one compiled call over the particles sorted by x),
+  the wet contact line on a beach (:func:`contact_line`) and the tip of the run-up tongue
+  (:func:`tongue_tip`), the highest fluid at a wall face (:func:`wall_runup`), overtopping volume
+  over a crest (:class:`Overtopping`).
 
 Scheme: weakly compressible SPH as tsunami-bowl (continuity density with delta-SPH, Tait EOS,
 Monaghan artificial viscosity, gravity, Adami dummy walls with a moving piston, Monaghan's wall
 repulsion), plus optional particle shifting (:mod:`sph.terms.shifting`, Lind et al. 2012).
+Walls (``wall_slip``): no-slip, the artificial viscosity acting on fluid-wall pairs with the wall's
+own velocity, or free-slip, viscous terms between fluid pairs only (Adami, Hu & Adams 2012, sec. 2.3;
+the walls still push through their extrapolated pressure).  On a bed the no-slip AV is a friction of
+effective viscosity alpha h c0 / 8 (2D), about 1e-3 m^2/s at BP4's dx = 1 cm, a thousand times
+water's: it stops a run-up tongue one particle thick.  Measured (2026-12-15, BP4 H/d = 0.3, to
+t/T = 40): at dx = 0.02 the no-slip tongue stalls at x/d = -2.3 from t/T = 28 on while the free-slip
+one runs past -5 (R/d 0.259 -> 0.291 by the colour contact line); at dx = 0.01, R/d 0.310 -> 0.433, the
+tongue at t/T = 30 at x/d = -5.5 (lab -6.1; no-slip -4.2), profiles unchanged (0.029 d); BP5 case B at
+dx = 0.04: wall run-up 0.048 -> 0.083 m, gauge peak error 0.65 -> 0.37.  The NTHMP cases use free-slip
+(their lab beds are smooth); tsunami-bowl keeps no-slip (its bounds were measured so).  The wall
+repulsion brakes a tongue one particle thick too (its 0.75 dx range makes each bed particle a bump):
+BP4 at dx = 0.01 runs up to R/d = 0.51 without it against 0.43 with it, so solitary-beach has it off.
+Cost (2026-12-15, loaded 2 cores, 1 thread): the gauges were evaluated with one cKDTree per gauge per
+output (BP4 quick: 21 of 61 s, 440 gauges x 91 outputs); now one compiled call (0.2 s in all, levels
+identical to 1e-16).  What remains is the two neighbour passes of the KDK step (80 % of the wall time;
+neighbour list 8 %, integration and checks 6 %); dt is always the acoustic CFL, 0.25 h / (c0 + v),
+with c0 = c_factor (10) x the case's speed scale: BP4's c0 = 15.8 m/s is 13.8 x the largest particle
+speed and 1.3 x the hydrostatic minimum 10 sqrt(g d), so a smaller c_factor would break one of the
+two.  The PEC step (one fused pass) diverged at BP4 quick (t/T = 40): KDK stays.  The first run after
+an edit of sph/ or cases/ also compiles every loop (50 s quiet, 200 s under load: the cache folder is
+keyed by the sources' hash), which is in a case's wall_time_s.
 Measured (2026-12-15, benchmarks/flume_decay.py: H/d = 0.3 over 12 d of flat bed, d = 0.15 m, h = 1.5 dx):
 the solitary wave loses 0.0198 H per depth travelled at d/dx = 7.5 and 0.0140 at d/dx = 10, the same
 with alpha = 0.02 and 0 (0.0202): the loss is the spacing's, not the artificial viscosity's; without
@@ -54,7 +77,7 @@ from sph.boundary import (
     wall_layers,
 )
 from sph.config import ConfigError, StepConfig, param
-from sph.kernels import get_kernel
+from sph.kernels import SUPPORT, get_kernel
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.passes import KERNEL_ID, kernel_w
 from sph.simulation import MovingWall, Physics, Simulation
@@ -83,6 +106,9 @@ class FlumeNumerics(StepConfig):
                             help="particle shifting coefficient A (Lind et al. 2012; dr = -A h^2 grad C; 0 = off)")
     bed_particles: str = param("polyline", choices=("polyline", "lattice"),
                                help="bed wall particles: rows along the outline, or a lattice staircase")
+    wall_slip: str = param("no-slip", choices=("no-slip", "free-slip"),
+                           help="walls: no-slip (artificial viscosity on fluid-wall pairs) "
+                                "or free-slip (fluid pairs only)")
 
 
 # ---------------------------------------------------------------------------- input files
@@ -416,7 +442,8 @@ def make_simulation(spec: FlumeSpec, cfg: FlumeNumerics, integrator: str = "kdk"
                  gravity=(0.0, -cfg.g), v_limit=0.5 * c0,
                  # Monaghan's (1994) wall repulsion, D = 5 g depth: zero at rest, keeps thin films out of walls
                  wall_repulsion=((cfg.repulsion_range * dx, 5.0 * cfg.g * sc.spec.depth)
-                                 if cfg.repulsion_range > 0 else ()))
+                                 if cfg.repulsion_range > 0 else ()),
+                 slip_walls=cfg.wall_slip == "free-slip")
     walls = []
     wave = spec.wave
     if wave is not None:
@@ -441,83 +468,180 @@ def make_simulation(spec: FlumeSpec, cfg: FlumeNumerics, integrator: str = "kdk"
 
 # ---------------------------------------------------------------------------- gauges
 @njit(cache=True)
-def _kernel_sum(rows, q, vol, kid, n):
-    """out[rows[k]] += vol[k] w(q[k]) (the dimensionless kernel of id kid: 0 Wendland C2, 1 cubic)."""
-    out = np.zeros(n)
-    for k in range(rows.shape[0]):
-        out[rows[k]] += vol[k] * kernel_w(kid, q[k])
+def _colour_sorted(points, xs, vol, inv_h, kid, reach):
+    """sum_j vol_j w(|p - x_j| / h) at each point over particles ``xs`` sorted by their first
+    coordinate (a binary search finds the strip |x_p - x_j| < reach; w is dimensionless)."""
+    n, dim = xs.shape[0], xs.shape[1]
+    out = np.zeros(points.shape[0])
+    for a in range(points.shape[0]):
+        lo = np.searchsorted(xs[:, 0], points[a, 0] - reach)
+        hi = np.searchsorted(xs[:, 0], points[a, 0] + reach)
+        c = 0.0
+        for j in range(lo, min(hi, n)):
+            r2 = 0.0
+            for k in range(dim):
+                d = points[a, k] - xs[j, k]
+                r2 += d * d
+            q = math.sqrt(r2) * inv_h
+            if q < SUPPORT:
+                c += vol[j] * kernel_w(kid, q)
+        out[a] = c
     return out
+
+
+class SortedCloud:
+    """Particles sorted by x, so that a colour function at a point sums only the strip of the
+    kernel's reach around it (no tree built per call: the flume evaluates hundreds of gauges at
+    every output)."""
+
+    def __init__(self, x: np.ndarray, vol: np.ndarray):
+        order = np.argsort(x[:, 0], kind="stable")
+        self.x = np.ascontiguousarray(x[order], dtype=float)
+        self.vol = np.ascontiguousarray(vol[order], dtype=float)
+
+    def colour(self, points: np.ndarray, h: float, kernel: str = "wendland") -> np.ndarray:
+        kern = get_kernel(kernel)
+        if points.shape[0] == 0 or self.x.shape[0] == 0:
+            return np.zeros(points.shape[0])
+        c = _colour_sorted(np.ascontiguousarray(points, dtype=float), self.x, self.vol, 1.0 / h,
+                           KERNEL_ID[kernel], kern.support * h)
+        return c * kern.norm_w(h, self.x.shape[1])
 
 
 def colour(points: np.ndarray, x: np.ndarray, vol: np.ndarray, h: float, kernel: str = "wendland") -> np.ndarray:
     """Colour function C(r) = sum_j V_j W(r - r_j) at ``points`` (Shepard's denominator): 1 inside
     the water, 1/2 on a flat free surface, 0 in the air (Monaghan 1992)."""
-    from scipy.spatial import cKDTree
-
-    kern = get_kernel(kernel)
-    if points.shape[0] == 0 or x.shape[0] == 0:
-        return np.zeros(points.shape[0])
-    pairs = cKDTree(points).sparse_distance_matrix(cKDTree(x), kern.support * h, output_type="coo_matrix")
-    c = _kernel_sum(pairs.row.astype(np.int64), pairs.data / h, vol[pairs.col], KERNEL_ID[kernel], points.shape[0])
-    return c * kern.norm_w(h, x.shape[1])
+    return SortedCloud(x, vol).colour(points, h, kernel)
 
 
-def surface_elevation(xg: float, x: np.ndarray, vol: np.ndarray, h: float, z_bed: float, z_top: float,
-                      level: float, kernel: str = "wendland", x_solid: np.ndarray = None,
-                      vol_solid: np.ndarray = None) -> float:
-    """Free-surface elevation above still water at x = xg: the highest z where the colour function
-    C(xg, z) crosses SURFACE_COLOUR, linear between samples dz = h/8 apart; NaN when dry.
+@njit(cache=True)
+def _surface_levels(xgs, z_beds, xs, vol, xw, volw, inv_h, kid, reach, nw, z_top, level, colour_level):
+    """The colour-function level set over each gauge (see :func:`surface_elevations`): fluid
+    ``xs`` and solid ``xw`` sorted by x; NaN where no fluid lies within ``reach`` or all is air."""
+    h = 1.0 / inv_h
+    dim = xs.shape[1]
+    out = np.full(xgs.shape[0], np.nan)
+    for g in range(xgs.shape[0]):
+        xg, zb = xgs[g], z_beds[g]
+        lo = np.searchsorted(xs[:, 0], xg - 2.0 * h)
+        hi = np.searchsorted(xs[:, 0], xg + 2.0 * h)
+        if hi <= lo:
+            continue
+        # the highest crossing lies within the support of the highest fluid particle over the gauge
+        top = zb
+        for j in range(lo, hi):
+            if abs(xs[j, 0] - xg) < h and xs[j, dim - 1] > top:
+                top = xs[j, dim - 1]
+        z_hi = min(top + 2.0 * h, z_top)
+        z0 = max(zb, z_hi - 5.0 * h)
+        nz = int(math.ceil((z_hi + h / 16 - z0) / (h / 8)))
+        if nz <= 0:
+            continue
+        pts = np.zeros((nz, dim))
+        for a in range(nz):
+            pts[a, 0] = xg
+            pts[a, dim - 1] = z0 + a * (h / 8)
+        c = _colour_sorted(pts, xs[lo:hi], vol[lo:hi], inv_h, kid, reach)
+        if xw.shape[0] > 0:
+            c += _colour_sorted(pts, xw, volw, inv_h, kid, reach)
+        k = -1
+        for a in range(nz):
+            if c[a] * nw >= colour_level:
+                k = a
+        if k < 0:
+            continue
+        if k + 1 >= nz:
+            out[g] = pts[nz - 1, dim - 1] - level
+        else:
+            ck, ck1 = c[k] * nw, c[k + 1] * nw
+            out[g] = pts[k, dim - 1] + (ck - colour_level) / (ck - ck1) * (h / 8) - level
+    return out
+
+
+def surface_elevations(xgs, z_beds, fluid: SortedCloud, h: float, z_top: float, level: float,
+                       kernel: str = "wendland", solid: SortedCloud = None) -> np.ndarray:
+    """Free-surface elevation above still water at each gauge x (``xgs``, beds at ``z_beds``): the
+    highest z where the colour function C(xg, z) crosses SURFACE_COLOUR, linear between samples
+    dz = h/8 apart from the bed (or 5 h below) up to 2 h above the highest fluid particle within
+    h of the gauge; NaN when dry.
 
     Why a colour-function level set and not a kernel-weighted height: C is a partition-of-unity
     sum that a lone droplet cannot lift past 1/2 (its peak is V W(0) ~ 0.14 at h = 2 dx), it
     needs no window width, and on still water it puts the surface half a spacing above the top
     row, where the particle volumes end (:func:`tests.test_flume` checks it on a known wave).
 
-    ``x_solid``, ``vol_solid``: wall particles whose volume counts as filled (not air), so that in
-    water shallower than the kernel support the bed does not pull the level set down; on a dry
-    bed the level set then lies on the bed's surface."""
-    near = np.abs(x[:, 0] - xg) < 2.0 * h
-    if not near.any():
-        return math.nan
-    # the highest crossing lies within the support of the highest fluid particle over the gauge
-    z_hi = min(float(x[near & (np.abs(x[:, 0] - xg) < h), -1].max(initial=z_bed)) + 2.0 * h, z_top)
-    zs = np.arange(max(z_bed, z_hi - 5.0 * h), z_hi + h / 16, h / 8)
-    pts = np.zeros((zs.size, x.shape[1]))
-    pts[:, 0] = xg
-    pts[:, -1] = zs
-    c = colour(pts, x[near], vol[near], h, kernel)
-    if x_solid is not None:
-        ns = np.abs(x_solid[:, 0] - xg) < 2.0 * h
-        c += colour(pts, x_solid[ns], vol_solid[ns], h, kernel)
-    wet = np.flatnonzero(c >= SURFACE_COLOUR)
-    if wet.size == 0:
-        return math.nan
-    k = wet[-1]
-    if k + 1 >= zs.size:
-        return float(zs[-1] - level)
-    z = zs[k] + (c[k] - SURFACE_COLOUR) / (c[k] - c[k + 1]) * (zs[k + 1] - zs[k])
-    return float(z - level)
+    ``solid``: wall particles whose volume counts as filled (not air), so that in water shallower
+    than the kernel support the bed does not pull the level set down; on a dry bed the level set
+    then lies on the bed's surface."""
+    kern = get_kernel(kernel)
+    xgs = np.atleast_1d(np.asarray(xgs, dtype=float))
+    z_beds = np.broadcast_to(np.asarray(z_beds, dtype=float), xgs.shape).copy()
+    dim = fluid.x.shape[1] if fluid.x.ndim == 2 else 2
+    xw = solid.x if solid is not None else np.zeros((0, dim))
+    vw = solid.vol if solid is not None else np.zeros(0)
+    if fluid.x.shape[0] == 0:
+        return np.full(xgs.shape, math.nan)
+    return _surface_levels(xgs, z_beds, fluid.x, fluid.vol, xw, vw, 1.0 / h, KERNEL_ID[kernel], kern.support * h,
+                           kern.norm_w(h, dim), z_top, level, SURFACE_COLOUR)
 
 
-def contact_line(x: np.ndarray, vol: np.ndarray, x_wall: np.ndarray, vol_wall: np.ndarray, outline: np.ndarray,
-                 x_lo: float, x_hi: float, h: float, dx: float, kernel: str = "wendland") -> tuple[float, float]:
+def surface_elevation(xg: float, x: np.ndarray, vol: np.ndarray, h: float, z_bed: float, z_top: float,
+                      level: float, kernel: str = "wendland", x_solid: np.ndarray = None,
+                      vol_solid: np.ndarray = None) -> float:
+    """:func:`surface_elevations` at one gauge x = xg over the bed z_bed (particles unsorted)."""
+    solid = SortedCloud(x_solid, vol_solid) if x_solid is not None else None
+    return float(surface_elevations([xg], [z_bed], SortedCloud(x, vol), h, z_top, level, kernel, solid)[0])
+
+
+def contact_line(x, vol, x_wall, vol_wall, outline: np.ndarray, x_lo: float, x_hi: float, h: float, dx: float,
+                 kernel: str = "wendland") -> tuple[float, float]:
     """(x, z) of the wet contact line on a beach between x_lo (always wet, offshore) and x_hi.
 
     Probes dx/4 apart along the bed, a quarter spacing above it; a probe is wet where water fills
     at least WET_FRACTION of the part of its kernel support the solid leaves free,
     C_fluid >= WET_FRACTION (1 - C_wall) (C: colour functions of the fluid and of the wall
     particles, which together make a partition of unity under water).  The line is the last probe
-    of the run of wet probes that starts at x_lo, so a droplet landed further up does not count."""
+    of the run of wet probes that starts at x_lo, so a droplet landed further up does not count.
+    ``x``, ``vol`` (and the wall's) may be given as one :class:`SortedCloud` each (``vol`` None)."""
+    fluid = x if isinstance(x, SortedCloud) else SortedCloud(x, vol)
+    wall = x_wall if isinstance(x_wall, SortedCloud) else SortedCloud(x_wall, vol_wall)
     xs = np.arange(x_lo, x_hi, 0.25 * dx)
     zb = ground_profile(outline, xs)
-    probes = np.zeros((xs.size, x.shape[1]))
+    probes = np.zeros((xs.size, fluid.x.shape[1]))
     probes[:, 0] = xs
     probes[:, -1] = zb + 0.25 * dx
-    cf = colour(probes, x, vol, h, kernel)
-    cw = colour(probes, x_wall, vol_wall, h, kernel)
+    cf = fluid.colour(probes, h, kernel)
+    cw = wall.colour(probes, h, kernel)
     dry = np.flatnonzero(cf < WET_FRACTION * np.maximum(1.0 - cw, 0.0) + 1e-12)
     k = max((dry[0] - 1) if dry.size else xs.size - 1, 0)
     return float(xs[k]), float(zb[k])
+
+
+def tongue_tip(x: np.ndarray, outline: np.ndarray, x_lo: float, x_hi: float, h: float, dx: float
+               ) -> tuple[float, float]:
+    """(x, z) of the run-up tongue's tip on a beach between x_lo (always wet, offshore) and x_hi:
+    the furthest fluid particle on the bed (within 1.5 dx of the outline) that the water body
+    reaches through a chain of bed particles each within the kernel support (2 h) of the next,
+    taken half a spacing further (the particle's own extent), on the bed there.
+
+    Why, beside :func:`contact_line`: a tongue thinner than a spacing is a sparse chain of single
+    particles whose colour function stays under any wet fraction between them, so the colour
+    reader stops at the first gap although the chain runs on; particles further apart than the
+    support do not interact and are a separate body (a droplet), which is where the chain ends."""
+    on = (x[:, 0] >= x_lo) & (x[:, 0] <= x_hi)
+    pts = x[on]
+    pts = pts[polyline_distance(pts, outline) < 1.5 * dx] if pts.shape[0] else pts
+    if pts.shape[0] == 0:
+        return x_lo, float(ground_profile(outline, np.array([x_lo]))[0])
+    pts = pts[np.argsort(pts[:, 0], kind="stable")]
+    reach = SUPPORT * h
+    if pts[0, 0] - x_lo > reach:   # the beach is dry from x_lo on
+        k = -1
+    else:
+        gaps = np.flatnonzero(np.linalg.norm(np.diff(pts, axis=0), axis=1) > reach)
+        k = int(gaps[0]) if gaps.size else pts.shape[0] - 1
+    xt = min(float(pts[k, 0]) + 0.5 * dx, x_hi) if k >= 0 else x_lo
+    return xt, float(ground_profile(outline, np.array([xt]))[0])
 
 
 def wall_runup(x: np.ndarray, x_lo: float, x_hi: float, dz: float) -> float:
@@ -556,28 +680,33 @@ class Probe:
         self.z_top = float(spec.bed[-1, 1])
         self.memo = {"z_shore": None}   # the contact line at rest (a dict: checkpointed with the rows)
         near_bed = ~self.fluid & ~sc.paddle
-        self.x_wall = sim.pa.x[near_bed]
-        self.vol_wall = sim.pa.m[near_bed] / sim.pa.rho[near_bed]
+        # the bed and end wall never move: sorted once (the paddle's particles are left out)
+        self.wall = SortedCloud(sim.pa.x[near_bed], sim.pa.m[near_bed] / sim.pa.rho[near_bed])
+        self.gauge_x = np.array(list(spec.gauges.values()), dtype=float)
+        self.gauge_zb = ground_profile(spec.bed, self.gauge_x) if self.gauge_x.size else np.zeros(0)
 
     def row(self, s) -> dict:
         spec, cfg, dx, h = self.sc.spec, self.cfg, self.cfg.dx, self.cfg.h
         x = s.pa.x[self.fluid]
         vol = s.pa.m[self.fluid] / s.pa.rho[self.fluid]
         out = {"t": s.t, "t_clock": s.t + spec.t_clock}
-        for name, xg in spec.gauges.items():
-            zb = float(ground_profile(spec.bed, np.array([xg]))[0])
-            out[name] = surface_elevation(xg, x, vol, h, zb, self.z_top, self.level, cfg.kernel, self.x_wall,
-                                          self.vol_wall)
+        water = SortedCloud(x, vol)
+        if self.gauge_x.size:   # every gauge in one compiled call
+            eta = surface_elevations(self.gauge_x, self.gauge_zb, water, h, self.z_top, self.level, cfg.kernel,
+                                     self.wall)
+            out.update(zip(spec.gauges, eta.tolist()))
         if spec.wall_x is not None:
             lo, hi = spec.wall_window or (spec.wall_x - 2.0 * dx, spec.wall_x + dx)
             out["wall"] = wall_runup(x, lo, hi, self.sc.dz) - self.level
         if spec.beach is not None:
-            xc, zc = contact_line(x, vol, self.x_wall, self.vol_wall, spec.bed, *spec.beach, h, dx, cfg.kernel)
+            xc, zc = contact_line(water, None, self.wall, None, spec.bed, *spec.beach, h, dx, cfg.kernel)
             if self.memo["z_shore"] is None:
                 # the particles' water ends about a spacing below the still-water shoreline (no particle
                 # fits where the water is shallower than dx): run-up is measured from this rest line
                 self.memo["z_shore"] = zc
             out["shore_x"], out["runup"] = xc, zc - self.memo["z_shore"]
+            xt, zt = tongue_tip(x, spec.bed, *spec.beach, h, dx)
+            out["tip_x"], out["runup_tip"] = xt, zt - self.level
         if self.over is not None:
             out["overtopped_volume"], out["landed_volume"] = self.over(x)
         paddle = self.sc.paddle

@@ -18,7 +18,34 @@ Measurements at every output (every T/2, T = sqrt(d/g)): the surface elevation o
 wet contact line (cases/_flume.contact_line).  profiles.csv interpolates the profiles linearly in time
 to the lab times (t/T = 15, 20, 25, 30 for H/d = 0.3; 30..70 for H/d = 0.0185) and every 5 T.
 
-Metrics: ``runup_over_d`` (highest contact line / d), ``runup_rel_error_law`` (against Synolakis'
+Run-up, two readers (both in shoreline.csv): ``runup_over_d``, the colour-function wet contact line
+(cases/_flume.contact_line) from its rest position (the particles' water ends about a spacing below the
+still-water shoreline), and ``runup_tip_over_d``, the tip of the tongue (cases/_flume.tongue_tip: the
+furthest bed particle the water reaches through particles within the kernel support of each other,
+half a spacing on) above the still-water level, uncorrected.  They bracket the discretisation's
+reading: the rest offset (0.067 d at dx = 0.01) is most of their gap.  The lab's 0.55 (the issue's)
+is a maximum; its profiles show the tongue at x/d = -6.1 (R/d 0.31) at t/T = 30, their last time.
+
+Walls are free-slip by default (``wall_slip``; cases/_flume's docstring): the no-slip walls' artificial
+viscosity is a bed friction a thousand times water's that stalls the thin tongue.  Monaghan's wall
+repulsion is off by default (``repulsion_range`` = 0): the tongue slides one particle thick over the
+bed's particles, and the repulsion's range (0.75 dx) turns each of them into a bump that brakes it; the
+bed's Adami pressure holds the water without it.  Measured (2026-12-15, defaults: free-slip, no
+repulsion, dx = 0.01, 7664 particles, 24955 steps, 137 s of CPU): R/d = 0.511 (error 0.07 against the
+lab's 0.55; tip 0.499), the tongue at t/T = 30 at x/d = -6.4 (lab -6.1), profiles 0.029 d; up to 38
+fluid centres (of 6000) dip under the bed outline, none closer than 0.34 dx to a bed particle; dx = 0.02:
+R/d = 0.309 (tip 0.251), profiles 0.058 d, 17 s.  The figures below are with the repulsion on.  Measured 2026-12-15
+(H/d = 0.3, 1 thread, loaded machine; CPU seconds): dx = 0.01, 7664 particles, 25163 steps, 174 s:
+R/d = 0.433 (tip 0.376; no-slip 0.310), profiles 0.029 d; dx = 0.02, 2560 particles, 12224 steps, 28 s:
+R/d = 0.291 (tip 0.242; no-slip 0.259), profiles 0.058 d; dx = 0.0075 to t/T = 32, 12465 particles, 23667
+steps, 240 s: R/d = 0.425 (tip 0.375) and still rising at t/T = 32, the tongue at t/T = 30 at the lab's
+x/d = -6.1, profiles 0.028 d.  The wave reaches the toe with its height (crest 0.312 d at t/T = 5 and 10,
+dx = 0.01); the free-slip shoreline creeps 0.04 d up the beach as the still water settles before it.  At dx = 0.02 (and to a lesser degree 0.01) the
+tongue beyond x/d = -5 is a chain of single particles with gaps wider than the support.  Variants at
+dx = 0.02 (R/d colour / tip): no wall repulsion 0.309 / 0.251, alpha = 0 0.267 / 0.213 (the tongue breaks
+up), the PEC step diverged.
+
+Metrics: ``runup_over_d`` (highest contact line / d), ``runup_tip_over_d``, ``runup_rel_error_law`` (against Synolakis'
 R/d = 2.831 sqrt(cot beta) (H/d)^(5/4), for non-breaking H/d <= 0.045, else NaN), ``runup_rel_error_lab``
 (H/d = 0.3: against the issue's lab R/d = 0.55), ``profile_error_lab`` (mean |eta_sph - eta_lab| / H over
 the lab points, for a lab H/d) and ``profile_error_lab_over_d`` (the same / d).
@@ -64,6 +91,11 @@ class Config(fl.FlumeNumerics):
                             help="initial: BP4's sech^2 wave with u = eta sqrt(g/d); piston: Goring (1978) paddle")
     dx: float = param(0.01, positive=True, help="particle spacing [m]")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    wall_slip: str = param("free-slip", choices=("no-slip", "free-slip"),
+                           help="walls: free-slip (the lab's smooth beach; no viscous pairs with walls) or no-slip")
+    repulsion_range: float = param(0.0, nonnegative=True, max=1.0,
+                                   help="Monaghan (1994) wall repulsion range r0 / dx (0 = off: the bed's "
+                                        "pressure holds the tongue, the repulsion's bumps brake it)")
     t_end: float = param(0.0, nonnegative=True, help="end time on the lab clock [s] (0 = 45 sqrt(d/g))")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = sqrt(d/g)/2)")
 
@@ -158,9 +190,12 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     profiles = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=["t_over_T", "x_over_d",
                                                                                         "eta_over_d"])
     shore = pd.DataFrame({"t_over_T": t_lab, "x_over_d": (ge["x_shore"] - h.shore_x) / d,
-                          "runup_over_d": h.runup / d})
-    runup = float(np.nanmax(h.runup[t_lab >= 0])) / d if (t_lab >= 0).any() else math.nan
-    metrics = {"runup_over_d": runup, "runup_law_over_d": cfg.law(),
+                          "runup_over_d": h.runup / d, "tip_x_over_d": (ge["x_shore"] - h.tip_x) / d,
+                          "runup_tip_over_d": h.runup_tip / d})
+    after = t_lab >= 0
+    runup = float(np.nanmax(h.runup[after])) / d if after.any() else math.nan
+    runup_tip = float(np.nanmax(h.runup_tip[after])) / d if after.any() else math.nan
+    metrics = {"runup_over_d": runup, "runup_tip_over_d": runup_tip, "runup_law_over_d": cfg.law(),
                "runup_rel_error_law": (abs(runup - cfg.law()) / cfg.law() if cfg.H_over_d <= LAW_MAX_H_OVER_D
                                        else math.nan),
                "max_speed": float(h.max_speed.max()),
