@@ -839,9 +839,3 @@ def with_picture(fig, result) -> list:
     pic = max_runup_picture(result)
     return [fig] if pic is None else [fig, pic]
 
-
-def print_result(r) -> None:
-    """A run's status, cost and metrics, one per line (the cases' __main__)."""
-    print(r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps", r.n_particles, "particles")
-    for k, v in r.metrics.items():
-        print(f"    {k:28s} {v:.6g}")

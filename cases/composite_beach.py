@@ -48,6 +48,7 @@ from sph.case import CaseResult, config_params
 from sph.config import ConfigError, check_memory, param
 
 from . import _flume as fl
+from ._common import main
 
 NAME = "composite-beach"
 DESCRIPTION = "NTHMP BP5: solitary wave over a composite beach, run-up on a vertical wall (CHL lab, cases A/B)"
@@ -276,4 +277,4 @@ SWEEP = dict(metric="runup_rel_error", dx=(0.05, 0.04, 0.03), quick_dx=(0.05, 0.
 
 
 if __name__ == "__main__":
-    fl.print_result(run(Config()))
+    raise SystemExit(main(__name__))

@@ -70,6 +70,7 @@ from sph.case import CaseResult, config_params
 from sph.config import ConfigError, check_memory, param
 
 from . import _flume as fl
+from ._common import main
 
 NAME = "solitary-beach"
 DESCRIPTION = "NTHMP BP4: solitary-wave run-up on a 1:19.85 plane beach against Synolakis (1987)"
@@ -270,4 +271,4 @@ SWEEP = dict(metric="runup_rel_error_lab", dx=(0.02, 0.015, 0.01), quick_dx=(0.0
 
 
 if __name__ == "__main__":
-    fl.print_result(run(Config()))
+    raise SystemExit(main(__name__))

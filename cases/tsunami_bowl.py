@@ -59,6 +59,7 @@ from sph.config import ConfigError, check_memory, param
 from sph.particles import FLUID, Particles
 
 from . import _flume as fl
+from ._common import main
 
 NAME = "tsunami-bowl"
 DESCRIPTION = "piston-made tsunami vs a sea wall: flat seabed holds, sloping seabed overtops (paper Fig. 11)"
@@ -333,9 +334,4 @@ SWEEP = dict(metric="max_runup", dx=(0.025, 0.02, 0.0133), quick_dx=(0.04, 0.025
 
 
 if __name__ == "__main__":
-    for topo in ("flat", "slope"):
-        r = run(Config(topography=topo))
-        print(topo, r.status, r.reason, f"{r.wall_time_s:.1f} s", r.n_steps, "steps",
-              r.n_particles, "particles")
-        for k, v in r.metrics.items():
-            print(f"    {k:28s} {v:.6g}")
+    raise SystemExit(main(__name__))

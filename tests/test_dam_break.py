@@ -38,8 +38,9 @@ def test_pec_integrator_meets_the_same_bounds_and_agrees_with_kdk(quick_2d):
 @pytest.mark.parametrize("integrator, cfl, expect", [("kdk", 1.0, "ok"), ("pec", 0.5, "ok"), ("pec", 1.0, "diverged")])
 def test_where_each_time_step_fails(integrator, cfl, expect):
     """The price of PEC's single pass: its stable step is about half of KDK's (n_across = 15:
-    PEC diverges from cfl 0.75, KDK still runs at 1.0 with the same front to 1e-4), so at each
-    method's largest stable step the two cost about the same per simulated second."""
+    PEC diverges from cfl 0.75, KDK still runs at 1.0 with the same front to 1e-4; at n_across 20
+    PEC from 0.6, KDK runs at 1.5: benchmarks/stable_step.py).  Why: PEC's predictor uses the
+    previous step's rates, which amplifies an undamped sound wave at any dt (sph/integrate.py)."""
     cfg = dataclasses.replace(dam_break_2d.Config(), n_across=15, cfl=cfl, integrator=integrator)
     res = dam_break_2d.run(cfg, progress=False)
     assert res.status == expect, res.reason
