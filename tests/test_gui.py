@@ -240,6 +240,29 @@ def test_progress_file_of_the_run_loop(tmp_path, monkeypatch):
 
 
 # ---------------------------------------------------------------------------- end to end
+def _pick(page, label: str, name: str) -> None:
+    """Choose ``name`` in the Vuetify select labelled ``label`` and wait until it shows it (the
+    select is found by its combobox role: while its menu is open the listbox carries the same label).  A click on an option
+    can be lost while the menu's opening transition runs or the page re-lays out after a finished
+    run (seen on a loaded 2-core CI machine: the menu stayed open on the old case), so the choice is
+    made again, up to three times, until the select's value is the option's."""
+    from playwright.sync_api import expect
+
+    select = page.get_by_role("combobox", name=label, exact=True)
+    for attempt in range(3):
+        select.click(force=True)
+        option = page.get_by_role("option", name=name, exact=True)
+        option.wait_for(state="visible", timeout=30_000)
+        option.click()
+        try:
+            expect(select).to_have_value(name, timeout=10_000)
+            return
+        except AssertionError:
+            if attempt == 2:
+                raise
+            page.keyboard.press("Escape")
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -336,8 +359,7 @@ def test_gui_end_to_end(browser, tmp_path):
         page.screenshot(path=SHOTS / "01-open.png", full_page=True)
 
         # 1. pick pressure-gradient; a bad value shows the CLI's message inline and disables Run
-        case.click(force=True)
-        page.get_by_role("option", name="pressure-gradient", exact=True).click()
+        _pick(page, "Case", "pressure-gradient")
         dx = page.get_by_label("dx", exact=True)
         expect(dx).to_have_value("0.1")
         dx.fill("-1")
@@ -367,8 +389,7 @@ def test_gui_end_to_end(browser, tmp_path):
         assert metrics["status"] == "ok" and metrics["params"]["dx"] == 0.2
 
         # 3. a long run and a queued one behind it (fixed dt far beyond stability: it diverges)
-        case.click(force=True)
-        page.get_by_role("option", name="hydrostatic-bowl", exact=True).click()
+        _pick(page, "Case", "hydrostatic-bowl")
         expect(page.get_by_label("t_end", exact=True)).to_have_value("3.0")
         run.click()
         expect(status).to_have_text("running", timeout=20_000)
@@ -396,8 +417,7 @@ def test_gui_end_to_end(browser, tmp_path):
         frame = page.get_by_role("img", name="particles", exact=True)
         expect(frame).to_be_visible(timeout=60_000)
         before = frame.get_attribute("src")
-        page.get_by_label("colour by").click(force=True)
-        page.get_by_role("option", name="pressure", exact=True).click()
+        _pick(page, "colour by", "pressure")
         expect(frame).not_to_have_attribute("src", before, timeout=60_000)
         page.screenshot(path=SHOTS / "06-diverged.png", full_page=True)
 
@@ -421,14 +441,12 @@ def test_gui_end_to_end(browser, tmp_path):
         page.screenshot(path=SHOTS / "08-after-restart.png", full_page=True)
 
         # 6. two spacings side by side
-        case.click(force=True)
-        page.get_by_role("option", name="pressure-gradient", exact=True).click()
+        _pick(page, "Case", "pressure-gradient")
         page.get_by_label("dx", exact=True).fill("0.3")
         run.click()
         expect(status).to_have_text("ok", timeout=120_000)
         second = page.locator("#gui-sel-name").inner_text()
-        page.get_by_label("Compare with", exact=True).click(force=True)
-        page.get_by_role("option", name=ok_run, exact=True).click()
+        _pick(page, "Compare with", ok_run)
         heads = page.locator("table thead th")
         expect(heads).to_have_text(["metric", second, ok_run, "bound", "result"], timeout=20_000)
         expect(page.get_by_role("img", name=f"agreement plot of {ok_run}")).to_be_visible(timeout=60_000)
@@ -488,8 +506,7 @@ def test_gui_csv_upload_inline_error(browser, tmp_path):
         page.goto(f"http://127.0.0.1:{port}/")
         case = page.get_by_label("Case", exact=True)
         case.wait_for(timeout=30_000)
-        case.click(force=True)
-        page.get_by_role("option", name=case_name, exact=True).click()
+        _pick(page, "Case", case_name)
         upload = page.get_by_label(f"upload {field.name} CSV", exact=True)
         upload.set_input_files(str(bad))
         expect(page.get_by_text("line 3, column ")).to_be_visible(timeout=20_000)
