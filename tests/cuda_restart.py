@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 # (case, overrides of its quick configuration, stop after step): a few steps the simulator affords,
 # the stop between two outputs
-SCENES = {"dam-break-2d": (dict(n_across=6, t_end=6e-4, output_every=3e-4, cfl=0.25), 2),
+SCENES = {"dam-break-2d": (dict(n_across=6, t_end=3e-3, output_every=1.5e-3, cfl=0.25), 2),
           "tsunami-bowl": (dict(dx=0.1, t_end=4e-3, output_every=2e-3), 2)}  # moving walls (not in CI)
 
 
