@@ -44,6 +44,7 @@ def chart(df, path: Path) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     fig, axes = plt.subplots(1, len(ERRORS), figsize=(14, 4.2))
     styles = ["-o", "--s", ":^", "-.D", "-v", "--P"]
@@ -55,6 +56,12 @@ def chart(df, path: Path) -> Path:
             for w, e, n in zip(ok.wall_s, ok[metric], ok.n_across):
                 ax.annotate(str(int(n)), (w, e), textcoords="offset points", xytext=(3, 3), fontsize=6)
         ax.set(xlabel="wall time to T = 3 [s]", ylabel="mean relative error", title=text)
+        # a decade or less per axis: plain numbers at chosen minor ticks (matplotlib's default
+        # labels every minor tick in 10^x notation on the time axis, and they overlap)
+        for axis, subs in ((ax.xaxis, (2.0, 5.0)), (ax.yaxis, (2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0))):
+            axis.set_minor_locator(matplotlib.ticker.LogLocator(subs=subs))
+            axis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            axis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
         ax.grid(True, which="both", lw=0.3, alpha=0.5)
     axes[0].legend(fontsize=7)
     fig.suptitle("2D dam break, accuracy against cost (labels: particles across the column)", fontsize=10)
