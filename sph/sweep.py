@@ -315,7 +315,7 @@ def dask_client(scheduler: str | None = None, workers: int = 0, threads: int = 1
     import logging
 
     import dask
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     # the client retries its connection until the timeout and logs each try; the one line we
     # print says it all
@@ -351,11 +351,11 @@ def dask_client(scheduler: str | None = None, workers: int = 0, threads: int = 1
     # a worker that dies fails its task at once (KilledWorker), so map_runs counts and
     # bounds the retries itself, the same way as on a user's cluster
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=":8787" if has_bokeh else None,
-                               silence_logs=logging.CRITICAL,
-                               env={"NUMBA_NUM_THREADS": str(threads), "MPLBACKEND": "Agg",
-                                    "OMP_NUM_THREADS": str(threads)})
+        cluster = start_local_cluster(n_workers=n, threads_per_worker=1, processes=True,
+                                      dashboard_address=":8787" if has_bokeh else None,
+                                      silence_logs=logging.CRITICAL,
+                                      env={"NUMBA_NUM_THREADS": str(threads), "MPLBACKEND": "Agg",
+                                           "OMP_NUM_THREADS": str(threads)})
         try:
             client = Client(cluster)
             try:
@@ -366,6 +366,21 @@ def dask_client(scheduler: str | None = None, workers: int = 0, threads: int = 1
                 client.close()
         finally:
             cluster.close()
+
+
+def start_local_cluster(attempts: int = 3, **kwargs):
+    """``distributed.LocalCluster(**kwargs)``, started again (up to ``attempts`` times) when its
+    IO-loop thread does not come up within distributed's fixed 10 s wait: seen once in CI on a
+    2-core machine with both cores busy (``assert loop is not None`` in distributed.utils)."""
+    from distributed import LocalCluster
+
+    for k in range(attempts):
+        try:
+            return LocalCluster(**kwargs)
+        except (AssertionError, TimeoutError):
+            if k == attempts - 1:
+                raise
+            time.sleep(1.0)
 
 
 def _has_bokeh() -> bool:

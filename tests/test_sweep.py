@@ -36,11 +36,12 @@ def cluster():
     """A LocalCluster of 2 worker processes on 127.0.0.1, one Numba thread each; like the one
     `sph sweep` starts itself, a dead worker fails its task at once (the sweep counts retries)."""
     import dask
-    from distributed import LocalCluster
+
+    from sph.sweep import start_local_cluster
 
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
-        c = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                         dashboard_address=None, env={"NUMBA_NUM_THREADS": "1", "MPLBACKEND": "Agg"})
+        c = start_local_cluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                dashboard_address=None, env={"NUMBA_NUM_THREADS": "1", "MPLBACKEND": "Agg"})
     yield c.scheduler_address
     c.close()
 
