@@ -36,40 +36,42 @@ Measured at the default spacing dx = 0.02 (h = 0.04), t_end = 3 s, hydrostatic s
     =======  =====  ===============  ===================  ====================  ===================
     depth m  g      rel_error_slope  p_max_rel_deviation  rel_error_slope_rho0g  rel_error_slope_all
     =======  =====  ===============  ===================  ====================  ===================
-    0.2      9.7    0.672            0.874                0.846                 2.439
-    0.46     9.79   0.247            0.428                0.393                 0.272
-    0.6      9.7    0.197            0.367                0.339                 0.049
-    0.6      9.81   0.193            0.360                0.334                 0.055
-    0.6      9.9    0.187            0.353                0.329                 0.061
-    1.0      9.9    0.157            0.291                0.292                 0.153
-    0.6 *    9.81   0.209            0.182                0.068                 0.479
+    0.2      9.7    0.086            0.335                0.088                 2.368
+    0.46     9.79   0.058            0.153                0.204                 0.294
+    0.6      9.7    0.073            0.121                0.214                 0.084
+    0.6      9.81   0.066            0.119                0.208                 0.091
+    0.6      9.9    0.065            0.119                0.206                 0.093
+    1.0      9.9    0.081            0.102                0.216                 0.103
+    0.6 *    9.81   0.208            0.136                0.067                 0.456
+    0.2 *    9.7    0.204            0.566                0.378                 2.663
     =======  =====  ===============  ===================  ====================  ===================
 
 (* start=rest, settling from uniform rho0.)  The issue's targets (slope 0.3 %, worst particle
-1 %) hold from 0.46 m to 1.0 m; at 0.2 m the worst particle does (0.87 %), the slope does not
-(0.67 %).  Before (fit against rho0 g depth,
-linear start): 0.85 / 0.39 / 0.33 / 0.29 % at depths 0.2 / 0.46 / 0.6 / 1.0.
+1 %) hold at every depth from 0.2 m to 1.0 m and g from 9.7 to 9.9.  Before (rho0 wall masses,
+delta 0.1, alpha 0.02, Fourtakas' hydrostatic term at rho0): slope 0.672 / 0.247 / 0.193 / 0.157 %
+at depths 0.2 / 0.46 / 0.6 / 1.0.  What changed, each measured:
+
+* the wall masses continue the fluid's mass field (:func:`build`): at t = 0 the bottom row of a
+  0.2 m column was pulled down at 0.19 m/s^2 (the interior at 0.008 m/s^2); now 0.009;
+* delta-SPH takes the still column's density difference at the particle's compressed state
+  (:func:`sph.terms.density.hydrostatic_density_difference`): with Fourtakas' rho0 form the
+  exact column is not neutral and is fed a steady density source;
+* less delta (0.02), more alpha (0.05) for a column that starts still: the density diffusion
+  slowly compacts the free-surface layer, at a rate proportional to delta, and with it the deep
+  slope drifted (0.2 m, delta 0.1: +0.6 % at 2.5 s, -0.5 % at 8 s); at delta 0.02 it stays
+  within +-0.25 % from 2 s to 8 s (0.146 % at 6 s) and the worst particle below 0.46 %.  The
+  start from rest keeps delta 0.1 (:attr:`Config.delta_used`).
 
 What is left:
 
 * the lattice first moment: with Wendland C2 at h = 2 dx, sum_j V_j (y_j - y_i) dW/dy_i =
   -0.9992 on the square lattice, so the interior's discrete pressure gradient is 0.08 % short
   and the still state's slope 0.08 % steep: the floor of ``rel_error_slope`` at every depth;
-* a layer within 2h of the floor with extra pressure, about 6 Pa (rho0 g x 0.6 mm) at the
-  bottom row whatever the depth: at 0.2 m the deep particles (0.08-0.2 m) lie almost all in
-  it, hence 0.67 %.  Part of it (a quarter at the defaults) is the wall masses, which do not
-  continue the fluid's mass field (the pressure force's (p_i/rho_i^2) sum_j m_j grad W_ij part
-  sees the step between rho(depth) dx^2 and rho0 dx^2): walls of m = Tait^-1(p(depth_w)) dx^2
-  measured slope 0.148 % (from 0.193 %) at the defaults, 0.191 % at 0.46 m, 0.108 % at 1.0 m,
-  0.564 % at 0.2 m, 0.089 % (from 0.190 %) quick, but the
-  all-particle fit of the quick untuned (0.48 m, 9.72) run then rises from 1.46 % to 1.55 %, over
-  its 1.5 % bound (the floor error was cancelling part of the surface layer's), so that change
-  waits for a decision on that bound;
-* the column is not quite still at 3 s: at 0.2 m the free surface sinks 0.9 mm in 6 s while
-  the slope error drifts from +0.6 % (2.5 s) through 0 (5.5 s) to -0.15 % (6 s) and the worst
-  particle grows to 1.1 %, so the t_end value is a snapshot of a slow drift, not a still state
-  (the delta-SPH term is the likely driver: without it the surface does not sink, but then the
-  acoustic noise is undamped, 1.1 % at 3 s).
+* the free-surface layer: its truncated kernel needs extra pressure to hold the top rows up
+  (+70 to +100 Pa in the top row at dx = 0.02), left out of the deep fit but not of
+  ``rel_error_slope_all``, which reads it at shallow depths (2.4 % at 0.2 m, 1.5 % quick at 0.48 m);
+  without delta-SPH this layer also rings down into the column as a row-by-row alternating pattern
+  (+-30 Pa six rows down at 0.6 m) that the pressure gradient hardly sees.
 
 Depth and width must be whole numbers of spacings (the lattice cannot fill a fraction of a
 row): anything else is refused with the nearest valid values, never silently changed.
@@ -108,8 +110,9 @@ class Config(StepConfig):
     g: float = param(9.81, positive=True, help="gravity [m/s^2]")
     rho0: float = param(1000.0, positive=True, help="reference density [kg/m^3]")
     c_factor: float = param(20.0, min=5.0, max=100.0, help="c0 = c_factor * sqrt(g depth)")
-    alpha: float = param(0.02, nonnegative=True, max=1.0, help="artificial viscosity")
-    delta: float = param(0.1, nonnegative=True, max=1.0, help="delta-SPH coefficient")
+    alpha: float = param(0.05, nonnegative=True, max=1.0, help="artificial viscosity")
+    delta: float = param(-1.0, min=-1.0, max=1.0,
+                         help="delta-SPH coefficient (-1 = by start: 0.02 hydrostatic, 0.1 from rest)")
     t_end: float = param(3.0, positive=True, help="end time [s]")
     output_every: float = param(0.05, nonnegative=True, help="output interval [s]")
     start: str = param("hydrostatic", choices=("hydrostatic", "rest"),
@@ -117,6 +120,8 @@ class Config(StepConfig):
                             "settling under gravity (the paper's set-up)")
 
     def check(self):
+        if self.delta < 0 and self.delta != -1.0:
+            raise ConfigError(f"parameter 'delta' ({self.delta:g}) must be in [0, 1], or -1 for the start's default")
         for name in ("depth", "width"):
             value = getattr(self, name)
             n = value / self.dx
@@ -137,6 +142,18 @@ class Config(StepConfig):
         return cls(dx=0.04, t_end=1.0)
 
     @property
+    def delta_used(self) -> float:
+        """The delta-SPH coefficient.  Its density diffusion damps acoustic noise but also drives a
+        slow compaction of the free-surface layer, at a rate proportional to delta (measured: surface
+        rows sinking 0.33 mm/s at 0.1 and 0.06 mm/s at 0.02 in a 0.2 m column): a column started
+        still needs little of it (0.02, with alpha 0.05 for the acoustic noise), one released from
+        rest must damp an acoustic wave as large as the hydrostatic pressure itself (0.1; at 0.02
+        the 0.6 m column still rings at 3 s, slope error 1.8 %)."""
+        if self.delta >= 0:
+            return self.delta
+        return 0.1 if self.start == "rest" else 0.02
+
+    @property
     def c0(self) -> float:
         return self.c_factor * math.sqrt(self.g * self.depth)
 
@@ -155,12 +172,19 @@ def build(cfg: Config) -> Particles:
     # m = rho dx^2: each lattice cell holds the mass of compressed water, so the volumes
     # m/rho tile the lattice and the column keeps its depth.
     fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * cfg.dx**2, rho=rho, kind=FLUID, p=p)
-    # Wall masses rho0 dx^2, although the hydrostatic start's fluid masses grow with depth: the
-    # walls then do not continue the fluid's mass field, and the rows within 2h of the floor carry
-    # extra pressure.  Walls of m = Tait^-1(p(depth_w)) dx^2 remove most of it (see the module
-    # docstring, "What is left"), but also a floor error that cancels part of the surface layer's
-    # in the all-particle fit, so they wait for that bound to be re-measured.
-    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * cfg.dx**2, rho=cfg.rho0, kind=WALL)
+    # The wall particles continue the fluid's mass field: m = rho(p(depth_w)) dx^2, the still column's
+    # density at their own depth (rho0 above the surface and in the start from rest).  With rho0 dx^2
+    # under a compressed column, the pressure force's (p_i / rho_i^2) sum_j m_j grad W_ij part sees a
+    # step in m at the floor: the bottom row starts with a 0.19 m/s^2 downward pull (0.2 m column,
+    # 0.008 m/s^2 in the interior, the lattice's first moment) and the rows within 2h of the floor
+    # settle with extra pressure; with these masses the bottom row starts like the interior.
+    if cfg.start == "rest":
+        m_wall = cfg.rho0 * cfg.dx**2
+    else:
+        rho_w = density_from_pressure(exact_pressure(cfg, np.maximum(cfg.depth - walls[:, 1], 0.0)),
+                                      cfg.rho0, cfg.c0, GAMMA)
+        m_wall = rho_w * cfg.dx**2
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=m_wall, rho=cfg.rho0, kind=WALL)
     return Particles.concat(fl, wa)
 
 
@@ -203,7 +227,7 @@ def profile_metrics(depth, p, p_exact, rho0, g, h) -> dict:
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
     pa = build(cfg)
     h = cfg.h
-    ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, gamma=GAMMA, delta=cfg.delta,
+    ph = Physics(h=h, kernel=cfg.kernel, rho0=cfg.rho0, c0=cfg.c0, gamma=GAMMA, delta=cfg.delta_used,
                  alpha=cfg.alpha, gravity=(0.0, -cfg.g), v_limit=10.0 * math.sqrt(cfg.g * cfg.depth))
     t_margin = (wall_layers(h, cfg.dx) + 1) * cfg.dx
     lo = (-t_margin, -t_margin)
@@ -235,8 +259,8 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     series = {"pressure_depth.csv": pd.DataFrame({"depth": depth, "p": p, "x": x[:, 0],
                                                   "p_ref": exact_pressure(cfg, depth)}),
               "history.csv": pd.DataFrame(hist)}
-    res = CaseResult(NAME, out.status, config_params(cfg, h=h, c0=cfg.c0), pa.n, out.n_steps, out.wall_time_s,
-                     metrics, series, out.reason)
+    res = CaseResult(NAME, out.status, config_params(cfg, h=h, c0=cfg.c0, delta_used=cfg.delta_used), pa.n,
+                     out.n_steps, out.wall_time_s, metrics, series, out.reason)
     if out_dir is not None:
         res.write(out_dir)
     return res

@@ -249,7 +249,7 @@ def density_rate_pair(delta_on, vij_dot_xij, f, m_j, rho_i, rho_j, j_fluid, g_do
     (scalars only: shared by the density pass and the fused force pass of the PEC step)."""
     dr = continuity(m_j, f * vij_dot_xij)
     if delta_on and j_fluid:
-        dh_ji = hydrostatic_density_difference(-g_dot_xij, rho0, c0, gamma)
+        dh_ji = hydrostatic_density_difference(-g_dot_xij, rho_i, rho0, c0, gamma)
         dr += delta_diffusion(rho_i, rho_j, dh_ji, m_j / rho_j, f, delta, h, c0)
     return dr
 

@@ -118,3 +118,26 @@ def test_corrected_symmetric_form_is_exact_per_particle_on_a_lattice_interior():
     assert inner.sum() >= 16
     assert err[inner].max() <= TOL_EXACT, err[inner].max()
     assert err[~inner].max() > 1e3 * TOL_EXACT   # the edges are not exact: the claim is interior-only
+
+
+@pytest.mark.parametrize("c_factor, depth", [(10.0, 0.2), (20.0, 0.2), (20.0, 1.0), (10.0, 1.0)])
+def test_delta_hydrostatic_difference_is_the_tait_columns(c_factor, depth):
+    """delta-SPH's hydrostatic density difference over a pair, taken at i's compressed state, is
+    the exact Tait column's (so a still column is neutral for the diffusion) to its first neglected
+    order: the pair's pressure difference taken with rho_i instead of the mean density over the
+    pair, relative g dz / (2 c^2) (the expansions' own truncation is below 1e-4); Fourtakas' rho0 form is off
+    by (gamma - 2) p_i / (rho0 c0^2) relative, about 1 % at the floor of a 0.2 m column at c_factor
+    20, which is what fed the still column a density source (cases/hydrostatic_bowl.py)."""
+    from reference.analytic import hydrostatic_pressure
+    from sph.terms.density import hydrostatic_density_difference as diff
+
+    rho0, g, gamma = 1000.0, 9.81, 7.0
+    c0 = c_factor * np.sqrt(g * depth)
+    dz = 0.04                                  # one kernel support below i (h = 0.02)
+    for d_i in np.linspace(0.1, 1.0, 4) * depth:
+        p_i, p_j = hydrostatic_pressure(np.array([d_i, d_i + dz]), rho0, g, c0, gamma)
+        rho_i, rho_j = density_from_pressure(np.array([p_i, p_j]), rho0, c0, gamma)
+        exact = rho_j - rho_i
+        assert diff(g * dz, rho_i, rho0, c0, gamma) == pytest.approx(exact, rel=g * dz / c0**2)
+        if d_i >= 0.5 * depth:   # deep enough that the compression matters: the rho0 form fails there
+            assert abs(diff(g * dz, rho0, rho0, c0, gamma) - exact) > 3 * g * dz / c0**2 * exact
