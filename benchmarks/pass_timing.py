@@ -134,7 +134,7 @@ def main() -> int:
                                ph.rho0, ph.rho_tol, ph.v_limit, repeat=r),
         "fluid_extrema": best_ms(fluid_extrema, A["v"], A["acc"], A["kind"], repeat=r),
         "max_displacement": best_ms(max_displacement, A["x"], sim._x_built, A["box_len"], repeat=r),
-        "neighbour_build": best_ms(sim.grid.build, A["x"], repeat=max(3, r // 5)),
+        "neighbour_build": best_ms(sim.grid.build, A["x"], A["kind"], repeat=max(3, r // 5)),
     })
     n_fluid = int(sim.pa.fluid.sum())
     print(f"{a.case}, {sim.pa.n} particles ({n_fluid} fluid), {numba.get_num_threads()} threads, {a.integrator}: "

@@ -145,6 +145,7 @@ class CpuBackend:
     back into the working order first (so partial views are never mixed)."""
 
     name = "cpu"
+    wall_pairs = False  # list wall-wall pairs too (no pass reads them; benchmarks/wall_pairs.py times both)
 
     def __init__(self, sim):
         self.sim = sim
@@ -236,9 +237,10 @@ class CpuBackend:
             for k, v in self._img0.items():
                 a[k][...] = inv[v]
             x = a["x"]
-            start, nbr = g.csr(x, x, np.arange(x.shape[0], dtype=np.int64), cell_start, cell_of[order])
+            start, nbr = g.csr(x, x, np.arange(x.shape[0], dtype=np.int64), cell_start, cell_of[order],
+                               None if self.wall_pairs else a["kind"])
         else:
-            start, nbr, _ = g.build(a["x"])
+            start, nbr, _ = g.build(a["x"], None if self.wall_pairs else a["kind"])
         a["start"], a["nbr"] = start, nbr
         sim._x_built = a["x"].copy()
         self._reduced = None

@@ -103,7 +103,7 @@ def measure(case="dam-break-2d", particles=100_000, steps=100, threads=0, backen
     device_nbytes = sim.device_nbytes() if backend == "cuda" else 0
     t0 = time.perf_counter()
     for _ in range(3):  # one full rebuild, timed apart: the skin makes rebuilds rare early in the run
-        sim.grid.build(pa.x)
+        sim.grid.build(pa.x, pa.kind)
     build_ms = 1e3 * (time.perf_counter() - t0) / 3
     start, _ = sim.neighbours  # pairs listed in fluid rows: the work a user's fluid costs
     fi = sim.index["fluid"]

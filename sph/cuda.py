@@ -109,10 +109,10 @@ def csr_kernel():
     row = _dev(csr_row)
 
     @cuda.jit
-    def k(x, xs, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr):
+    def k(x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr):
         i = cuda.grid(1)
         if i < x.shape[0]:
-            row(i, x, xs, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr)
+            row(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr)
     return k
 
 
@@ -260,6 +260,7 @@ class CudaBackend:
     (Simulation.run does before every output and at the end of a run)."""
 
     name = "cuda"
+    wall_pairs = False  # list wall-wall pairs too (as sph.backend.CpuBackend.wall_pairs)
     HOST_FIELDS = ("x", "v", "vv", "rho", "p", "T", "H", "acc", "drho", "dH")
 
     def __init__(self, sim):
@@ -295,6 +296,7 @@ class CudaBackend:
         self._idx0 = {k: self._idx[k] for k in sim.index}
         self._img0 = {k: self.d[k] for k in INDEX_VALUED if k in self.d}
         self._iota = cuda.to_device(np.arange(n, dtype=np.int64))
+        self._no_kinds = cuda.to_device(np.zeros(n, dtype=np.int8))  # wall_pairs: every pair listed
 
     def arrays(self) -> dict:
         return self.d
@@ -398,7 +400,7 @@ class CudaBackend:
         """CSR list built on the device, positions never leave it: the cell sort (sort_kernels,
         the CPU's stable counting sort: same list, same summation order), with sim.reorder the
         particles permuted into cell order, then the count and fill rows of sph.neighbors.csr_row
-        as kernels with the row offsets summed on the device.  One small copy back: the number
+        (no wall-wall pairs) as kernels with the row offsets summed on the device.  One small copy back: the number
         of pairs (to size the list) and the first particle outside the grid.
         Returns (start, nbr) on the device."""
         sim, d = self.sim, self.d
@@ -421,7 +423,9 @@ class CudaBackend:
         else:
             xs = cuda.device_array_like(d["x"])
             k.gather[grid](_col(d["x"]), order, _col(xs))
-        args = (d["x"], xs, cuda.to_device(g.ncell), d["box_len"], g.r_cut * g.r_cut, order, cell_start, cell_of)
+        kind = self._no_kinds if self.wall_pairs else d["kind"]  # (in the working order after a reorder)
+        args = (d["x"], xs, kind, cuda.to_device(g.ncell), d["box_len"], g.r_cut * g.r_cut, order, cell_start,
+                cell_of)
         start_d = cuda.to_device(np.zeros(n + 1, dtype=np.int64))
         kern = csr_kernel()
         kern[grid](*args, True, start_d, cuda.device_array(1, dtype=np.int32))

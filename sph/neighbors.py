@@ -8,6 +8,12 @@ fill, so no capacity is guessed (JAX-MD would have to).  Each i writes only its
 own rows under prange, so the list is race-free and identical from run to run.
 
 Periodic axes use the minimum image; an axis is periodic when ``box_len[k] > 0``.
+
+Pairs of two walls are not listed when the particles' kinds are given (``kind != 0`` is a wall,
+sph.particles): no pass reads a wall's wall neighbours (the wall pass extrapolates from fluid
+neighbours only, every other neighbour pass runs over fluid rows), and in the 3D dam break they
+were 60 % of the list.  Each row keeps its other neighbours in the same order, so every sum
+is the same, bit for bit.
 """
 from __future__ import annotations
 
@@ -94,11 +100,12 @@ def _stencil_coord(c, off, n, periodic):
 
 
 @njit(cache=True, inline="always")
-def csr_row(i, x, xs, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr):
+def csr_row(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr):
     """Count (count_only: start[i + 1] = count) or fill the CSR row of particle i: every j != i
-    within sqrt(r2cut) in the 3^d cells around i's cell.  ``xs = x[order]`` holds the positions
-    in cell order, so the candidates of a cell are read from contiguous memory.  Scalars only
-    (no per-particle allocation): the same row runs on the CPU and as a CUDA kernel."""
+    within sqrt(r2cut) in the 3^d cells around i's cell, except j with kind[j] != 0 when
+    kind[i] != 0 (wall-wall pairs; all zero kinds list every pair).  ``xs = x[order]`` holds
+    the positions in cell order, so the candidates of a cell are read from contiguous memory.
+    Scalars only (no per-particle allocation): the same row runs on the CPU and as a CUDA kernel."""
     dim = x.shape[1]
     n0 = ncell[0]
     n1 = ncell[1]
@@ -109,6 +116,7 @@ def csr_row(i, x, xs, ncell, box_len, r2cut, order, cell_start, cell_of, count_o
     c2 = c // (n0 * n1) if dim == 3 else 0
     cnt = 0
     pos = start[i]
+    wall_i = kind[i] != 0
     for o2 in range(3 if dim == 3 else 1):
         k2 = _stencil_coord(c2, o2 - 1, n2, box_len[2] > 0.0) if dim == 3 else 0
         if k2 < 0:
@@ -124,7 +132,7 @@ def csr_row(i, x, xs, ncell, box_len, r2cut, order, cell_start, cell_of, count_o
                 cn = k0 + n0 * (k1 + n1 * k2)
                 for s in range(cell_start[cn], cell_start[cn + 1]):
                     j = order[s]
-                    if j == i:
+                    if j == i or (wall_i and kind[j] != 0):
                         continue
                     r2 = 0.0
                     for k in range(dim):
@@ -139,9 +147,9 @@ def csr_row(i, x, xs, ncell, box_len, r2cut, order, cell_start, cell_of, count_o
 
 
 @njit(cache=True, parallel=True)
-def _csr(x, xs, ncell, box_len, r_cut, order, cell_start, cell_of, count_only, start, nbr):
+def _csr(x, xs, kind, ncell, box_len, r_cut, order, cell_start, cell_of, count_only, start, nbr):
     for i in prange(x.shape[0]):
-        csr_row(i, x, xs, ncell, box_len, r_cut * r_cut, order, cell_start, cell_of, count_only, start, nbr)
+        csr_row(i, x, xs, kind, ncell, box_len, r_cut * r_cut, order, cell_start, cell_of, count_only, start, nbr)
 
 
 @dataclass
@@ -198,23 +206,27 @@ class NeighborGrid:
         _counting_sort(cell_of, self.n_cells, order, cell_start)
         return cell_of, order, cell_start, _gather_rows(x, order)
 
-    def build(self, x: np.ndarray):
-        """Return (start, nbr, order): CSR neighbours of every particle (self excluded) and
-        the cell-sorted particle order (for reordering arrays to improve locality)."""
+    def build(self, x: np.ndarray, kind: np.ndarray | None = None):
+        """Return (start, nbr, order): CSR neighbours of every particle (self excluded; no
+        wall-wall pairs when ``kind`` is given) and the cell-sorted particle order (for
+        reordering arrays to improve locality)."""
         cell_of, order, cell_start, xs = self.sort(x)
-        start, nbr = self.csr(x, xs, order, cell_start, cell_of)
+        start, nbr = self.csr(x, xs, order, cell_start, cell_of, kind)
         return start, nbr, order
 
-    def csr(self, x, xs, order, cell_start, cell_of):
+    def csr(self, x, xs, order, cell_start, cell_of, kind=None):
         """(start, nbr) from a cell sort (:meth:`sort`); after the particles themselves were
-        reordered by cell, ``xs = x`` and ``order = arange(n)``."""
+        reordered by cell, ``xs = x`` and ``order = arange(n)``.  ``kind`` (in the order of x;
+        None: list every pair): pairs of two particles of non-zero kind (walls) are left out."""
         n = x.shape[0]
+        kind = np.zeros(n, dtype=np.int8) if kind is None else kind
         start = np.zeros(n + 1, dtype=np.int64)
         dummy = np.empty(0, dtype=np.int32)
-        _csr(x, xs, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of, True, start, dummy)
+        args = (x, xs, kind, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of)
+        _csr(*args, True, start, dummy)
         np.cumsum(start, out=start)
         nbr = np.empty(start[-1], dtype=np.int32)
-        _csr(x, xs, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of, False, start, nbr)
+        _csr(*args, False, start, nbr)
         return start, nbr
 
 
@@ -237,8 +249,9 @@ def permute_csr(start, nbr, inv, ids):
     return out_start, out
 
 
-def brute_force_pairs(x: np.ndarray, r_cut: float, box_len=None):
-    """All (i, j) with |x_i - x_j| < r_cut, i != j, by O(N^2) numpy; for tests."""
+def brute_force_pairs(x: np.ndarray, r_cut: float, box_len=None, kind=None):
+    """All (i, j) with |x_i - x_j| < r_cut, i != j (and not both of non-zero ``kind`` when
+    given), by O(N^2) numpy; for tests."""
     d = x[:, None, :] - x[None, :, :]
     if box_len is not None:
         bl = np.asarray(box_len, dtype=float)
@@ -246,4 +259,7 @@ def brute_force_pairs(x: np.ndarray, r_cut: float, box_len=None):
         d[..., per] -= bl[per] * np.floor(d[..., per] / bl[per] + 0.5)
     r2 = (d * d).sum(-1)
     np.fill_diagonal(r2, math.inf)
+    if kind is not None:
+        wall = np.asarray(kind) != 0
+        r2[np.ix_(wall, wall)] = math.inf
     return set(zip(*np.nonzero(r2 < r_cut * r_cut)))

@@ -396,13 +396,14 @@ Without cfg[F_WALLP] (scenes without pressure, e.g. Couette flow with c0 = 0, wh
 Tait inverse is undefined) only the ghost velocity is extrapolated; walls keep their p, rho."""
 
 CORRECTION = Pass("correction", correction_row, reads=("x", "m", "rho", "kind") + NEIGHBOURS, writes=("L",),
-                  over="all")
+                  over="fluid")
 """Kernel-gradient correction matrix (Bonet & Lok 1999): L_i = M_i^-1 with
 
     M_i = sum_j V_j grad_i W_ij (x) (x_j - x_i) = -sum_j V_j F_ij x_ij (x) x_ij,
 
 so that sum_j V_j (f_j - f_i) L_i grad_i W_ij is exact for every linear f.
-Particles whose M is singular (too few neighbours) keep L = I."""
+Particles whose M is singular (too few neighbours) keep L = I.  Fluid particles only: the force
+pass reads L_i of its fluid rows alone, and a wall's row lists no wall neighbours (sph.neighbors)."""
 
 DENSITY_RATE = Pass("density_rate", density_rate_row, reads=("x", "v", "rho", "m", "kind") + NEIGHBOURS,
                     writes=("drho",), over="fluid", flags=(F_DIM, F_KID, F_DELTA))

@@ -71,6 +71,20 @@ def test_one_device_read_per_step():
         assert max(d["plain"]) <= 1, d
 
 
+def test_device_neighbour_list_is_the_cpu_list_without_wall_wall_pairs():
+    """The list built on the device (cell sort and csr_row kernels) is the CPU's, row by row, with
+    the particles reordered by cell or not, and neither lists a wall-wall pair (no pass reads one)."""
+    pytest.importorskip("numba_cuda")
+    env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", NUMBA_NUM_THREADS="1", PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_neighbours.py")], capture_output=True, text=True,
+                       env=env, cwd=ROOT, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = [json.loads(line) for line in r.stdout.strip().splitlines()]
+    assert len(rows) == 2
+    for d in rows:
+        assert d["rows_equal"] and d["wall_wall"] == 0 and d["pairs_cuda"] < d["pairs_all"], d
+
+
 def test_restart_on_cuda_equals_uninterrupted():
     """A dam break (n_across = 6) stopped at step 2 and restarted on the CUDA backend (load_state onto the device
     arrays) ends bit for bit where the uninterrupted CUDA run ends, metrics identical

@@ -31,6 +31,23 @@ def test_equals_brute_force(dim, layout):
 
 
 @pytest.mark.parametrize("dim", [2, 3])
+def test_wall_wall_pairs_are_not_listed(dim):
+    """With kinds given, a wall row lists only its fluid neighbours, in the order of the full
+    list (so every sum over them is the same), and a fluid row is the full list's row."""
+    rng = np.random.default_rng(11 + dim)
+    x = rng.uniform(0, 1, (700, dim))
+    kind = (rng.uniform(size=x.shape[0]) < 0.5).astype(np.int8)
+    grid = NeighborGrid(np.zeros(dim), np.ones(dim), 0.15)
+    start, nbr, _ = grid.build(x, kind)
+    assert csr_pairs(start, nbr) == brute_force_pairs(x, 0.15, kind=kind)
+    full_start, full_nbr, _ = grid.build(x)
+    for i in range(x.shape[0]):
+        row, full = nbr[start[i]:start[i + 1]], full_nbr[full_start[i]:full_start[i + 1]]
+        expected = full[kind[full] == 0] if kind[i] else full
+        assert np.array_equal(row, expected), i
+
+
+@pytest.mark.parametrize("dim", [2, 3])
 def test_periodic_equals_brute_force(dim):
     rng = np.random.default_rng(3)
     x = rng.uniform(0, 1, (500, dim))
@@ -80,4 +97,4 @@ def test_reorder_by_cell_keeps_the_original_order_outside():
     assert np.all(np.diff(cell_of) >= 0) and np.array_equal(order, np.arange(a.pa.n))
     x_host = np.empty_like(a._x_built)
     x_host[ids] = a._x_built
-    assert csr_pairs(*a.neighbours) == brute_force_pairs(x_host, a.grid.r_cut)
+    assert csr_pairs(*a.neighbours) == brute_force_pairs(x_host, a.grid.r_cut, kind=a.pa.kind)
