@@ -3,9 +3,11 @@
 Cells are at least the kernel support wide, so the neighbours of a particle lie in
 its own cell and the 3^d around it: O(N) work for a bounded number density.
 Particles are bucketed by a stable counting sort (DualSPHysics-style "sorted by
-cell, scanned by cell range"); the CSR list is built in two passes, count then
-fill, so no capacity is guessed (JAX-MD would have to).  Each i writes only its
-own rows under prange, so the list is race-free and identical from run to run.
+cell, scanned by cell range").  On the CPU the CSR list is built in one distance pass:
+each row is filled at an offset bounded by the particles in its cell's stencil (exact,
+so no capacity is guessed; JAX-MD would have to), chunk by chunk, then packed.  On CUDA
+it is two passes, count then fill.  Each i writes only its own row under prange, so the
+list is race-free and identical from run to run, on both.
 
 Periodic axes use the minimum image; an axis is periodic when ``box_len[k] > 0``.
 
@@ -22,6 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit, prange
+
+
+CHUNK = 1 << 22  # rows' bounds per chunk of a CPU list build (a 16 MB scratch buffer)
 
 
 class ParticleOutsideGrid(ValueError):
@@ -100,12 +105,36 @@ def _stencil_coord(c, off, n, periodic):
 
 
 @njit(cache=True, inline="always")
-def csr_row(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr):
-    """Count (count_only: start[i + 1] = count) or fill the CSR row of particle i: every j != i
-    within sqrt(r2cut) in the 3^d cells around i's cell, except j with kind[j] != 0 when
-    kind[i] != 0 (wall-wall pairs; all zero kinds list every pair).  ``xs = x[order]`` holds
-    the positions in cell order, so the candidates of a cell are read from contiguous memory.
-    Scalars only (no per-particle allocation): the same row runs on the CPU and as a CUDA kernel."""
+def _scan_run(i, xi0, xi1, xi2, wall_i, s_lo, s_hi, xs, kind, box_len, r2cut, order, fill, pos, nbr, cnt):
+    """Test the candidates xs[s_lo:s_hi] (cell order) against particle i at (xi0, xi1, xi2); each
+    j within reach is counted and, when ``fill``, written at nbr[pos + cnt].  Returns the count."""
+    dim = xs.shape[1]
+    for s in range(s_lo, s_hi):
+        j = order[s]
+        if j == i or (wall_i and kind[j] != 0):
+            continue
+        d = minimum_image(xi0 - xs[s, 0], box_len[0])
+        r2 = d * d
+        d = minimum_image(xi1 - xs[s, 1], box_len[1])
+        r2 += d * d
+        if dim == 3:
+            d = minimum_image(xi2 - xs[s, 2], box_len[2])
+            r2 += d * d
+        if r2 < r2cut:
+            if fill:
+                nbr[pos + cnt] = j
+            cnt += 1
+    return cnt
+
+
+@njit(cache=True, inline="always")
+def csr_row_into(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, fill, pos, nbr):
+    """The neighbours of particle i: every j != i within sqrt(r2cut) in the 3^d cells around i's
+    cell, except j with kind[j] != 0 when kind[i] != 0 (wall-wall pairs; all zero kinds list every
+    pair), counted and, when ``fill``, written from nbr[pos] on.  Returns the count.  ``xs = x[order]``
+    holds the positions in cell order, so the candidates of a cell are read from contiguous memory;
+    on a closed axis 0 the (up to) three cells of a stencil row are one run of that memory.  Scalars
+    only (no per-particle allocation): the same row runs on the CPU and as a CUDA kernel."""
     dim = x.shape[1]
     n0 = ncell[0]
     n1 = ncell[1]
@@ -114,9 +143,13 @@ def csr_row(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, c
     c0 = c % n0
     c1 = (c // n0) % n1
     c2 = c // (n0 * n1) if dim == 3 else 0
-    cnt = 0
-    pos = start[i]
+    xi0, xi1 = x[i, 0], x[i, 1]
+    xi2 = x[i, 2] if dim == 3 else 0.0
     wall_i = kind[i] != 0
+    wrap0 = box_len[0] > 0.0
+    lo0 = max(c0 - 1, 0)
+    hi0 = min(c0 + 1, n0 - 1)
+    cnt = 0
     for o2 in range(3 if dim == 3 else 1):
         k2 = _stencil_coord(c2, o2 - 1, n2, box_len[2] > 0.0) if dim == 3 else 0
         if k2 < 0:
@@ -125,31 +158,93 @@ def csr_row(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, c
             k1 = _stencil_coord(c1, o1 - 1, n1, box_len[1] > 0.0)
             if k1 < 0:
                 continue
+            row = n0 * (k1 + n1 * k2)
+            if not wrap0:  # cells lo0..hi0 of this row are contiguous in cell order
+                cnt = _scan_run(i, xi0, xi1, xi2, wall_i, cell_start[row + lo0], cell_start[row + hi0 + 1], xs,
+                                kind, box_len, r2cut, order, fill, pos, nbr, cnt)
+                continue
             for o0 in range(3):
-                k0 = _stencil_coord(c0, o0 - 1, n0, box_len[0] > 0.0)
-                if k0 < 0:
-                    continue
-                cn = k0 + n0 * (k1 + n1 * k2)
-                for s in range(cell_start[cn], cell_start[cn + 1]):
-                    j = order[s]
-                    if j == i or (wall_i and kind[j] != 0):
-                        continue
-                    r2 = 0.0
-                    for k in range(dim):
-                        d = minimum_image(x[i, k] - xs[s, k], box_len[k])
-                        r2 += d * d
-                    if r2 < r2cut:
-                        if not count_only:
-                            nbr[pos + cnt] = j
-                        cnt += 1
+                k0 = _stencil_coord(c0, o0 - 1, n0, True)
+                cnt = _scan_run(i, xi0, xi1, xi2, wall_i, cell_start[row + k0], cell_start[row + k0 + 1], xs,
+                                kind, box_len, r2cut, order, fill, pos, nbr, cnt)
+    return cnt
+
+
+@njit(cache=True, inline="always")
+def csr_row(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, count_only, start, nbr):
+    """Count (count_only: start[i + 1] = count) or fill (from nbr[start[i]] on) the CSR row of
+    particle i (:func:`csr_row_into`): the two passes of the CUDA list build."""
+    cnt = csr_row_into(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, not count_only,
+                       start[i], nbr)
     if count_only:
         start[i + 1] = cnt
 
 
 @njit(cache=True, parallel=True)
-def _csr(x, xs, kind, ncell, box_len, r_cut, order, cell_start, cell_of, count_only, start, nbr):
-    for i in prange(x.shape[0]):
-        csr_row(i, x, xs, kind, ncell, box_len, r_cut * r_cut, order, cell_start, cell_of, count_only, start, nbr)
+def _cell_bounds(cell_start, ncell, box_len, dim):
+    """Particles in each cell's 3^d stencil: a bound on the row length of any particle in the cell."""
+    n0, n1 = ncell[0], ncell[1]
+    n2 = ncell[2] if dim == 3 else 1
+    out = np.empty(n0 * n1 * n2, dtype=np.int64)
+    for c in prange(out.shape[0]):
+        c0, c1, c2 = c % n0, (c // n0) % n1, c // (n0 * n1)
+        b = 0
+        for o2 in range(3 if dim == 3 else 1):
+            k2 = _stencil_coord(c2, o2 - 1, n2, box_len[2] > 0.0) if dim == 3 else 0
+            if k2 < 0:
+                continue
+            for o1 in range(3):
+                k1 = _stencil_coord(c1, o1 - 1, n1, box_len[1] > 0.0)
+                if k1 < 0:
+                    continue
+                for o0 in range(3):
+                    k0 = _stencil_coord(c0, o0 - 1, n0, box_len[0] > 0.0)
+                    if k0 >= 0:
+                        cn = k0 + n0 * (k1 + n1 * k2)
+                        b += cell_start[cn + 1] - cell_start[cn]
+        out[c] = b
+    return out
+
+
+@njit(cache=True, parallel=True)
+def _csr(x, xs, kind, ncell, box_len, r_cut, order, cell_start, cell_of, start, size_hint, chunk):
+    """The CSR list in one distance pass: rows are taken in chunks whose bounds (:func:`_cell_bounds`)
+    sum to at most ``chunk`` entries; a chunk's rows are filled in parallel into a scratch buffer at
+    those bounds' offsets, then packed into the list (grown when ``size_hint`` falls short).
+    Returns (nbr buffer, number of pairs); start[1:] is filled with the row ends."""
+    n, dim = x.shape
+    r2cut = r_cut * r_cut
+    bound = _cell_bounds(cell_start, ncell, box_len, dim)
+    nbr = np.empty(max(size_hint, 1), dtype=np.int32)
+    scratch = np.empty(chunk, dtype=np.int32)
+    loc = np.empty(n + 1, dtype=np.int64)
+    start[0] = 0
+    i0 = 0
+    while i0 < n:
+        i1 = i0
+        loc[i0] = 0
+        while i1 < n and (i1 == i0 or loc[i1] + bound[cell_of[i1]] <= chunk):
+            loc[i1 + 1] = loc[i1] + bound[cell_of[i1]]
+            i1 += 1
+        if loc[i1] > scratch.shape[0]:  # one row longer than a chunk
+            scratch = np.empty(loc[i1], dtype=np.int32)
+        for i in prange(i0, i1):
+            start[i + 1] = csr_row_into(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, True,
+                                        loc[i], scratch)
+        for i in range(i0, i1):
+            start[i + 1] += start[i]
+        if start[i1] > nbr.shape[0]:
+            grown = np.empty(start[i1] + start[i1] // 4, dtype=np.int32)
+            for q in range(start[i0]):  # (a slice assignment here trips Numba's parallel size check)
+                grown[q] = nbr[q]
+            nbr = grown
+        for i in prange(i0, i1):
+            p = start[i]
+            for q in range(loc[i], loc[i] + start[i + 1] - p):
+                nbr[p] = scratch[q]
+                p += 1
+        i0 = i1
+    return nbr, start[n]
 
 
 @dataclass
@@ -186,6 +281,7 @@ class NeighborGrid:
         self.box_len = np.where(np.array(self.periodic), length, 0.0)
         self.n_cells = int(np.prod(ncell))
         self.dim = dim
+        self._pairs = 0  # pairs of the last list built (sizes the next one's buffer)
 
     def check_inside(self, x: np.ndarray) -> None:
         i = first_outside(x, self.lo, self.hi)
@@ -220,14 +316,13 @@ class NeighborGrid:
         None: list every pair): pairs of two particles of non-zero kind (walls) are left out."""
         n = x.shape[0]
         kind = np.zeros(n, dtype=np.int8) if kind is None else kind
-        start = np.zeros(n + 1, dtype=np.int64)
-        dummy = np.empty(0, dtype=np.int32)
-        args = (x, xs, kind, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of)
-        _csr(*args, True, start, dummy)
-        np.cumsum(start, out=start)
-        nbr = np.empty(start[-1], dtype=np.int32)
-        _csr(*args, False, start, nbr)
-        return start, nbr
+        start = np.empty(n + 1, dtype=np.int64)
+        # the buffer: the last list's size and a little more (the flow changes it slowly)
+        hint = self._pairs + self._pairs // 16 if self._pairs else 32 * n
+        nbr, n_pairs = _csr(x, xs, kind, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of, start,
+                            hint, CHUNK)
+        self._pairs = int(n_pairs)
+        return start, nbr[:n_pairs]
 
 
 @njit(cache=True)

@@ -47,6 +47,22 @@ def test_wall_wall_pairs_are_not_listed(dim):
         assert np.array_equal(row, expected), i
 
 
+@pytest.mark.parametrize("chunk", [1, 97])
+def test_chunked_build_with_a_short_buffer_equals_brute_force(monkeypatch, chunk):
+    """The one-pass CPU build in chunks smaller than a row's bound (one row a chunk) or than a few
+    rows', into a buffer that must grow: still every pair, each row in order; periodic x."""
+    import sph.neighbors as nb
+
+    monkeypatch.setattr(nb, "CHUNK", chunk)
+    rng = np.random.default_rng(5)
+    x = rng.uniform(0, 1, (400, 2))
+    grid = NeighborGrid(np.zeros(2), np.ones(2), 0.2, (True, False))
+    grid._pairs = 10  # the next buffer far too short
+    start, nbr, _ = grid.build(x)
+    assert csr_pairs(start, nbr) == brute_force_pairs(x, 0.2, np.array([1.0, 0.0]))
+    assert all(np.all(np.diff(nbr[start[i]:start[i + 1]]) != 0) for i in range(x.shape[0]))
+
+
 @pytest.mark.parametrize("dim", [2, 3])
 def test_periodic_equals_brute_force(dim):
     rng = np.random.default_rng(3)
