@@ -28,7 +28,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .integrate import check_state, fluid_extrema, max_displacement
+from .integrate import step_reductions
 from .neighbors import permute_csr
 
 
@@ -185,15 +185,14 @@ class CpuBackend:
             self._working(("x", "v", "acc", "kind", "rho", "H"))
             sim, a = self.sim, self._a
             x, v, kind = a["x"], a["v"], a["kind"]
-            vmax, amax = fluid_extrema(v, a["acc"], kind) if sim.ph.move else (0.0, 0.0)
-            disp = max_displacement(x, sim._x_built, sim.grid.box_len) if sim._x_built is not None else np.inf
-            ph = sim.ph
-            bad = int(check_state(x, v, a["rho"], a["H"], kind, sim.grid.lo, sim.grid.hi,
-                                  ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol,
-                                  ph.v_limit)[1])
+            ph, built = sim.ph, sim._x_built
+            v2, a2, d2, bad = step_reductions(x, v, a["acc"], a["rho"], a["H"], kind, x if built is None else built,
+                                              sim.grid.box_len, sim.grid.lo, sim.grid.hi,
+                                              ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol,
+                                              ph.v_limit, ph.move)
             wall = self._idx["wall"]
             w2 = float(np.einsum("ij,ij->i", v[wall], v[wall]).max()) if sim.any_moving_walls and wall.size else 0.0
-            self._reduced = (vmax * vmax, amax * amax, disp * disp, bad if bad >= 0 else self.n, w2)
+            self._reduced = (v2, a2, d2 if built is not None else np.inf, int(bad), w2)
         return self._reduced
 
     def extrema(self) -> tuple[float, float]:

@@ -259,6 +259,33 @@ def check_state(x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit):
     return 0, -1
 
 
+@njit(cache=True, parallel=True)
+def step_reductions(x, v, acc, rho, H, kind, x_ref, box_len, lo, hi, rho0, rho_tol, v_limit, moving):
+    """The reductions a step reads, in one parallel pass instead of three (:func:`fluid_extrema`,
+    :func:`max_displacement`, :func:`check_state`: at a few thousand particles each parallel loop's
+    launch costs as much as its work): (max |v|^2, max |a|^2 over fluid, 0 when not ``moving``;
+    max |x - x_ref|^2; the first failing particle, n when none)."""
+    n = x.shape[0]
+    part = np.zeros((N_CHUNKS, 3))
+    first = np.full(N_CHUNKS, n, dtype=np.int64)
+    for c in prange(N_CHUNKS):
+        vmax2 = amax2 = dmax2 = 0.0
+        bad = n
+        for i in range(c * n // N_CHUNKS, (c + 1) * n // N_CHUNKS):
+            if moving:
+                s, t = speed2_accel2_row(i, v, acc, kind)
+                vmax2 = max(vmax2, s)
+                amax2 = max(amax2, t)
+            dmax2 = max(dmax2, displacement2_row(i, x, x_ref, box_len))
+            if bad == n and check_row(i, x, v, rho, H, kind, lo, hi, rho0, rho_tol, v_limit) != 0:
+                bad = i
+        part[c, 0] = vmax2
+        part[c, 1] = amax2
+        part[c, 2] = dmax2
+        first[c] = bad
+    return part[:, 0].max(), part[:, 1].max(), part[:, 2].max(), first.min()
+
+
 CHECK_REASONS = {1: "non-finite value", 2: "density beyond bound", 3: "particle left the domain",
                  4: "speed beyond bound"}
 
