@@ -10,9 +10,10 @@ front must follow the 2D one: within 5 % at the same a and dx (``front_rel_diff_
 mean of |Z_3D / Z_2D - 1| over 0 < T <= 2.5, the 2D run made at the same a, dx and physics
 when ``compare_2d`` is on).  Against the experiments it is judged like the 2D case.
 
-Cost (the default, n_across = 12, dx = a/12): 3 456 fluid and 23 868 particles in all, 2 050
-steps to T = 3, about 100 s on one core (NUMBA_NUM_THREADS=1); the 2D comparison adds 1 s.  The
-quick spacing a/6 (6 264 particles, 13 s) is too coarse for a leak-free floor: the surge
+Cost (the default, n_across = 12, dx = a/12): 3 456 fluid and 23 868 particles in all, 706
+steps to T = 3 at KDK's cfl 0.75 (2 050 at the former 0.25), 90 s on one loaded core
+(NUMBA_NUM_THREADS=1); the 2D comparison adds 2 s.  The quick spacing a/6 (6 264 particles,
+360 steps, 3 s) is too coarse for a leak-free floor: the surge
 tongue is one or two particles thick there and sinks up to 0.06 dx into the floor (0.005 dx at
 a/8, none at a/12), which the quick bound reports rather than hides.
 """
@@ -46,6 +47,11 @@ class Config(DamBreakConfig):
                              help="also run the 2D case at the same a, dx and physics (front_rel_diff_2d)")
 
     dim: ClassVar[int] = 3
+    #: cfl = 0: the 2D case's measured margins (KDK 0.75, PEC 0.35).  c_factor and alpha stay at 20
+    #: and 0.01: at a/12 the 2D choice (c_factor 10, alpha 0.02) sank the surge tongue 0.06-0.08 dx
+    #: into the floor (at cfl 0.25 and 0.75 alike), against the no-penetration bound; c_factor 20
+    #: at cfl 0.75 left every error as at cfl 0.25 to 1e-4 with 2.9x fewer steps (benchmarks/README.md)
+    CFL_AUTO: ClassVar[dict] = {"kdk": 0.75, "pec": 0.35}
 
     def resolved(self):
         r = super().resolved()
