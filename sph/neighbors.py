@@ -180,41 +180,35 @@ def csr_row(i, x, xs, kind, ncell, box_len, r2cut, order, cell_start, cell_of, c
         start[i + 1] = cnt
 
 
-@njit(cache=True, parallel=True)
-def _cell_bounds(cell_start, ncell, box_len, dim):
-    """Particles in each cell's 3^d stencil: a bound on the row length of any particle in the cell."""
-    n0, n1 = ncell[0], ncell[1]
-    n2 = ncell[2] if dim == 3 else 1
-    out = np.empty(n0 * n1 * n2, dtype=np.int64)
-    for c in prange(out.shape[0]):
-        c0, c1, c2 = c % n0, (c // n0) % n1, c // (n0 * n1)
-        b = 0
-        for o2 in range(3 if dim == 3 else 1):
-            k2 = _stencil_coord(c2, o2 - 1, n2, box_len[2] > 0.0) if dim == 3 else 0
-            if k2 < 0:
-                continue
-            for o1 in range(3):
-                k1 = _stencil_coord(c1, o1 - 1, n1, box_len[1] > 0.0)
-                if k1 < 0:
-                    continue
-                for o0 in range(3):
-                    k0 = _stencil_coord(c0, o0 - 1, n0, box_len[0] > 0.0)
-                    if k0 >= 0:
-                        cn = k0 + n0 * (k1 + n1 * k2)
-                        b += cell_start[cn + 1] - cell_start[cn]
-        out[c] = b
-    return out
+def cell_bounds(cell_start, ncell, periodic) -> np.ndarray:
+    """Particles in each cell's 3^d stencil (a bound on the row length of any particle in the
+    cell): the cell counts summed over a box of 3 cells along each axis in turn, wrapped on a
+    periodic axis, zero-padded on a closed one."""
+    dim = len(ncell)
+    b = np.diff(cell_start).reshape(tuple(int(n) for n in ncell[::-1]))  # axes (2,) 1, 0: c0 fastest
+    for k in range(dim):
+        ax = dim - 1 - k
+        if periodic[k]:
+            b = b + np.roll(b, 1, axis=ax) + np.roll(b, -1, axis=ax)
+        else:
+            s = b.copy()
+            lo = [slice(None)] * dim
+            hi = [slice(None)] * dim
+            lo[ax], hi[ax] = slice(1, None), slice(None, -1)
+            s[tuple(lo)] += b[tuple(hi)]
+            s[tuple(hi)] += b[tuple(lo)]
+            b = s
+    return b.ravel()
 
 
 @njit(cache=True, parallel=True)
-def _csr(x, xs, kind, ncell, box_len, r_cut, order, cell_start, cell_of, start, size_hint, chunk):
-    """The CSR list in one distance pass: rows are taken in chunks whose bounds (:func:`_cell_bounds`)
+def _csr(x, xs, kind, ncell, box_len, r_cut, order, cell_start, cell_of, bound, start, size_hint, chunk):
+    """The CSR list in one distance pass: rows are taken in chunks whose bounds (:func:`cell_bounds`)
     sum to at most ``chunk`` entries; a chunk's rows are filled in parallel into a scratch buffer at
     those bounds' offsets, then packed into the list (grown when ``size_hint`` falls short).
     Returns (nbr buffer, number of pairs); start[1:] is filled with the row ends."""
     n, dim = x.shape
     r2cut = r_cut * r_cut
-    bound = _cell_bounds(cell_start, ncell, box_len, dim)
     nbr = np.empty(max(size_hint, 1), dtype=np.int32)
     scratch = np.empty(chunk, dtype=np.int32)
     loc = np.empty(n + 1, dtype=np.int64)
@@ -319,8 +313,9 @@ class NeighborGrid:
         start = np.empty(n + 1, dtype=np.int64)
         # the buffer: the last list's size and a little more (the flow changes it slowly)
         hint = self._pairs + self._pairs // 16 if self._pairs else 32 * n
-        nbr, n_pairs = _csr(x, xs, kind, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of, start,
-                            hint, CHUNK)
+        bound = cell_bounds(cell_start, self.ncell, self.periodic)
+        nbr, n_pairs = _csr(x, xs, kind, self.ncell, self.box_len, self.r_cut, order, cell_start, cell_of, bound,
+                            start, hint, CHUNK)
         self._pairs = int(n_pairs)
         return start, nbr[:n_pairs]
 

@@ -47,6 +47,28 @@ def test_wall_wall_pairs_are_not_listed(dim):
         assert np.array_equal(row, expected), i
 
 
+@pytest.mark.parametrize("dim, periodic", [(2, ()), (2, (True, False)), (3, (False, True, False)), (3, ())])
+def test_cell_bounds_count_each_cells_stencil(dim, periodic):
+    """The bound a one-pass build writes each row within: the particles of the 3^d cells around
+    a cell (wrapped on a periodic axis), counted here cell by cell from the particles' cells."""
+    from sph.neighbors import cell_bounds
+
+    rng = np.random.default_rng(dim + len(periodic))
+    x = rng.uniform(0, 1, (300, dim))
+    grid = NeighborGrid(np.zeros(dim), np.ones(dim), 0.24, periodic)
+    cell_of, _, cell_start, _ = grid.sort(x)
+    n = grid.ncell
+    coords = np.stack(np.unravel_index(cell_of, tuple(n[::-1]))[::-1], axis=1)  # (c0, c1, c2) of each particle
+    got = cell_bounds(cell_start, n, grid.periodic)
+    for c in range(grid.n_cells):
+        cc = np.array(np.unravel_index(c, tuple(n[::-1]))[::-1])
+        d = np.abs(coords - cc)
+        for k in range(dim):
+            if grid.periodic[k]:
+                d[:, k] = np.minimum(d[:, k], n[k] - d[:, k])
+        assert got[c] == int(np.all(d <= 1, axis=1).sum()), c
+
+
 @pytest.mark.parametrize("chunk", [1, 97])
 def test_chunked_build_with_a_short_buffer_equals_brute_force(monkeypatch, chunk):
     """The one-pass CPU build in chunks smaller than a row's bound (one row a chunk) or than a few
