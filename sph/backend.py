@@ -159,6 +159,7 @@ class CpuBackend:
         self._idx = dict(sim.index)
         self._img0 = {k: self._a[k].copy() for k in INDEX_VALUED if k in self._a}
         self._nbr_host = None
+        self._loops = {}  # id(pass) -> (pass, its compiled loop, its argument names): a launch's Python kept short
 
     def arrays(self) -> dict:
         return self._a
@@ -177,7 +178,11 @@ class CpuBackend:
         if self._host_order:
             self._working(p.args)
             self._working([self._by_id[id(v)] for v in kw.values() if id(v) in self._by_id])
-        cpu_loop(p, sim.cfg)(self._idx[p.over if idx is None else idx], *pass_args(p, self._a, kw))
+        got = self._loops.get(id(p))
+        if got is None:  # (p kept in the entry: its id is never reused while the entry lives)
+            got = self._loops[id(p)] = (p, cpu_loop(p, sim.cfg), p.args)
+        a = self._a
+        got[1](self._idx[p.over if idx is None else idx], *[kw[n] if n in kw else a[n] for n in got[2]])
         self._reduced = None
 
     def reduce(self) -> tuple:
