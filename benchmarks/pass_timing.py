@@ -16,7 +16,7 @@ scalar multiply-add rate, so "how close" is a ratio of two measurements on this 
 
 The listed pairs are also split by the kinds of the row and the neighbour (fluid-fluid,
 fluid-wall, wall-fluid, wall-wall): the wall pass only needs wall rows' fluid neighbours, so
-wall-wall entries are work and memory spent on nothing.
+wall-wall entries are no longer listed (0; benchmarks/wall_pairs.py times the list with them).
 """
 from __future__ import annotations
 
