@@ -16,7 +16,7 @@ scalar multiply-add rate, so "how close" is a ratio of two measurements on this 
 
 The listed pairs are also split by the kinds of the row and the neighbour (fluid-fluid,
 fluid-wall, wall-fluid, wall-wall): the wall pass only needs wall rows' fluid neighbours, so
-wall-wall entries are work and memory spent on nothing.
+wall-wall entries are no longer listed (0; benchmarks/wall_pairs.py times the list with them).
 """
 from __future__ import annotations
 
@@ -134,7 +134,7 @@ def main() -> int:
                                ph.rho0, ph.rho_tol, ph.v_limit, repeat=r),
         "fluid_extrema": best_ms(fluid_extrema, A["v"], A["acc"], A["kind"], repeat=r),
         "max_displacement": best_ms(max_displacement, A["x"], sim._x_built, A["box_len"], repeat=r),
-        "neighbour_build": best_ms(sim.grid.build, A["x"], repeat=max(3, r // 5)),
+        "neighbour_build": best_ms(sim.grid.build, A["x"], A["kind"], repeat=max(3, r // 5)),
     })
     n_fluid = int(sim.pa.fluid.sum())
     print(f"{a.case}, {sim.pa.n} particles ({n_fluid} fluid), {numba.get_num_threads()} threads, {a.integrator}: "

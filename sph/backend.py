@@ -28,7 +28,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .integrate import check_state, fluid_extrema, max_displacement
+from .integrate import step_reductions
 from .neighbors import permute_csr
 
 
@@ -145,6 +145,7 @@ class CpuBackend:
     back into the working order first (so partial views are never mixed)."""
 
     name = "cpu"
+    wall_pairs = False  # list wall-wall pairs too (no pass reads them; benchmarks/wall_pairs.py times both)
 
     def __init__(self, sim):
         self.sim = sim
@@ -158,6 +159,7 @@ class CpuBackend:
         self._idx = dict(sim.index)
         self._img0 = {k: self._a[k].copy() for k in INDEX_VALUED if k in self._a}
         self._nbr_host = None
+        self._loops = {}  # id(pass) -> (pass, its compiled loop, its argument names): a launch's Python kept short
 
     def arrays(self) -> dict:
         return self._a
@@ -176,7 +178,11 @@ class CpuBackend:
         if self._host_order:
             self._working(p.args)
             self._working([self._by_id[id(v)] for v in kw.values() if id(v) in self._by_id])
-        cpu_loop(p, sim.cfg)(self._idx[p.over if idx is None else idx], *pass_args(p, self._a, kw))
+        got = self._loops.get(id(p))
+        if got is None:  # (p kept in the entry: its id is never reused while the entry lives)
+            got = self._loops[id(p)] = (p, cpu_loop(p, sim.cfg), p.args)
+        a = self._a
+        got[1](self._idx[p.over if idx is None else idx], *[kw[n] if n in kw else a[n] for n in got[2]])
         self._reduced = None
 
     def reduce(self) -> tuple:
@@ -184,15 +190,14 @@ class CpuBackend:
             self._working(("x", "v", "acc", "kind", "rho", "H"))
             sim, a = self.sim, self._a
             x, v, kind = a["x"], a["v"], a["kind"]
-            vmax, amax = fluid_extrema(v, a["acc"], kind) if sim.ph.move else (0.0, 0.0)
-            disp = max_displacement(x, sim._x_built, sim.grid.box_len) if sim._x_built is not None else np.inf
-            ph = sim.ph
-            bad = int(check_state(x, v, a["rho"], a["H"], kind, sim.grid.lo, sim.grid.hi,
-                                  ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol,
-                                  ph.v_limit)[1])
+            ph, built = sim.ph, sim._x_built
+            v2, a2, d2, bad = step_reductions(x, v, a["acc"], a["rho"], a["H"], kind, x if built is None else built,
+                                              sim.grid.box_len, sim.grid.lo, sim.grid.hi,
+                                              ph.rho0 if (ph.move and ph.density != "fixed") else 0.0, ph.rho_tol,
+                                              ph.v_limit, ph.move)
             wall = self._idx["wall"]
             w2 = float(np.einsum("ij,ij->i", v[wall], v[wall]).max()) if sim.any_moving_walls and wall.size else 0.0
-            self._reduced = (vmax * vmax, amax * amax, disp * disp, bad if bad >= 0 else self.n, w2)
+            self._reduced = (v2, a2, d2 if built is not None else np.inf, int(bad), w2)
         return self._reduced
 
     def extrema(self) -> tuple[float, float]:
@@ -236,9 +241,10 @@ class CpuBackend:
             for k, v in self._img0.items():
                 a[k][...] = inv[v]
             x = a["x"]
-            start, nbr = g.csr(x, x, np.arange(x.shape[0], dtype=np.int64), cell_start, cell_of[order])
+            start, nbr = g.csr(x, x, np.arange(x.shape[0], dtype=np.int64), cell_start, cell_of[order],
+                               None if self.wall_pairs else a["kind"])
         else:
-            start, nbr, _ = g.build(a["x"])
+            start, nbr, _ = g.build(a["x"], None if self.wall_pairs else a["kind"])
         a["start"], a["nbr"] = start, nbr
         sim._x_built = a["x"].copy()
         self._reduced = None

@@ -31,6 +31,61 @@ def test_equals_brute_force(dim, layout):
 
 
 @pytest.mark.parametrize("dim", [2, 3])
+def test_wall_wall_pairs_are_not_listed(dim):
+    """With kinds given, a wall row lists only its fluid neighbours, in the order of the full
+    list (so every sum over them is the same), and a fluid row is the full list's row."""
+    rng = np.random.default_rng(11 + dim)
+    x = rng.uniform(0, 1, (700, dim))
+    kind = (rng.uniform(size=x.shape[0]) < 0.5).astype(np.int8)
+    grid = NeighborGrid(np.zeros(dim), np.ones(dim), 0.15)
+    start, nbr, _ = grid.build(x, kind)
+    assert csr_pairs(start, nbr) == brute_force_pairs(x, 0.15, kind=kind)
+    full_start, full_nbr, _ = grid.build(x)
+    for i in range(x.shape[0]):
+        row, full = nbr[start[i]:start[i + 1]], full_nbr[full_start[i]:full_start[i + 1]]
+        expected = full[kind[full] == 0] if kind[i] else full
+        assert np.array_equal(row, expected), i
+
+
+@pytest.mark.parametrize("dim, periodic", [(2, ()), (2, (True, False)), (3, (False, True, False)), (3, ())])
+def test_cell_bounds_count_each_cells_stencil(dim, periodic):
+    """The bound a one-pass build writes each row within: the particles of the 3^d cells around
+    a cell (wrapped on a periodic axis), counted here cell by cell from the particles' cells."""
+    from sph.neighbors import cell_bounds
+
+    rng = np.random.default_rng(dim + len(periodic))
+    x = rng.uniform(0, 1, (300, dim))
+    grid = NeighborGrid(np.zeros(dim), np.ones(dim), 0.24, periodic)
+    cell_of, _, cell_start, _ = grid.sort(x)
+    n = grid.ncell
+    coords = np.stack(np.unravel_index(cell_of, tuple(n[::-1]))[::-1], axis=1)  # (c0, c1, c2) of each particle
+    got = cell_bounds(cell_start, n, grid.periodic)
+    for c in range(grid.n_cells):
+        cc = np.array(np.unravel_index(c, tuple(n[::-1]))[::-1])
+        d = np.abs(coords - cc)
+        for k in range(dim):
+            if grid.periodic[k]:
+                d[:, k] = np.minimum(d[:, k], n[k] - d[:, k])
+        assert got[c] == int(np.all(d <= 1, axis=1).sum()), c
+
+
+@pytest.mark.parametrize("chunk", [1, 97])
+def test_chunked_build_with_a_short_buffer_equals_brute_force(monkeypatch, chunk):
+    """The one-pass CPU build in chunks smaller than a row's bound (one row a chunk) or than a few
+    rows', into a buffer that must grow: still every pair, each row in order; periodic x."""
+    import sph.neighbors as nb
+
+    monkeypatch.setattr(nb, "CHUNK", chunk)
+    rng = np.random.default_rng(5)
+    x = rng.uniform(0, 1, (400, 2))
+    grid = NeighborGrid(np.zeros(2), np.ones(2), 0.2, (True, False))
+    grid._pairs = 10  # the next buffer far too short
+    start, nbr, _ = grid.build(x)
+    assert csr_pairs(start, nbr) == brute_force_pairs(x, 0.2, np.array([1.0, 0.0]))
+    assert all(np.all(np.diff(nbr[start[i]:start[i + 1]]) != 0) for i in range(x.shape[0]))
+
+
+@pytest.mark.parametrize("dim", [2, 3])
 def test_periodic_equals_brute_force(dim):
     rng = np.random.default_rng(3)
     x = rng.uniform(0, 1, (500, dim))
@@ -80,4 +135,4 @@ def test_reorder_by_cell_keeps_the_original_order_outside():
     assert np.all(np.diff(cell_of) >= 0) and np.array_equal(order, np.arange(a.pa.n))
     x_host = np.empty_like(a._x_built)
     x_host[ids] = a._x_built
-    assert csr_pairs(*a.neighbours) == brute_force_pairs(x_host, a.grid.r_cut)
+    assert csr_pairs(*a.neighbours) == brute_force_pairs(x_host, a.grid.r_cut, kind=a.pa.kind)
