@@ -678,7 +678,8 @@ class Probe:
         vol0 = sim.pa.m[self.fluid] / cfg.rho0
         self.over = Overtopping(vol0, *spec.crest) if spec.crest else None
         self.z_top = float(spec.bed[-1, 1])
-        self.memo = {"z_shore": None}   # the contact line at rest (a dict: checkpointed with the rows)
+        # the contact line and the tongue tip at rest (a dict: checkpointed with the rows)
+        self.memo = {"z_shore": None, "z_tip": None}
         near_bed = ~self.fluid & ~sc.paddle
         # the bed and end wall never move: sorted once (the paddle's particles are left out)
         self.wall = SortedCloud(sim.pa.x[near_bed], sim.pa.m[near_bed] / sim.pa.rho[near_bed])
@@ -706,7 +707,12 @@ class Probe:
                 self.memo["z_shore"] = zc
             out["shore_x"], out["runup"] = xc, zc - self.memo["z_shore"]
             xt, zt = tongue_tip(x, spec.bed, *spec.beach, h, dx)
-            out["tip_x"], out["runup_tip"] = xt, zt - self.level
+            if self.memo.get("z_tip") is None:
+                # the tip at rest lies below the still-water level too (the last particle on the bed is
+                # dx/2 or more clear of the outline, and the beach rises 1:cot over its half spacing):
+                # like the contact line, the tip's run-up is measured from its rest position
+                self.memo["z_tip"] = zt
+            out["tip_x"], out["runup_tip"] = xt, zt - self.memo["z_tip"]
         if self.over is not None:
             out["overtopped_volume"], out["landed_volume"] = self.over(x)
         paddle = self.sc.paddle

@@ -22,8 +22,10 @@ Run-up, two readers (both in shoreline.csv): ``runup_over_d``, the colour-functi
 (cases/_flume.contact_line) from its rest position (the particles' water ends about a spacing below the
 still-water shoreline), and ``runup_tip_over_d``, the tip of the tongue (cases/_flume.tongue_tip: the
 furthest bed particle the water reaches through particles within the kernel support of each other,
-half a spacing on) above the still-water level, uncorrected.  They bracket the discretisation's
-reading: the rest offset (0.067 d at dx = 0.01) is most of their gap.  The lab's 0.55 (the issue's)
+half a spacing on), also from its rest position (until 2026-12-15 session 3 it was read from the
+still-water level, where it stands 0.067 d (dx = 0.01) to 0.099 d (dx = 0.02, d = 0.2 m) lower at rest).
+On still water both read zero but for the free-slip shoreline's creep (0.02 d by t/T = 3 at dx = 0.02,
+tests/test_flume.py; about 0.045 d after 6 T, then still).  The lab's 0.55 (the issue's)
 is a maximum; its profiles show the tongue at x/d = -6.1 (R/d 0.31) at t/T = 30, their last time.
 
 Walls are free-slip by default (``wall_slip``; cases/_flume's docstring): the no-slip walls' artificial

@@ -268,6 +268,23 @@ def test_solitary_beach_quick_short():
     assert set(prof.t_over_T) == {5.0, 10.0, 15.0}
 
 
+STILL_T_OVER_T = 3.0   # the wave (crest 15 d offshore of the shoreline) is still far from the beach
+
+
+def test_runup_readers_read_zero_on_still_water():
+    """Both run-up readers (the colour contact line and the tongue tip) read zero while the water at the
+    beach is still, at a depth and H/d the defaults were not tuned to (d = 0.2 m, H/d = 0.15, the quick
+    spacing): each is measured from its own rest position (the particles' water ends about a spacing
+    below the still-water shoreline).  Bound: thresholds.toml, solitary-beach[still water]."""
+    cfg = dataclasses.replace(sb.Config.quick(), H_over_d=0.15, depth=0.2)
+    r = sb.run(dataclasses.replace(cfg, t_end=STILL_T_OVER_T * cfg.T), progress=False)
+    assert r.status == "ok", r.reason
+    shore = r.series["shoreline.csv"]
+    assert shore.t_over_T.iloc[-1] == pytest.approx(STILL_T_OVER_T)
+    assert_bounds(f"{sb.NAME}[still water]", {"still_runup_over_d": float(shore.runup_over_d.abs().max()),
+                                              "still_runup_tip_over_d": float(shore.runup_tip_over_d.abs().max())})
+
+
 def test_composite_beach_quick_stroke():
     """The quick configuration through the paddle's stroke (run start + 3.5 s, past the peak paddle speed
     at + 3.25 s; the wave itself reaches G4A about 7 s later, in the slow test above): the gauge columns
