@@ -293,7 +293,7 @@ class FlumeSpec:
 
     ``bed``: the ground outline without the flat run behind it (x non-decreasing; the last vertex
     is the foot of the end wall); ``x_paddle``: the paddle's rest face; ``wave``: a wave maker
-    (None: a fixed end wall at x_paddle) ; ``solitary``: (H, x_crest) of an initial solitary wave;
+    (None: a fixed end wall at x_paddle) ; ``solitary``: (H, x_crest) of an initial solitary wave, ``solitary_velocity`` its velocity (:func:`initial_solitary`);
     ``gauges``: name -> x; ``wall_x``: the face whose run-up is measured (None: none);
     ``beach``: (x_lo, x_hi) where the wet contact line is tracked (None: none);
     ``wall_window``: the x range read for the wall run-up; ``crest``: (x_face, x_back) of a sea wall whose overtopping is counted (None: none);
@@ -305,6 +305,7 @@ class FlumeSpec:
     x_paddle: float = 0.0
     wave: object = None
     solitary: tuple = None
+    solitary_velocity: str = "long-wave"   # the initial wave's velocity: "long-wave" or "solitary"
     gauges: dict = field(default_factory=dict)
     wall_x: float = None
     wall_window: tuple = None   # (x_lo, x_hi) of the wall run-up's window; None = 2 dx seaward of wall_x
@@ -361,9 +362,13 @@ def fluid_lattice(spec: FlumeSpec, dx: float) -> tuple[np.ndarray, float]:
 
 def initial_solitary(pts: np.ndarray, spec: FlumeSpec, dz: float, g: float):
     """Stretch each column to the surface level + eta (eta = H sech^2(k (x - x_crest)), Goring's k)
-    and give it the long-wave velocity u = eta sqrt(g/d) toward +x and w = -(z - z_b) du/dx
-    (continuity over the column).  Returns (positions, velocities, column stretch factor)."""
-    from reference.solitary import long_wave_velocity, wave_number
+    and give it a depth-uniform u toward +x and w = -(z - z_b) du/dx (continuity over the column):
+    ``spec.solitary_velocity`` "long-wave", u = eta sqrt(g/d) (BP4's prescription, for the shallow-water
+    equations), or "solitary", u = c eta / (d + eta) (:func:`reference.solitary.solitary_velocity`, the
+    permanent form's mass flux).  Measured (2026-12-15, flat bed, H/d = 0.3, d/dx = 15): the long-wave
+    velocity's excess momentum lifts the crest to 1.085 H within 2 d, the solitary one keeps 1.004 H.
+    Returns (positions, velocities, column stretch factor)."""
+    from reference.solitary import long_wave_velocity, solitary_velocity, wave_number
 
     H, xc = spec.solitary
     d = spec.depth
@@ -374,8 +379,12 @@ def initial_solitary(pts: np.ndarray, spec: FlumeSpec, dz: float, g: float):
     col = np.maximum(spec.level - zb, 1e-12)
     stretch = 1.0 + eta / col
     z = zb + (pts[:, 1] - zb) * stretch
-    u = long_wave_velocity(eta, d, g)
-    dudx = -2.0 * k * np.tanh(k * (x - xc)) * u
+    if spec.solitary_velocity == "solitary":
+        u = solitary_velocity(eta, H, d, g)
+        dudx = -2.0 * k * np.tanh(k * (x - xc)) * u * d / (d + eta)   # d/dx of c eta/(d + eta)
+    else:
+        u = long_wave_velocity(eta, d, g)
+        dudx = -2.0 * k * np.tanh(k * (x - xc)) * u
     v = np.zeros_like(pts)
     v[:, 0] = u
     v[:, -1] = -(z - zb) * dudx
@@ -767,6 +776,20 @@ def peak(t: np.ndarray, eta: np.ndarray) -> tuple[float, float]:
         return math.nan, math.nan
     k = int(np.nanargmax(eta))
     return float(eta[k]), float(np.asarray(t)[k])
+
+
+def first_peak(t: np.ndarray, eta: np.ndarray, frac: float = 0.5) -> tuple[float, float]:
+    """(eta, t) of a record's first crest: the first local maximum after the record first reaches
+    ``frac`` x its maximum (the incident wave's crest; near a wall the reflected crest that follows
+    can be as high: BP5 case B's lab G10 reads 0.0533 m at 275.75 s and 0.0533 m again 0.75 s
+    later, so the record's maximum picks either); NaN-safe."""
+    t, eta = np.asarray(t, dtype=float), np.asarray(eta, dtype=float)
+    if not np.isfinite(eta).any():
+        return math.nan, math.nan
+    k = int(np.flatnonzero(eta >= frac * np.nanmax(eta))[0])
+    while k + 1 < eta.size and eta[k + 1] >= eta[k]:
+        k += 1
+    return float(eta[k]), float(t[k])
 
 
 # ---------------------------------------------------------------------------- preview

@@ -18,8 +18,10 @@ too (``beach_runup_max`` [m], from its rest position, as in solitary-beach).
 Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], and for A and B against the lab records
 (reference/data/nthmp/bp5_gauges_*.csv, bp5_runup.csv): ``runup_rel_error`` (|R_sph - R_lab| / R_lab),
 ``gauge_peak_rel_error_mean`` (mean over G5..G10 of |peak_sph - peak_lab| / peak_lab) and
-``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10), the peaks taken over the
-common time window.  c0 = c_factor sqrt(g d) (1 + H/d), H/d the lab's measured wave (custom: the long-wave
+``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10) and ``gauge_arrival_shift_mean``
+[s] (mean t_peak_sph - t_peak_lab: negative when SPH is early), each peak the record's first crest
+(cases/_flume.first_peak: the incident wave's; until 2026-12-15 session 3 the record's maximum, which at G9
+and G10 can be the crest reflected from the wall), over the common time window.  c0 = c_factor sqrt(g d) (1 + H/d), H/d the lab's measured wave (custom: the long-wave
 piston height of the file's fastest stroke, U d / sqrt(g d)).
 
 Walls are free-slip by default (``wall_slip``; cases/_flume's docstring: the no-slip walls' artificial
@@ -202,14 +204,17 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
     rel, arr = [], []
     out = {}
     for name in LAB_GAUGES:
-        p_lab, t_lab = fl.peak(ls.t, ls[name])
-        p_sph, t_sph = fl.peak(ss.t_clock, ss[name])
+        # the incident crest of each record (fl.first_peak), not its maximum, which near the wall may be
+        # the reflected crest in one record and the incident one in the other
+        p_lab, t_lab = fl.first_peak(ls.t, ls[name])
+        p_sph, t_sph = fl.first_peak(ss.t_clock, ss[name])
         rel.append(abs(p_sph - p_lab) / p_lab)
-        arr.append(abs(t_sph - t_lab))
+        arr.append(t_sph - t_lab)
         out[f"gauge_peak_rel_error_{name}"] = rel[-1]
-        out[f"gauge_arrival_error_{name}"] = arr[-1]
+        out[f"gauge_arrival_error_{name}"] = abs(arr[-1])
     out["gauge_peak_rel_error_mean"] = float(np.mean(rel))
-    out["gauge_arrival_error_max"] = float(np.max(arr))
+    out["gauge_arrival_error_max"] = float(np.max(np.abs(arr)))
+    out["gauge_arrival_shift_mean"] = float(np.mean(arr))   # SPH minus lab [s]; negative: SPH early
     r_lab = float(bp5_runup(case)["R"])
     out["wall_runup_lab"] = r_lab
     out["runup_rel_error"] = abs(float(np.nanmax(g.wall)) - r_lab) / r_lab

@@ -92,6 +92,9 @@ class Config(fl.FlumeNumerics):
     beach_cot: float = param(19.85, positive=True, min=1.0, help="beach slope cot(beta) (1:cot)")
     generation: str = param("initial", choices=("initial", "piston"),
                             help="initial: BP4's sech^2 wave with u = eta sqrt(g/d); piston: Goring (1978) paddle")
+    initial_velocity: str = param("long-wave", choices=("long-wave", "solitary"),
+                                  help="generation=initial: u = eta sqrt(g/d) (BP4's long-wave prescription) "
+                                       "or u = c eta/(d + eta) (the solitary wave's own mass flux)")
     dx: float = param(0.01, positive=True, help="particle spacing [m]")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
     wall_slip: str = param("free-slip", choices=("no-slip", "free-slip"),
@@ -149,7 +152,7 @@ def spec_of(cfg: Config) -> tuple[fl.FlumeSpec, float]:
     kw = dict(bed=bed, level=d, x_paddle=0.0, beach=(ge["x_toe"], ge["x_end"]), wall_height=DRY_BEACH * d + d,
               speed=speed)
     if cfg.generation == "initial":
-        return fl.FlumeSpec(solitary=(cfg.H, ge["x_crest"]), **kw), 0.0
+        return fl.FlumeSpec(solitary=(cfg.H, ge["x_crest"]), solitary_velocity=cfg.initial_velocity, **kw), 0.0
     wave = fl.GoringPaddle(cfg.H, d, g)
     t_lab0 = wave.p.t0 + ge["x_crest"] / celerity(cfg.H, d, g)
     return fl.FlumeSpec(wave=wave, **kw), t_lab0

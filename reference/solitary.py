@@ -49,6 +49,15 @@ def long_wave_velocity(eta, d: float, g: float = 9.81):
     return np.asarray(eta, dtype=float) * math.sqrt(g / d)
 
 
+def solitary_velocity(eta, H: float, d: float, g: float = 9.81):
+    """u = c eta / (d + eta), c = sqrt(g (d + H)): the depth-averaged speed under a solitary wave of
+    permanent form (mass flux c eta through a section moving with the crest; Rayleigh/Boussinesq,
+    as Goring's piston moves, Goring 1978 eq. 3.7).  At the crest of H/d = 0.3 it is 0.263 sqrt(g d)
+    against the long-wave 0.3 sqrt(g d): the long-wave velocity carries 14 % too much momentum there."""
+    eta = np.asarray(eta, dtype=float)
+    return celerity(H, d, g) * eta / (d + eta)
+
+
 def synolakis_runup(H_over_d, cot_beta: float):
     """R/d = 2.831 sqrt(cot beta) (H/d)^(5/4) (Synolakis 1987, non-breaking)."""
     return 2.831 * math.sqrt(cot_beta) * np.asarray(H_over_d, dtype=float) ** 1.25

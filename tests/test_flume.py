@@ -207,6 +207,30 @@ def test_initial_solitary_wave():
     assert extra == pytest.approx(2 * H / wave_number(H, cfg.depth), rel=0.02)
 
 
+def test_first_peak_is_the_incident_crest():
+    """A record with an incident crest and a reflected one as high (BP5's G10): the first crest is read,
+    not whichever the maximum lands on; a lower first bump (under half the maximum) is passed over."""
+    t = np.linspace(0.0, 10.0, 1001)
+    eta = 0.01 * np.exp(-((t - 1.0) / 0.2) ** 2) + 0.05 * np.exp(-((t - 4.0) / 0.3) ** 2) \
+        + 0.05 * np.exp(-((t - 6.0) / 0.3) ** 2)
+    eta[600] += 1e-6   # the reflected crest the higher by a hair
+    p, tp = fl.first_peak(t, eta)
+    assert tp == pytest.approx(4.0, abs=0.011) and p == pytest.approx(0.05, rel=1e-3)
+    assert fl.peak(t, eta)[1] == pytest.approx(6.0)
+
+
+def test_solitary_velocity_carries_the_wave_mass_flux():
+    """u = c eta/(d + eta): (d + eta) u = c eta, the flux of a permanent wave moving at c; the long-wave
+    u = eta sqrt(g/d) exceeds it at the crest by a factor sqrt(1 + H/d) (14 % at H/d = 0.3)."""
+    from reference.solitary import long_wave_velocity, solitary_velocity
+
+    H, d, g = 0.045, 0.15, 9.81
+    eta = np.linspace(0.0, H, 7)
+    u = solitary_velocity(eta, H, d, g)
+    np.testing.assert_allclose((d + eta) * u, celerity(H, d, g) * eta, rtol=1e-12)
+    assert long_wave_velocity(H, d, g) / u[-1] == pytest.approx(math.sqrt(1.0 + H / d), rel=1e-12)
+
+
 def test_scene_preview_without_running():
     for mod in (sb, cb, tb):
         pv = mod.scene_preview(mod.Config())
