@@ -347,7 +347,13 @@ def wet_end(outline: np.ndarray, level: float, x_start: float) -> float:
 def fluid_lattice(spec: FlumeSpec, dx: float) -> tuple[np.ndarray, float]:
     """Still water: columns dx apart from the paddle face, rows dz ~ dx apart down from the level
     (dz = depth / round(depth / dx), so the top row lies dz/2 below the still-water level and the
-    water is exactly ``depth`` deep at the paddle), at least dx/2 clear of the bed."""
+    water is exactly ``depth`` deep at the paddle), at least min(dx, dz)/2 clear of the bed.
+
+    The clearance is half the smaller spacing: with dx/2, a depth that rounds to rows closer than dx
+    (dz < dx: BP5's 0.218 m at dx = 0.02 and 0.015) lost the bottom row, dz/2 above the flat bed, and
+    the water then fell a row at the start (until 2026-12-15 session 3: at dx = 0.02 the surface
+    dropped 1.2 cm everywhere, the kinetic energy peaked at 23 J within 1 s, the gauge peaks were 66 %
+    low)."""
     depth = spec.depth
     dz = depth / max(round(depth / dx), 1)
     x_hi = wet_end(spec.bed, spec.level, spec.x_paddle)
@@ -356,7 +362,7 @@ def fluid_lattice(spec: FlumeSpec, dx: float) -> tuple[np.ndarray, float]:
     zs = spec.level - (np.arange(int(math.ceil((spec.level - zmin) / dz))) + 0.5) * dz
     gx, gz = np.meshgrid(xs, zs, indexing="ij")
     pts = np.stack([gx.ravel(), gz.ravel()], axis=1)
-    keep = ~solid_mask(pts, spec.bed) & (polyline_distance(pts, spec.bed) >= 0.5 * dx * (1 - 1e-9))
+    keep = ~solid_mask(pts, spec.bed) & (polyline_distance(pts, spec.bed) >= 0.5 * min(dx, dz) * (1 - 1e-9))
     return pts[keep], dz
 
 

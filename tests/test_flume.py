@@ -207,6 +207,18 @@ def test_initial_solitary_wave():
     assert extra == pytest.approx(2 * H / wave_number(H, cfg.depth), rel=0.02)
 
 
+@pytest.mark.parametrize("depth, dx", [(0.218, 0.02), (0.218, 0.015), (0.218, 0.03), (0.15, 0.01)])
+def test_still_water_fills_the_column_to_the_bed(depth, dx):
+    """The lattice water reaches down to dz/2 over a flat bed and holds depth / dz rows whether dz comes
+    out under or over dx (dz = depth / round(depth / dx)): BP5's 0.218 m at dx = 0.02 has dz = 0.0198 < dx,
+    and a clearance of dx/2 dropped its bottom row (the water then fell a row at the start)."""
+    spec = fl.FlumeSpec(bed=np.array([[0.0, 0.0], [1.0, 0.0]]), level=depth).resolve(dx, 1.5 * dx)
+    pts, dz = fl.fluid_lattice(spec, dx)
+    column = pts[np.isclose(pts[:, 0], pts[0, 0])]
+    assert column[:, 1].min() == pytest.approx(0.5 * dz, rel=1e-9)
+    assert column.shape[0] == round(depth / dz)
+
+
 def test_first_peak_is_the_incident_crest():
     """A record with an incident crest and a reflected one as high (BP5's G10): the first crest is read,
     not whichever the maximum lands on; a lower first bump (under half the maximum) is passed over."""
