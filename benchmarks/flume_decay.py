@@ -1,9 +1,11 @@
 """Solitary-wave height loss per depth travelled on a flat bed, for the flume's dissipation options (issue 14).
 
     PYTHONPATH=. NUMBA_NUM_THREADS=1 python benchmarks/flume_decay.py [--dx 0.015] [--depth 0.15] [--H 0.3]
+        [--h-factors 1.5,2.0] [--options all|base]
 
-Prints one line per option: alpha, viscosity (Monaghan alpha only; the flume uses no physical viscosity),
-shifting, and the loss of peak/H per depth travelled (cases/_flume.propagation_loss; Boussinesq theory: 0).
+Prints one line per option and h/dx: alpha, viscosity (Monaghan alpha only; the flume uses no physical
+viscosity), shifting, the loss of peak/H per depth travelled and the crest speed over sqrt(g (d + H))
+(cases/_flume.propagation_loss; Boussinesq theory: 0 and 1).
 """
 import argparse
 import dataclasses
@@ -21,10 +23,14 @@ if __name__ == "__main__":
     ap.add_argument("--depth", type=float, default=0.15)
     ap.add_argument("--H", type=float, default=0.3, help="H/d")
     ap.add_argument("--distance", type=float, default=12.0, help="depths travelled")
+    ap.add_argument("--h-factors", default="", help="comma-separated h/dx (default: the case's)")
+    ap.add_argument("--options", choices=("all", "base"), default="all", help="base: alpha = 0.02 only")
     a = ap.parse_args()
-    for opt in OPTIONS:
-        cfg = dataclasses.replace(Config(), dx=a.dx, depth=a.depth, **opt)
-        r = fl.propagation_loss(cfg, a.depth, a.H, a.distance)
-        print(json.dumps({**opt, "dx": a.dx, "H_over_d": a.H, **{k: r[k] for k in (
-            "height_loss_per_depth", "peak_first_over_H", "peak_last_over_H", "n_particles", "n_steps",
-            "wall_time_s", "status")}}), flush=True)
+    h_factors = [float(v) for v in a.h_factors.split(",") if v] or [Config().h_factor]
+    for h_factor in h_factors:
+        for opt in OPTIONS if a.options == "all" else OPTIONS[:1]:
+            cfg = dataclasses.replace(Config(), dx=a.dx, depth=a.depth, h_factor=h_factor, **opt)
+            r = fl.propagation_loss(cfg, a.depth, a.H, a.distance)
+            print(json.dumps({**opt, "h_factor": h_factor, "dx": a.dx, "H_over_d": a.H, **{k: r[k] for k in (
+                "height_loss_per_depth", "celerity_over_theory", "peak_first_over_H", "peak_last_over_H",
+                "n_particles", "n_steps", "wall_time_s", "status")}}), flush=True)

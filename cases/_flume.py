@@ -45,8 +45,15 @@ speed and 1.3 x the hydrostatic minimum 10 sqrt(g d), so a smaller c_factor woul
 two.  The PEC step (one fused pass) diverged at BP4 quick (t/T = 40): KDK stays.  The first run after
 an edit of sph/ or cases/ also compiles every loop (50 s quiet, 200 s under load: the cache folder is
 keyed by the sources' hash), which is in a case's wall_time_s.
-Measured (2026-12-15, benchmarks/flume_decay.py: H/d = 0.3 over 12 d of flat bed, d = 0.15 m, h = 1.5 dx):
-the solitary wave loses 0.0198 H per depth travelled at d/dx = 7.5 and 0.0140 at d/dx = 10, the same
+Measured (2026-12-15 session 3, benchmarks/flume_decay.py --dx 0.02 --h-factors 1.5,2.0 --options base: H/d =
+0.3 over 12 d of flat bed, d = 0.15 m, d/dx = 7.5, BP4's long-wave initial velocity): h = 1.5 dx loses
+0.0072 H per depth and its crest runs at 1.049 x sqrt(g (d + H)); h = 2 dx loses 0.0052 H per depth at
+0.997 x (2629 / 2913 particles, 3360 / 2520 steps).  With the solitary wave's own velocity (u = c eta /
+(d + eta), 16 d) the crest runs at 1.038 (d/dx = 7.5) and 1.039 (d/dx = 15) x theory at h = 1.5 dx,
+0.994 at h = 2 dx: the 4 % excess is the h = 1.5 dx kernel's, not the spacing's.  Session 2's figures
+that follow at d/dx = 7.5 had the still water a row short (:func:`fluid_lattice`: dz = 0.01875 < dx,
+its bottom row dropped), which fell at the start: the loss was 0.0198 H per depth there; at d/dx = 10
+(dz = dx, not affected) 0.0140, the same
 with alpha = 0.02 and 0 (0.0202): the loss is the spacing's, not the artificial viscosity's; without
 delta-SPH it doubles (0.037, noisy); particle shifting (A = 0.05) made the crest grow (+0.022 H per depth)
 with Lind et al.'s surface threshold div r < 1.5 and gives 0.022 with the band div r < 1.9: no gain for
@@ -822,7 +829,9 @@ def propagation_loss(cfg: FlumeNumerics, depth: float, H_over_d: float, distance
     propagation).  An initial solitary wave (:func:`initial_solitary`, crest at acosh(sqrt 500) d/gamma
     from the offshore wall) runs over a flat bed; gauges every ``gauge_every_d`` depths record its
     peak; the loss is minus the slope of a straight line through peak/H against distance/d (theory,
-    Boussinesq's permanent form: 0).  Returns the fit, the peaks and the run's cost."""
+    Boussinesq's permanent form: 0), and the crest speed is the slope of the gauges' distance against
+    their peak times (each the vertex of a parabola through the three outputs round the maximum), over
+    sqrt(g (d + H)).  Returns the fits, the peaks and the run's cost."""
     from reference.solitary import celerity
 
     H = H_over_d * depth
@@ -835,11 +844,26 @@ def propagation_loss(cfg: FlumeNumerics, depth: float, H_over_d: float, distance
                      speed=math.sqrt(cfg.g * depth) * (1.0 + H_over_d))
     c = celerity(H, depth, cfg.g)
     t_end = (xs[-1] - xc + 2.0 * depth) / c
-    res = run_flume(spec, cfg, t_end, 0.02 * depth / c * 10, progress=progress, desc="flat-decay")
-    peaks = np.array([peak(res.history.t, res.history[n])[0] for n in spec.gauges]) / H
+    res = run_flume(spec, cfg, t_end, 0.05 * depth / c, progress=progress, desc="flat-decay")
+    t = res.history.t.to_numpy(dtype=float)
+    peaks, times = [], []
+    for n in spec.gauges:
+        eta = res.history[n].to_numpy(dtype=float)
+        k = int(np.nanargmax(eta))
+        if 0 < k < eta.size - 1 and np.isfinite(eta[k - 1:k + 2]).all():
+            a, b, c2 = np.polyfit(t[k - 1:k + 2] - t[k], eta[k - 1:k + 2], 2)
+            tv = -b / (2.0 * a) if a < 0 else 0.0
+            times.append(t[k] + tv)
+            peaks.append(c2 + b * tv + a * tv * tv)
+        else:
+            times.append(t[k])
+            peaks.append(eta[k])
+    peaks = np.array(peaks) / H
     dist = (xs - xc) / depth
     slope, icpt = np.polyfit(dist, peaks, 1)
-    return {"height_loss_per_depth": float(-slope), "peak_first_over_H": float(peaks[0]),
+    speed = float(np.polyfit(np.array(times), xs - xc, 1)[0])
+    return {"height_loss_per_depth": float(-slope), "celerity_over_theory": speed / c,
+            "peak_first_over_H": float(peaks[0]),
             "peak_last_over_H": float(peaks[-1]), "distance_d": dist.tolist(), "peaks_over_H": peaks.tolist(),
             "n_particles": res.sim.pa.n, "n_steps": res.outcome.n_steps, "wall_time_s": res.outcome.wall_time_s,
             "status": res.outcome.status}
