@@ -34,7 +34,7 @@ repulsion is off by default (``repulsion_range`` = 0): the tongue slides one par
 bed's particles, and the repulsion's range (0.75 dx) turns each of them into a bump that brakes it; the
 bed's Adami pressure holds the water without it.  Measured (2026-12-15, defaults: free-slip, no
 repulsion, dx = 0.01, 7664 particles, 24955 steps, 137 s of CPU): R/d = 0.511 (error 0.07 against the
-lab's 0.55; tip 0.499), the tongue at t/T = 30 at x/d = -6.4 (lab -6.1), profiles 0.029 d; up to 38
+lab's 0.55; tip 0.499 from the still-water level, 0.566 from its rest position, session 3), the tongue at t/T = 30 at x/d = -6.4 (lab -6.1), profiles 0.029 d; up to 38
 fluid centres (of 6000) dip under the bed outline, none closer than 0.34 dx to a bed particle; dx = 0.02:
 R/d = 0.309 (tip 0.251), profiles 0.058 d, 17 s.  The figures below are with the repulsion on.  Measured 2026-12-15
 (H/d = 0.3, 1 thread, loaded machine; CPU seconds): dx = 0.01, 7664 particles, 25163 steps, 174 s:
@@ -45,7 +45,26 @@ x/d = -6.1, profiles 0.028 d.  The wave reaches the toe with its height (crest 0
 dx = 0.01); the free-slip shoreline creeps 0.04 d up the beach as the still water settles before it.  At dx = 0.02 (and to a lesser degree 0.01) the
 tongue beyond x/d = -5 is a chain of single particles with gaps wider than the support.  Variants at
 dx = 0.02 (R/d colour / tip): no wall repulsion 0.309 / 0.251, alpha = 0 0.267 / 0.213 (the tongue breaks
-up), the PEC step diverged.
+up), the PEC step diverged.  (Session 2's dx = 0.02 figures had the still water a row short, see
+cases/_flume.fluid_lattice; with the bottom row, 2026-12-15 session 3: R/d = 0.381, tip 0.461, profiles
+0.041 d, 2659 particles, 12353 steps, 38 s of CPU under load.)
+
+Profile error by lab time and region (2026-12-15 session 3, defaults, dx = 0.01; x/d > 10 / 0 < x/d <= 10 /
+the dry beach; python -m sph run solitary-beach): t/T = 15: 0.037 d (0.039 / 0.036 / -), 20: 0.045 d
+(0.016 / 0.069 / -), 25: 0.019 d (0.013 / 0.021 / 0.027), 30: 0.013 d (0.012 / 0.013 / 0.013); mean 0.0294 d.
+The systematic part is a phase lead: the SPH crest runs on the beach as it did on the flat bed (x/d = 8.3
+at t/T = 14 against the flat-bed x_s - 1.14 t = 8.5) and reaches the lab's crest positions about 1.2 T early
+(crest at t/T = 15: x/d = 7.4, lab 8.4; at 20: 2.3, lab 3.7); the SPH profile 1.05 / 1.3 / 1.4 / 2.2 T
+earlier matches each lab profile within 0.014 / 0.015 / 0.010 / 0.009 d, and one shift of 1.25 T for all
+gives 0.013 d.  What it is not: the lab's datum (SPH's offshore level reads +0.004 d at t = 0); the
+kernel's 4 % flat-bed excess speed at h = 1.5 dx (cases/_flume: at h = 2 dx, dx = 0.01, 8585 particles,
+18871 steps, 178 s, the lead is 1.15 T, profiles 0.0289 d, R/d 0.495); the initial wave (with
+``initial_velocity=solitary``, u = c eta/(d + eta), which keeps the crest at H where BP4's long-wave
+velocity lifts it to 1.085 H: profiles 0.0258 d (t/T = 15..30: 0.035 / 0.038 / 0.017 / 0.011 d), the lead
+1.15 T, R/d = 0.494 (error 0.102; tip 0.532), 7664 particles, 25070 steps, 138 s).  Left open: the lab's
+time origin (its header's convention, t = 0 with the crest at x_s, is what the case uses) or a shoaling
+speed that the SPH crest does not lose; BP4's long-wave velocity stays the default, as the benchmark
+prescribes.
 
 Metrics: ``runup_over_d`` (highest contact line / d), ``runup_tip_over_d``, ``runup_rel_error_law`` (against Synolakis'
 R/d = 2.831 sqrt(cot beta) (H/d)^(5/4), for non-breaking H/d <= 0.045, else NaN), ``runup_rel_error_lab``
