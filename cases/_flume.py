@@ -791,16 +791,24 @@ def peak(t: np.ndarray, eta: np.ndarray) -> tuple[float, float]:
     return float(eta[k]), float(np.asarray(t)[k])
 
 
-def first_peak(t: np.ndarray, eta: np.ndarray, frac: float = 0.5) -> tuple[float, float]:
-    """(eta, t) of a record's first crest: the first local maximum after the record first reaches
-    ``frac`` x its maximum (the incident wave's crest; near a wall the reflected crest that follows
-    can be as high: BP5 case B's lab G10 reads 0.0533 m at 275.75 s and 0.0533 m again 0.75 s
-    later, so the record's maximum picks either); NaN-safe."""
+def first_peak(t: np.ndarray, eta: np.ndarray, frac: float = 0.5, min_samples: int = 3) -> tuple[float, float]:
+    """(eta, t) of a record's first crest: the first local maximum in the first run of at least
+    ``min_samples`` consecutive samples at or above ``frac`` x the record's maximum (the incident
+    wave's crest; near a wall the reflected crest that follows can be as high: BP5 case B's lab G10
+    reads 0.0533 m at 275.75 s and again 0.75 s later, so the record's maximum picks either).  The run
+    length passes over a one-sample spike (a particle thrown up over a shallow gauge: 0.045 m at G9,
+    268.0 s, 7 s before the wave, dx = 0.04); a crest lasts about 10 samples at the lab's 20 Hz.
+    NaN-safe; a record with no such run returns its maximum."""
     t, eta = np.asarray(t, dtype=float), np.asarray(eta, dtype=float)
     if not np.isfinite(eta).any():
         return math.nan, math.nan
-    k = int(np.flatnonzero(eta >= frac * np.nanmax(eta))[0])
-    while k + 1 < eta.size and eta[k + 1] >= eta[k]:
+    above = np.concatenate([[False], eta >= frac * np.nanmax(eta), [False]])
+    edges = np.flatnonzero(np.diff(above.astype(np.int8)))
+    runs = [(a, b) for a, b in zip(edges[::2], edges[1::2]) if b - a >= min_samples]
+    if not runs:
+        return peak(t, eta)
+    k, end = runs[0]
+    while k + 1 < end and eta[k + 1] >= eta[k]:
         k += 1
     return float(eta[k]), float(t[k])
 

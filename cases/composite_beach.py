@@ -35,6 +35,37 @@ support of the bed for most of its way).  Measured 2026-12-15, case B, 1 thread:
 The wall run-up is what misses: the lab's 0.46 m is a jet of about 3 m/s from a bore ten times lower,
 where the water at the wall is 1.5 particles deep and SPH moves at 0.65 m/s.  Without the wall
 repulsion (off in solitary-beach) the quick run reads the same (0.082 m, 0.365, 0.8 s): it stays on here.
+
+Why the run-up is 5x low and the arrival early (2026-12-15 session 3; case B to the run-up, stop=wall, the
+lab comparison on each record's first crest, 1 thread on a loaded 2-core machine, CPU seconds):
+
+  dx [m]  h/dx  particles  steps   CPU    wall run-up  peak error  arrival max  mean shift  G4 (lab 0.056 m)
+  0.03    1.5    7226      46753*  260*   0.080 m      0.32        0.90 s       -0.73 s     0.042 m, -0.65 s
+  0.02    1.5   14971      52799   641    0.095 m      0.32        0.60 s       -0.57 s     0.045 m, -0.55 s
+  0.03    2.0    8072      26447   216    0.115 m      0.25        0.45 s       -0.30 s     0.047 m, -0.30 s
+  (* session 2's run to the reflection, t = 285.9 s, read to the same end as the others, t = 279 s)
+
+  * not the readers: the first-crest picker changes G9 only (the maximum there was the reflected crest);
+    the clocks agree (the paddle face follows the file; a crest leaving the paddle at its peak speed,
+    261.25 s, reaches G4 at 269.8 s at sqrt(g (d + H)): the lab's 270.0 s); the wall reader reads the
+    highest fluid at the face (the highest fluid within 0.5 m of the wall stands at most 3 mm above the
+    face's top particle), and the wave does reach the wall (run-up 1.5-2.2 x the first crest at G10);
+  * the wave is 17-25 % low already at G4 (14 m, 64 d of travel over the flat) and early there; it then
+    does not shoal (the lab's crest grows from 0.053 m at G5 to 0.080 m at G9, SPH's stays at 0.04-0.05 m),
+    so G7..G9 read 0.5-0.7 of the lab; at the wall 0.047 m of water is 1.6 (dx = 0.03) to 2.4 (0.02)
+    particles deep, and no jet forms;
+  * at h = 1.5 dx the crest runs 4 % faster than sqrt(g (d + H)) on a flat bed at d/dx = 7.5 and 15
+    (cases/_flume, benchmarks/flume_decay.py), at h = 2 dx within 0.6 %: hence the default h/dx = 2 here,
+    which helps all three metrics at the cost of dx = 0.03 (216 s), while dx = 0.02 at 1.5 (641 s) gains
+    little (the quick configuration, dx = 0.04, keeps h = 1.5 dx: see :meth:`Config.quick`);
+  * session 2's dx = 0.02 reading (peaks 66 % low) was the still water a row short (cases/_flume.fluid_lattice).
+Refining at h = 1.5 dx moves the run-up from 0.080 to 0.095 m between dx = 0.03 and 0.02, toward about
+0.12 m at dx -> 0 on a straight line: the trend does not reach the lab's 0.46 m, and these runs do not
+say which spacing the jet at the wall needs; the first check is a GPU run with the bore and the wall's
+water resolved (dx = 5 mm: H/dx = 12, the water at the wall 9 particles deep; about 2e5 particles and
+1.6e5 steps, 3e10 particle-steps, some 10 h of one CPU core: python -m sph run composite-beach
+--backend cuda --set case=B --set dx=0.005 --set stop=wall).  dx = 0.015 was started (about 2e4 particles, 7e4 steps,
+some 26 min of CPU) but did not fit the session's loaded machine.
 """
 from __future__ import annotations
 
@@ -79,7 +110,9 @@ class Config(fl.FlumeNumerics):
     water_level: float = param(0.218, help="still-water level z [m] in the bathymetry's frame (lab: 0.218)")
     gauges: str = param("", help="gauge x positions [m], comma-separated (columns x_<value>); empty = the lab's")
     dx: float = param(0.03, positive=True, help="particle spacing [m]")
-    h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    h_factor: float = param(2.0, min=1.2, max=2.0,
+                            help="smoothing length over spacing h/dx (2: the flat-bed crest speed of "
+                                 "theory; 1.5 runs 4 % fast, see the docstring)")
     t_end: float = param(0.0, nonnegative=True,
                          help="end time on the paddle file's clock [s] (0 = run-up on the wall and the "
                               "reflection back past the first gauge)")
@@ -93,7 +126,10 @@ class Config(fl.FlumeNumerics):
 
     @classmethod
     def quick(cls):
-        return cls(dx=0.04, stop="wall")   # CI: to just after the run-up on the wall (lab: t = 279 s)
+        # CI: to just after the run-up on the wall (lab: t = 279 s), at h = 1.5 dx: at dx = 0.04, h = 2 dx the
+        # water over G9 (2.9 dx deep) throws up a 0.05 m bump at 268 s, 7 s before the wave (measured
+        # 2026-12-15 session 3: arrival error 7.65 s there), which h = 1.5 dx does not
+        return cls(dx=0.04, h_factor=1.5, stop="wall")
 
     def paddle_file(self) -> str:
         if self.case == "custom":

@@ -138,8 +138,10 @@ def test_ramp_piston_position_is_the_integral_of_its_velocity():
 
 # ---------------------------------------------------------------------------- geometry and gauges
 def test_bed_rows_follow_a_slope():
-    """Wall particles lie (k + 1/2) dx inside the outline, dx apart along it; the water starts a
-    spacing from them (no staircase: distances are exact on the slope too)."""
+    """Wall particles lie (k + 1/2) dx inside the outline, dx apart along it; the water starts
+    (dx + dz)/2 from them, a spacing when its rows dz come out at dx or over, dz/2 above the bed where
+    they come out closer (here dz = 0.15 / 8 = 0.01875 < dx) (no staircase: distances are exact on the
+    slope too)."""
     cfg = sb.Config(dx=0.02)
     spec, _ = sb.spec_of(cfg)
     sc = fl.build(spec, cfg)
@@ -153,7 +155,7 @@ def test_bed_rows_follow_a_slope():
     nn, _ = cKDTree(xb[on_slope]).query(xb[on_slope], k=2)
     assert np.median(nn[:, 1]) == pytest.approx(cfg.dx, rel=1e-6)
     d, _ = cKDTree(sc.pa.x[~(sc.pa.kind == 0)]).query(sc.pa.x[sc.pa.kind == 0])
-    assert d.min() >= cfg.dx * (1 - 1e-9)
+    assert d.min() >= 0.5 * (cfg.dx + min(cfg.dx, sc.dz)) * (1 - 1e-9)
 
 
 def wave_lattice(dx, level, amp, wavelength, length):
@@ -221,11 +223,13 @@ def test_still_water_fills_the_column_to_the_bed(depth, dx):
 
 def test_first_peak_is_the_incident_crest():
     """A record with an incident crest and a reflected one as high (BP5's G10): the first crest is read,
-    not whichever the maximum lands on; a lower first bump (under half the maximum) is passed over."""
+    not whichever the maximum lands on; a lower first bump (under half the maximum) and a one-sample
+    spike over half of it are passed over."""
     t = np.linspace(0.0, 10.0, 1001)
     eta = 0.01 * np.exp(-((t - 1.0) / 0.2) ** 2) + 0.05 * np.exp(-((t - 4.0) / 0.3) ** 2) \
         + 0.05 * np.exp(-((t - 6.0) / 0.3) ** 2)
     eta[600] += 1e-6   # the reflected crest the higher by a hair
+    eta[200] = 0.04    # a one-sample spike before the wave (a particle thrown up over a shallow gauge)
     p, tp = fl.first_peak(t, eta)
     assert tp == pytest.approx(4.0, abs=0.011) and p == pytest.approx(0.05, rel=1e-3)
     assert fl.peak(t, eta)[1] == pytest.approx(6.0)
@@ -349,9 +353,9 @@ def test_solitary_beach_default():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue-14 targets not met at dx = 0.03 (H/dx = 1.9): wall run-up 0.08 m against "
-                                       "0.46 m, gauge peaks 31 % low (measured 2026-12-15); thresholds.toml gives the "
-                                       "spacing needed (GPU)")
+@pytest.mark.xfail(strict=True, reason="issue-14 targets not met at dx = 0.03 (H/dx = 1.9), h = 2 dx: wall run-up 0.115 m "
+                                       "against 0.46 m, gauge peaks 25 % low, arrival 0.45 s early (measured 2026-12-15 "
+                                       "session 3); thresholds.toml and the case docstring give what is known")
 def test_composite_beach_default():
     r = cb.run(cb.Config(), progress=False)
     assert r.status == "ok", r.reason
