@@ -233,6 +233,17 @@ def test_full_defaults(topography):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("topography", ["flat", "slope"])
+def test_full_defaults_free_slip(topography):
+    """The paper's finding with free-slip walls at the default spacing (bounds: thresholds.toml,
+    tsunami-bowl[wall_slip=free-slip] and [topography=slope,wall_slip=free-slip])."""
+    r = tb.run(dataclasses.replace(tb.Config(), topography=topography, wall_slip="free-slip"), progress=False)
+    assert r.status == "ok", r.reason
+    name = "wall_slip=free-slip" if topography == "flat" else "topography=slope,wall_slip=free-slip"
+    assert_bounds(f"{tb.NAME}[{name}]", r.metrics, "full")
+
+
+@pytest.mark.slow
 def test_overtopping_sweep_full():
     cfg = tb.Config()
     vols = [tb.run(dataclasses.replace(cfg, topography="slope", piston_speed=u),
