@@ -43,6 +43,8 @@ lab comparison on each record's first crest, 1 thread on a loaded 2-core machine
   0.03    1.5    7226      46753*  260*   0.080 m      0.32        0.90 s       -0.73 s     0.042 m, -0.65 s
   0.02    1.5   14971      52799   641    0.095 m      0.32        0.60 s       -0.57 s     0.045 m, -0.55 s
   0.03    2.0    8072      26447   216    0.115 m      0.25        0.45 s       -0.30 s     0.047 m, -0.30 s
+  0.02    2.0   16233      39817   656    0.141 m      0.13        0.55 s       -0.42 s     0.051 m, -0.30 s
+  0.04    1.5    4386      26483    59    0.083 m      0.38        0.90 s       -0.71 s     0.035 m, -0.75 s
   (* session 2's run to the reflection, t = 285.9 s, read to the same end as the others, t = 279 s)
 
   * not the readers: the first-crest picker changes G9 only (the maximum there was the reflected crest);
@@ -59,9 +61,11 @@ lab comparison on each record's first crest, 1 thread on a loaded 2-core machine
     which helps all three metrics at the cost of dx = 0.03 (216 s), while dx = 0.02 at 1.5 (641 s) gains
     little (the quick configuration, dx = 0.04, keeps h = 1.5 dx: see :meth:`Config.quick`);
   * session 2's dx = 0.02 reading (peaks 66 % low) was the still water a row short (cases/_flume.fluid_lattice).
-Refining at h = 1.5 dx moves the run-up from 0.080 to 0.095 m between dx = 0.03 and 0.02, toward about
-0.12 m at dx -> 0 on a straight line: the trend does not reach the lab's 0.46 m, and these runs do not
-say which spacing the jet at the wall needs; the first check is a GPU run with the bore and the wall's
+At h = 2 dx the gauge peaks converge (error 0.31 / 0.25 / 0.13 at dx = 0.04 / 0.03 / 0.02; G5 and G6
+within 3 % at dx = 0.02), the arrival does not (0.3-0.45 s early at every spacing: the lead is set on the
+flat, 0.30 s at G4), and the run-up grows slowly (0.109 / 0.115 / 0.141 m; at h = 1.5 dx 0.080 -> 0.095 m
+from dx = 0.03 to 0.02): the trend does not reach the lab's 0.46 m, and these runs do not say which
+spacing the jet at the wall needs; the first check is a GPU run with the bore and the wall's
 water resolved (dx = 5 mm: H/dx = 12, the water at the wall 9 particles deep; about 2e5 particles and
 1.6e5 steps, 3e10 particle-steps, some 10 h of one CPU core: python -m sph run composite-beach
 --backend cuda --set case=B --set dx=0.005 --set stop=wall).  dx = 0.015 was started (about 2e4 particles, 7e4 steps,
