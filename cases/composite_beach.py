@@ -52,9 +52,9 @@ lab comparison on each record's first crest, 1 thread on a loaded 2-core machine
     261.25 s, reaches G4 at 269.8 s at sqrt(g (d + H)): the lab's 270.0 s); the wall reader reads the
     highest fluid at the face (the highest fluid within 0.5 m of the wall stands at most 3 mm above the
     face's top particle), and the wave does reach the wall (run-up 1.5-2.2 x the first crest at G10);
-  * the wave is 17-25 % low already at G4 (14 m, 64 d of travel over the flat) and early there; it then
-    does not shoal (the lab's crest grows from 0.053 m at G5 to 0.080 m at G9, SPH's stays at 0.04-0.05 m),
-    so G7..G9 read 0.5-0.7 of the lab; at the wall 0.047 m of water is 1.6 (dx = 0.03) to 2.4 (0.02)
+  * the wave is 9-25 % low already at G4 (14 m, 64 d of travel over the flat; dx = 0.02-0.03) and early there; it then
+    shoals little (the lab's crest grows from 0.053 m at G5 to 0.080 m at G9, SPH's stays at 0.04-0.05 m
+    at h = 1.5 dx and grows 0.053 -> 0.058 m at dx = 0.02, h = 2 dx), so G7..G9 read 0.5-0.8 of the lab; at the wall 0.047 m of water is 1.6 (dx = 0.03) to 2.4 (0.02)
     particles deep, and no jet forms;
   * at h = 1.5 dx the crest runs 4 % faster than sqrt(g (d + H)) on a flat bed at d/dx = 7.5 and 15
     (cases/_flume, benchmarks/flume_decay.py), at h = 2 dx within 0.6 %: hence the default h/dx = 2 here,
