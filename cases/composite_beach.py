@@ -68,8 +68,10 @@ from dx = 0.03 to 0.02): the trend does not reach the lab's 0.46 m, and these ru
 spacing the jet at the wall needs; the first check is a GPU run with the bore and the wall's
 water resolved (dx = 5 mm: H/dx = 12, the water at the wall 9 particles deep; about 2e5 particles and
 1.6e5 steps, 3e10 particle-steps, some 10 h of one CPU core: python -m sph run composite-beach
---backend cuda --set case=B --set dx=0.005 --set stop=wall).  dx = 0.015 was started (about 2e4 particles, 7e4 steps,
-some 26 min of CPU) but did not fit the session's loaded machine.
+--backend cuda --set case=B --set dx=0.005 --set stop=wall).  dx = 0.015 at h = 2 dx (27181
+particles, about 5.3e4 steps, some 25 min of CPU) did not fit the session; a run of the code before the
+bottom-row fix at dx = 0.015, h = 1.5 dx (24478 particles, 70303 steps) read the peaks 59 % low with the
+water fallen 8 mm before the wave, as session 2's dx = 0.02.
 """
 from __future__ import annotations
 
