@@ -45,8 +45,15 @@ speed and 1.3 x the hydrostatic minimum 10 sqrt(g d), so a smaller c_factor woul
 two.  The PEC step (one fused pass) diverged at BP4 quick (t/T = 40): KDK stays.  The first run after
 an edit of sph/ or cases/ also compiles every loop (50 s quiet, 200 s under load: the cache folder is
 keyed by the sources' hash), which is in a case's wall_time_s.
-Measured (2026-12-15, benchmarks/flume_decay.py: H/d = 0.3 over 12 d of flat bed, d = 0.15 m, h = 1.5 dx):
-the solitary wave loses 0.0198 H per depth travelled at d/dx = 7.5 and 0.0140 at d/dx = 10, the same
+Measured (2026-12-15 session 3, benchmarks/flume_decay.py --dx 0.02 --h-factors 1.5,2.0 --options base: H/d =
+0.3 over 12 d of flat bed, d = 0.15 m, d/dx = 7.5, BP4's long-wave initial velocity): h = 1.5 dx loses
+0.0072 H per depth and its crest runs at 1.049 x sqrt(g (d + H)); h = 2 dx loses 0.0052 H per depth at
+0.997 x (2629 / 2913 particles, 3360 / 2520 steps).  With the solitary wave's own velocity (u = c eta /
+(d + eta), 16 d) the crest runs at 1.038 (d/dx = 7.5) and 1.039 (d/dx = 15) x theory at h = 1.5 dx,
+0.994 at h = 2 dx: the 4 % excess is the h = 1.5 dx kernel's, not the spacing's.  Session 2's figures
+that follow at d/dx = 7.5 had the still water a row short (:func:`fluid_lattice`: dz = 0.01875 < dx,
+its bottom row dropped), which fell at the start: the loss was 0.0198 H per depth there; at d/dx = 10
+(dz = dx, not affected) 0.0140, the same
 with alpha = 0.02 and 0 (0.0202): the loss is the spacing's, not the artificial viscosity's; without
 delta-SPH it doubles (0.037, noisy); particle shifting (A = 0.05) made the crest grow (+0.022 H per depth)
 with Lind et al.'s surface threshold div r < 1.5 and gives 0.022 with the band div r < 1.9: no gain for
@@ -293,7 +300,7 @@ class FlumeSpec:
 
     ``bed``: the ground outline without the flat run behind it (x non-decreasing; the last vertex
     is the foot of the end wall); ``x_paddle``: the paddle's rest face; ``wave``: a wave maker
-    (None: a fixed end wall at x_paddle) ; ``solitary``: (H, x_crest) of an initial solitary wave;
+    (None: a fixed end wall at x_paddle) ; ``solitary``: (H, x_crest) of an initial solitary wave, ``solitary_velocity`` its velocity (:func:`initial_solitary`);
     ``gauges``: name -> x; ``wall_x``: the face whose run-up is measured (None: none);
     ``beach``: (x_lo, x_hi) where the wet contact line is tracked (None: none);
     ``wall_window``: the x range read for the wall run-up; ``crest``: (x_face, x_back) of a sea wall whose overtopping is counted (None: none);
@@ -305,6 +312,7 @@ class FlumeSpec:
     x_paddle: float = 0.0
     wave: object = None
     solitary: tuple = None
+    solitary_velocity: str = "long-wave"   # the initial wave's velocity: "long-wave" or "solitary"
     gauges: dict = field(default_factory=dict)
     wall_x: float = None
     wall_window: tuple = None   # (x_lo, x_hi) of the wall run-up's window; None = 2 dx seaward of wall_x
@@ -346,7 +354,13 @@ def wet_end(outline: np.ndarray, level: float, x_start: float) -> float:
 def fluid_lattice(spec: FlumeSpec, dx: float) -> tuple[np.ndarray, float]:
     """Still water: columns dx apart from the paddle face, rows dz ~ dx apart down from the level
     (dz = depth / round(depth / dx), so the top row lies dz/2 below the still-water level and the
-    water is exactly ``depth`` deep at the paddle), at least dx/2 clear of the bed."""
+    water is exactly ``depth`` deep at the paddle), at least min(dx, dz)/2 clear of the bed.
+
+    The clearance is half the smaller spacing: with dx/2, a depth that rounds to rows closer than dx
+    (dz < dx: BP5's 0.218 m at dx = 0.02 and 0.015) lost the bottom row, dz/2 above the flat bed, and
+    the water then fell a row at the start (until 2026-12-15 session 3: at dx = 0.02 the surface
+    dropped 1.2 cm everywhere, the kinetic energy peaked at 23 J within 1 s, the gauge peaks were 66 %
+    low)."""
     depth = spec.depth
     dz = depth / max(round(depth / dx), 1)
     x_hi = wet_end(spec.bed, spec.level, spec.x_paddle)
@@ -355,15 +369,19 @@ def fluid_lattice(spec: FlumeSpec, dx: float) -> tuple[np.ndarray, float]:
     zs = spec.level - (np.arange(int(math.ceil((spec.level - zmin) / dz))) + 0.5) * dz
     gx, gz = np.meshgrid(xs, zs, indexing="ij")
     pts = np.stack([gx.ravel(), gz.ravel()], axis=1)
-    keep = ~solid_mask(pts, spec.bed) & (polyline_distance(pts, spec.bed) >= 0.5 * dx * (1 - 1e-9))
+    keep = ~solid_mask(pts, spec.bed) & (polyline_distance(pts, spec.bed) >= 0.5 * min(dx, dz) * (1 - 1e-9))
     return pts[keep], dz
 
 
 def initial_solitary(pts: np.ndarray, spec: FlumeSpec, dz: float, g: float):
     """Stretch each column to the surface level + eta (eta = H sech^2(k (x - x_crest)), Goring's k)
-    and give it the long-wave velocity u = eta sqrt(g/d) toward +x and w = -(z - z_b) du/dx
-    (continuity over the column).  Returns (positions, velocities, column stretch factor)."""
-    from reference.solitary import long_wave_velocity, wave_number
+    and give it a depth-uniform u toward +x and w = -(z - z_b) du/dx (continuity over the column):
+    ``spec.solitary_velocity`` "long-wave", u = eta sqrt(g/d) (BP4's prescription, for the shallow-water
+    equations), or "solitary", u = c eta / (d + eta) (:func:`reference.solitary.solitary_velocity`, the
+    permanent form's mass flux).  Measured (2026-12-15, flat bed, H/d = 0.3, d/dx = 15): the long-wave
+    velocity's excess momentum lifts the crest to 1.085 H within 2 d, the solitary one keeps 1.004 H.
+    Returns (positions, velocities, column stretch factor)."""
+    from reference.solitary import long_wave_velocity, solitary_velocity, wave_number
 
     H, xc = spec.solitary
     d = spec.depth
@@ -374,8 +392,12 @@ def initial_solitary(pts: np.ndarray, spec: FlumeSpec, dz: float, g: float):
     col = np.maximum(spec.level - zb, 1e-12)
     stretch = 1.0 + eta / col
     z = zb + (pts[:, 1] - zb) * stretch
-    u = long_wave_velocity(eta, d, g)
-    dudx = -2.0 * k * np.tanh(k * (x - xc)) * u
+    if spec.solitary_velocity == "solitary":
+        u = solitary_velocity(eta, H, d, g)
+        dudx = -2.0 * k * np.tanh(k * (x - xc)) * u * d / (d + eta)   # d/dx of c eta/(d + eta)
+    else:
+        u = long_wave_velocity(eta, d, g)
+        dudx = -2.0 * k * np.tanh(k * (x - xc)) * u
     v = np.zeros_like(pts)
     v[:, 0] = u
     v[:, -1] = -(z - zb) * dudx
@@ -678,7 +700,8 @@ class Probe:
         vol0 = sim.pa.m[self.fluid] / cfg.rho0
         self.over = Overtopping(vol0, *spec.crest) if spec.crest else None
         self.z_top = float(spec.bed[-1, 1])
-        self.memo = {"z_shore": None}   # the contact line at rest (a dict: checkpointed with the rows)
+        # the contact line and the tongue tip at rest (a dict: checkpointed with the rows)
+        self.memo = {"z_shore": None, "z_tip": None}
         near_bed = ~self.fluid & ~sc.paddle
         # the bed and end wall never move: sorted once (the paddle's particles are left out)
         self.wall = SortedCloud(sim.pa.x[near_bed], sim.pa.m[near_bed] / sim.pa.rho[near_bed])
@@ -706,7 +729,12 @@ class Probe:
                 self.memo["z_shore"] = zc
             out["shore_x"], out["runup"] = xc, zc - self.memo["z_shore"]
             xt, zt = tongue_tip(x, spec.bed, *spec.beach, h, dx)
-            out["tip_x"], out["runup_tip"] = xt, zt - self.level
+            if self.memo.get("z_tip") is None:
+                # the tip at rest lies below the still-water level too (the last particle on the bed is
+                # dx/2 or more clear of the outline, and the beach rises 1:cot over its half spacing):
+                # like the contact line, the tip's run-up is measured from its rest position
+                self.memo["z_tip"] = zt
+            out["tip_x"], out["runup_tip"] = xt, zt - self.memo["z_tip"]
         if self.over is not None:
             out["overtopped_volume"], out["landed_volume"] = self.over(x)
         paddle = self.sc.paddle
@@ -763,6 +791,28 @@ def peak(t: np.ndarray, eta: np.ndarray) -> tuple[float, float]:
     return float(eta[k]), float(np.asarray(t)[k])
 
 
+def first_peak(t: np.ndarray, eta: np.ndarray, frac: float = 0.5, min_samples: int = 3) -> tuple[float, float]:
+    """(eta, t) of a record's first crest: the first local maximum in the first run of at least
+    ``min_samples`` consecutive samples at or above ``frac`` x the record's maximum (the incident
+    wave's crest; near a wall the reflected crest that follows can be as high: BP5 case B's lab G10
+    reads 0.0533 m at 275.75 s and again 0.75 s later, so the record's maximum picks either).  The run
+    length passes over a one-sample spike (a particle thrown up over a shallow gauge: 0.045 m at G9,
+    268.0 s, 7 s before the wave, dx = 0.04); a crest lasts about 10 samples at the lab's 20 Hz.
+    NaN-safe; a record with no such run returns its maximum."""
+    t, eta = np.asarray(t, dtype=float), np.asarray(eta, dtype=float)
+    if not np.isfinite(eta).any():
+        return math.nan, math.nan
+    above = np.concatenate([[False], eta >= frac * np.nanmax(eta), [False]])
+    edges = np.flatnonzero(np.diff(above.astype(np.int8)))
+    runs = [(a, b) for a, b in zip(edges[::2], edges[1::2]) if b - a >= min_samples]
+    if not runs:
+        return peak(t, eta)
+    k, end = runs[0]
+    while k + 1 < end and eta[k + 1] >= eta[k]:
+        k += 1
+    return float(eta[k]), float(t[k])
+
+
 # ---------------------------------------------------------------------------- preview
 def scene_preview(spec: FlumeSpec, dx: float, h: float) -> dict:
     """The t = 0 geometry without running: the solid outline (bed, sea wall, end wall), the paddle
@@ -787,7 +837,9 @@ def propagation_loss(cfg: FlumeNumerics, depth: float, H_over_d: float, distance
     propagation).  An initial solitary wave (:func:`initial_solitary`, crest at acosh(sqrt 500) d/gamma
     from the offshore wall) runs over a flat bed; gauges every ``gauge_every_d`` depths record its
     peak; the loss is minus the slope of a straight line through peak/H against distance/d (theory,
-    Boussinesq's permanent form: 0).  Returns the fit, the peaks and the run's cost."""
+    Boussinesq's permanent form: 0), and the crest speed is the slope of the gauges' distance against
+    their peak times (each the vertex of a parabola through the three outputs round the maximum), over
+    sqrt(g (d + H)).  Returns the fits, the peaks and the run's cost."""
     from reference.solitary import celerity
 
     H = H_over_d * depth
@@ -800,11 +852,26 @@ def propagation_loss(cfg: FlumeNumerics, depth: float, H_over_d: float, distance
                      speed=math.sqrt(cfg.g * depth) * (1.0 + H_over_d))
     c = celerity(H, depth, cfg.g)
     t_end = (xs[-1] - xc + 2.0 * depth) / c
-    res = run_flume(spec, cfg, t_end, 0.02 * depth / c * 10, progress=progress, desc="flat-decay")
-    peaks = np.array([peak(res.history.t, res.history[n])[0] for n in spec.gauges]) / H
+    res = run_flume(spec, cfg, t_end, 0.05 * depth / c, progress=progress, desc="flat-decay")
+    t = res.history.t.to_numpy(dtype=float)
+    peaks, times = [], []
+    for n in spec.gauges:
+        eta = res.history[n].to_numpy(dtype=float)
+        k = int(np.nanargmax(eta))
+        if 0 < k < eta.size - 1 and np.isfinite(eta[k - 1:k + 2]).all():
+            a, b, c2 = np.polyfit(t[k - 1:k + 2] - t[k], eta[k - 1:k + 2], 2)
+            tv = -b / (2.0 * a) if a < 0 else 0.0
+            times.append(t[k] + tv)
+            peaks.append(c2 + b * tv + a * tv * tv)
+        else:
+            times.append(t[k])
+            peaks.append(eta[k])
+    peaks = np.array(peaks) / H
     dist = (xs - xc) / depth
     slope, icpt = np.polyfit(dist, peaks, 1)
-    return {"height_loss_per_depth": float(-slope), "peak_first_over_H": float(peaks[0]),
+    speed = float(np.polyfit(np.array(times), xs - xc, 1)[0])
+    return {"height_loss_per_depth": float(-slope), "celerity_over_theory": speed / c,
+            "peak_first_over_H": float(peaks[0]),
             "peak_last_over_H": float(peaks[-1]), "distance_d": dist.tolist(), "peaks_over_H": peaks.tolist(),
             "n_particles": res.sim.pa.n, "n_steps": res.outcome.n_steps, "wall_time_s": res.outcome.wall_time_s,
             "status": res.outcome.status}

@@ -18,8 +18,10 @@ too (``beach_runup_max`` [m], from its rest position, as in solitary-beach).
 Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], and for A and B against the lab records
 (reference/data/nthmp/bp5_gauges_*.csv, bp5_runup.csv): ``runup_rel_error`` (|R_sph - R_lab| / R_lab),
 ``gauge_peak_rel_error_mean`` (mean over G5..G10 of |peak_sph - peak_lab| / peak_lab) and
-``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10), the peaks taken over the
-common time window.  c0 = c_factor sqrt(g d) (1 + H/d), H/d the lab's measured wave (custom: the long-wave
+``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10) and ``gauge_arrival_shift_mean``
+[s] (mean t_peak_sph - t_peak_lab: negative when SPH is early), each peak the record's first crest
+(cases/_flume.first_peak: the incident wave's; until 2026-12-15 session 3 the record's maximum, which at G9
+and G10 can be the crest reflected from the wall), over the common time window.  c0 = c_factor sqrt(g d) (1 + H/d), H/d the lab's measured wave (custom: the long-wave
 piston height of the file's fastest stroke, U d / sqrt(g d)).
 
 Walls are free-slip by default (``wall_slip``; cases/_flume's docstring: the no-slip walls' artificial
@@ -33,6 +35,43 @@ support of the bed for most of its way).  Measured 2026-12-15, case B, 1 thread:
 The wall run-up is what misses: the lab's 0.46 m is a jet of about 3 m/s from a bore ten times lower,
 where the water at the wall is 1.5 particles deep and SPH moves at 0.65 m/s.  Without the wall
 repulsion (off in solitary-beach) the quick run reads the same (0.082 m, 0.365, 0.8 s): it stays on here.
+
+Why the run-up is 5x low and the arrival early (2026-12-15 session 3; case B to the run-up, stop=wall, the
+lab comparison on each record's first crest, 1 thread on a loaded 2-core machine, CPU seconds):
+
+  dx [m]  h/dx  particles  steps   CPU    wall run-up  peak error  arrival max  mean shift  G4 (lab 0.056 m)
+  0.03    1.5    7226      46753*  260*   0.080 m      0.32        0.90 s       -0.73 s     0.042 m, -0.65 s
+  0.02    1.5   14971      52799   641    0.095 m      0.32        0.60 s       -0.57 s     0.045 m, -0.55 s
+  0.03    2.0    8072      26447   216    0.115 m      0.25        0.45 s       -0.30 s     0.047 m, -0.30 s
+  0.02    2.0   16233      39817   656    0.141 m      0.13        0.55 s       -0.42 s     0.051 m, -0.30 s
+  0.04    1.5    4386      26483    59    0.083 m      0.38        0.90 s       -0.71 s     0.035 m, -0.75 s
+  (* session 2's run to the reflection, t = 285.9 s, read to the same end as the others, t = 279 s)
+
+  * not the readers: the first-crest picker changes G9 only (the maximum there was the reflected crest);
+    the clocks agree (the paddle face follows the file; a crest leaving the paddle at its peak speed,
+    261.25 s, reaches G4 at 269.8 s at sqrt(g (d + H)): the lab's 270.0 s); the wall reader reads the
+    highest fluid at the face (the highest fluid within 0.5 m of the wall stands at most 3 mm above the
+    face's top particle), and the wave does reach the wall (run-up 1.5-2.2 x the first crest at G10);
+  * the wave is 9-25 % low already at G4 (14 m, 64 d of travel over the flat; dx = 0.02-0.03) and early there; it then
+    shoals little (the lab's crest grows from 0.053 m at G5 to 0.080 m at G9, SPH's stays at 0.04-0.05 m
+    at h = 1.5 dx and grows 0.053 -> 0.058 m at dx = 0.02, h = 2 dx), so G7..G9 read 0.5-0.8 of the lab; at the wall 0.047 m of water is 1.6 (dx = 0.03) to 2.4 (0.02)
+    particles deep, and no jet forms;
+  * at h = 1.5 dx the crest runs 4 % faster than sqrt(g (d + H)) on a flat bed at d/dx = 7.5 and 15
+    (cases/_flume, benchmarks/flume_decay.py), at h = 2 dx within 0.6 %: hence the default h/dx = 2 here,
+    which helps all three metrics at the cost of dx = 0.03 (216 s), while dx = 0.02 at 1.5 (641 s) gains
+    little (the quick configuration, dx = 0.04, keeps h = 1.5 dx: see :meth:`Config.quick`);
+  * session 2's dx = 0.02 reading (peaks 66 % low) was the still water a row short (cases/_flume.fluid_lattice).
+At h = 2 dx the gauge peaks converge (error 0.31 / 0.25 / 0.13 at dx = 0.04 / 0.03 / 0.02; G5 and G6
+within 3 % at dx = 0.02), the arrival does not (0.3-0.45 s early at every spacing: the lead is set on the
+flat, 0.30 s at G4), and the run-up grows slowly (0.109 / 0.115 / 0.141 m; at h = 1.5 dx 0.080 -> 0.095 m
+from dx = 0.03 to 0.02): the trend does not reach the lab's 0.46 m, and these runs do not say which
+spacing the jet at the wall needs; the first check is a GPU run with the bore and the wall's
+water resolved (dx = 5 mm: H/dx = 12, the water at the wall 9 particles deep; about 2e5 particles and
+1.6e5 steps, 3e10 particle-steps, some 10 h of one CPU core: python -m sph run composite-beach
+--backend cuda --set case=B --set dx=0.005 --set stop=wall).  dx = 0.015 at h = 2 dx (27181
+particles, about 5.3e4 steps, some 25 min of CPU) did not fit the session; a run of the code before the
+bottom-row fix at dx = 0.015, h = 1.5 dx (24478 particles, 70303 steps) read the peaks 59 % low with the
+water fallen 8 mm before the wave, as session 2's dx = 0.02.
 """
 from __future__ import annotations
 
@@ -77,7 +116,9 @@ class Config(fl.FlumeNumerics):
     water_level: float = param(0.218, help="still-water level z [m] in the bathymetry's frame (lab: 0.218)")
     gauges: str = param("", help="gauge x positions [m], comma-separated (columns x_<value>); empty = the lab's")
     dx: float = param(0.03, positive=True, help="particle spacing [m]")
-    h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
+    h_factor: float = param(2.0, min=1.2, max=2.0,
+                            help="smoothing length over spacing h/dx (2: the flat-bed crest speed of "
+                                 "theory; 1.5 runs 4 % fast, see the docstring)")
     t_end: float = param(0.0, nonnegative=True,
                          help="end time on the paddle file's clock [s] (0 = run-up on the wall and the "
                               "reflection back past the first gauge)")
@@ -91,7 +132,10 @@ class Config(fl.FlumeNumerics):
 
     @classmethod
     def quick(cls):
-        return cls(dx=0.04, stop="wall")   # CI: to just after the run-up on the wall (lab: t = 279 s)
+        # CI: to just after the run-up on the wall (lab: t = 279 s), at h = 1.5 dx: at dx = 0.04, h = 2 dx the
+        # water over G9 (2.9 dx deep) throws up a 0.05 m bump at 268 s, 7 s before the wave (measured
+        # 2026-12-15 session 3: arrival error 7.65 s there), which h = 1.5 dx does not
+        return cls(dx=0.04, h_factor=1.5, stop="wall")
 
     def paddle_file(self) -> str:
         if self.case == "custom":
@@ -202,14 +246,17 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
     rel, arr = [], []
     out = {}
     for name in LAB_GAUGES:
-        p_lab, t_lab = fl.peak(ls.t, ls[name])
-        p_sph, t_sph = fl.peak(ss.t_clock, ss[name])
+        # the incident crest of each record (fl.first_peak), not its maximum, which near the wall may be
+        # the reflected crest in one record and the incident one in the other
+        p_lab, t_lab = fl.first_peak(ls.t, ls[name])
+        p_sph, t_sph = fl.first_peak(ss.t_clock, ss[name])
         rel.append(abs(p_sph - p_lab) / p_lab)
-        arr.append(abs(t_sph - t_lab))
+        arr.append(t_sph - t_lab)
         out[f"gauge_peak_rel_error_{name}"] = rel[-1]
-        out[f"gauge_arrival_error_{name}"] = arr[-1]
+        out[f"gauge_arrival_error_{name}"] = abs(arr[-1])
     out["gauge_peak_rel_error_mean"] = float(np.mean(rel))
-    out["gauge_arrival_error_max"] = float(np.max(arr))
+    out["gauge_arrival_error_max"] = float(np.max(np.abs(arr)))
+    out["gauge_arrival_shift_mean"] = float(np.mean(arr))   # SPH minus lab [s]; negative: SPH early
     r_lab = float(bp5_runup(case)["R"])
     out["wall_runup_lab"] = r_lab
     out["runup_rel_error"] = abs(float(np.nanmax(g.wall)) - r_lab) / r_lab

@@ -138,8 +138,10 @@ def test_ramp_piston_position_is_the_integral_of_its_velocity():
 
 # ---------------------------------------------------------------------------- geometry and gauges
 def test_bed_rows_follow_a_slope():
-    """Wall particles lie (k + 1/2) dx inside the outline, dx apart along it; the water starts a
-    spacing from them (no staircase: distances are exact on the slope too)."""
+    """Wall particles lie (k + 1/2) dx inside the outline, dx apart along it; the water starts
+    (dx + dz)/2 from them, a spacing when its rows dz come out at dx or over, dz/2 above the bed where
+    they come out closer (here dz = 0.15 / 8 = 0.01875 < dx) (no staircase: distances are exact on the
+    slope too)."""
     cfg = sb.Config(dx=0.02)
     spec, _ = sb.spec_of(cfg)
     sc = fl.build(spec, cfg)
@@ -153,7 +155,7 @@ def test_bed_rows_follow_a_slope():
     nn, _ = cKDTree(xb[on_slope]).query(xb[on_slope], k=2)
     assert np.median(nn[:, 1]) == pytest.approx(cfg.dx, rel=1e-6)
     d, _ = cKDTree(sc.pa.x[~(sc.pa.kind == 0)]).query(sc.pa.x[sc.pa.kind == 0])
-    assert d.min() >= cfg.dx * (1 - 1e-9)
+    assert d.min() >= 0.5 * (cfg.dx + min(cfg.dx, sc.dz)) * (1 - 1e-9)
 
 
 def wave_lattice(dx, level, amp, wavelength, length):
@@ -205,6 +207,44 @@ def test_initial_solitary_wave():
     dry = fl.build(dataclasses.replace(spec, solitary=None, depth=None), cfg).pa
     extra = vol.sum() - float(np.sum(dry.m[dry.kind == 0] / dry.rho[dry.kind == 0]))
     assert extra == pytest.approx(2 * H / wave_number(H, cfg.depth), rel=0.02)
+
+
+@pytest.mark.parametrize("depth, dx", [(0.218, 0.02), (0.218, 0.015), (0.218, 0.03), (0.15, 0.01)])
+def test_still_water_fills_the_column_to_the_bed(depth, dx):
+    """The lattice water reaches down to dz/2 over a flat bed and holds depth / dz rows whether dz comes
+    out under or over dx (dz = depth / round(depth / dx)): BP5's 0.218 m at dx = 0.02 has dz = 0.0198 < dx,
+    and a clearance of dx/2 dropped its bottom row (the water then fell a row at the start)."""
+    spec = fl.FlumeSpec(bed=np.array([[0.0, 0.0], [1.0, 0.0]]), level=depth).resolve(dx, 1.5 * dx)
+    pts, dz = fl.fluid_lattice(spec, dx)
+    column = pts[np.isclose(pts[:, 0], pts[0, 0])]
+    assert column[:, 1].min() == pytest.approx(0.5 * dz, rel=1e-9)
+    assert column.shape[0] == round(depth / dz)
+
+
+def test_first_peak_is_the_incident_crest():
+    """A record with an incident crest and a reflected one as high (BP5's G10): the first crest is read,
+    not whichever the maximum lands on; a lower first bump (under half the maximum) and a one-sample
+    spike over half of it are passed over."""
+    t = np.linspace(0.0, 10.0, 1001)
+    eta = 0.01 * np.exp(-((t - 1.0) / 0.2) ** 2) + 0.05 * np.exp(-((t - 4.0) / 0.3) ** 2) \
+        + 0.05 * np.exp(-((t - 6.0) / 0.3) ** 2)
+    eta[600] += 1e-6   # the reflected crest the higher by a hair
+    eta[200] = 0.04    # a one-sample spike before the wave (a particle thrown up over a shallow gauge)
+    p, tp = fl.first_peak(t, eta)
+    assert tp == pytest.approx(4.0, abs=0.011) and p == pytest.approx(0.05, rel=1e-3)
+    assert fl.peak(t, eta)[1] == pytest.approx(6.0)
+
+
+def test_solitary_velocity_carries_the_wave_mass_flux():
+    """u = c eta/(d + eta): (d + eta) u = c eta, the flux of a permanent wave moving at c; the long-wave
+    u = eta sqrt(g/d) exceeds it at the crest by a factor sqrt(1 + H/d) (14 % at H/d = 0.3)."""
+    from reference.solitary import long_wave_velocity, solitary_velocity
+
+    H, d, g = 0.045, 0.15, 9.81
+    eta = np.linspace(0.0, H, 7)
+    u = solitary_velocity(eta, H, d, g)
+    np.testing.assert_allclose((d + eta) * u, celerity(H, d, g) * eta, rtol=1e-12)
+    assert long_wave_velocity(H, d, g) / u[-1] == pytest.approx(math.sqrt(1.0 + H / d), rel=1e-12)
 
 
 def test_scene_preview_without_running():
@@ -268,6 +308,23 @@ def test_solitary_beach_quick_short():
     assert set(prof.t_over_T) == {5.0, 10.0, 15.0}
 
 
+STILL_T_OVER_T = 3.0   # the wave (crest 15 d offshore of the shoreline) is still far from the beach
+
+
+def test_runup_readers_read_zero_on_still_water():
+    """Both run-up readers (the colour contact line and the tongue tip) read zero while the water at the
+    beach is still, at a depth and H/d the defaults were not tuned to (d = 0.2 m, H/d = 0.15, the quick
+    spacing): each is measured from its own rest position (the particles' water ends about a spacing
+    below the still-water shoreline).  Bound: thresholds.toml, solitary-beach[still water]."""
+    cfg = dataclasses.replace(sb.Config.quick(), H_over_d=0.15, depth=0.2)
+    r = sb.run(dataclasses.replace(cfg, t_end=STILL_T_OVER_T * cfg.T), progress=False)
+    assert r.status == "ok", r.reason
+    shore = r.series["shoreline.csv"]
+    assert shore.t_over_T.iloc[-1] == pytest.approx(STILL_T_OVER_T)
+    assert_bounds(f"{sb.NAME}[still water]", {"still_runup_over_d": float(shore.runup_over_d.abs().max()),
+                                              "still_runup_tip_over_d": float(shore.runup_tip_over_d.abs().max())})
+
+
 def test_composite_beach_quick_stroke():
     """The quick configuration through the paddle's stroke (run start + 3.5 s, past the peak paddle speed
     at + 3.25 s; the wave itself reaches G4A about 7 s later, in the slow test above): the gauge columns
@@ -296,9 +353,9 @@ def test_solitary_beach_default():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue-14 targets not met at dx = 0.03 (H/dx = 1.9): wall run-up 0.08 m against "
-                                       "0.46 m, gauge peaks 31 % low (measured 2026-12-15); thresholds.toml gives the "
-                                       "spacing needed (GPU)")
+@pytest.mark.xfail(strict=True, reason="issue-14 targets not met at dx = 0.03 (H/dx = 1.9), h = 2 dx: wall run-up 0.115 m "
+                                       "against 0.46 m, gauge peaks 25 % low, arrival 0.45 s early (measured 2026-12-15 "
+                                       "session 3); thresholds.toml and the case docstring give what is known")
 def test_composite_beach_default():
     r = cb.run(cb.Config(), progress=False)
     assert r.status == "ok", r.reason
