@@ -27,8 +27,11 @@ from sph.sweep import STATE_FILE, code_version, expand, parse_grid, read_state, 
 ROOT = Path(__file__).resolve().parents[1]
 # h/dx, not the kernel: a second kernel is a second compilation in every worker
 PG_GRID = ["--grid", "dx=0.3,0.2", "--grid", "h_factor=2.0,1.6"]
-# four conduction runs (--quick: a few seconds each, one compiled scene); two of them with a fixed step 30x the diffusive limit: they diverge at step 1 (a result, not a fault)
-COND_GRID_DIVERGING = ["--quick", "--grid", "T_left=368,340", "--grid", "dt=0,2"]
+# four conduction runs (--quick: a few seconds each, one compiled scene); two of them with a fixed step 30x the diffusive limit: they diverge at step 1 (a result, not a fault).
+# The diverging run comes first in each pair: the resume test interrupts after the first finished run, and
+# an ok run (seconds) must still be in flight then; with the ok run first, the instant diverged runs and
+# the second ok run could all finish before the SIGINT landed on 2 busy cores (seen in CI, 2026-12-15).
+COND_GRID_DIVERGING = ["--quick", "--grid", "T_left=368,340", "--grid", "dt=2,0"]
 
 
 @pytest.fixture(scope="module")
@@ -186,7 +189,7 @@ def test_resume_after_interruption(tmp_path, cluster, capsys):
     log = capsys.readouterr().out
     assert f"{len(done)} reused" in log and f"{4 - len(done)} to compute" in log, log
     table = pd.read_csv(out / "sweep.csv")
-    assert len(table) == 4 and list(table.status) == ["ok", "diverged", "ok", "diverged"], table
+    assert len(table) == 4 and list(table.status) == ["diverged", "ok", "diverged", "ok"], table
     assert table.reason[table.status == "diverged"].str.contains("step 1").all()
     assert set(table.run[table.attempts == 0]) == done and (table.attempts <= 1).all()  # diverged: not retried
     assert {n: (out / "runs" / n / "metrics.json").stat().st_mtime_ns for n in done} == stamps  # never redone
