@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import gc
 import hashlib
 import io
 import itertools
@@ -323,6 +324,7 @@ def dask_client(scheduler: str | None = None, workers: int = 0, threads: int = 1
     if scheduler:
         if "://" not in scheduler and not Path(scheduler).is_file():
             scheduler = f"tcp://{scheduler}"  # host:port, as `dask worker` takes it
+        why = None
         try:
             if Path(scheduler).is_file():
                 client = Client(scheduler_file=scheduler, timeout=connect_timeout)
@@ -332,8 +334,14 @@ def dask_client(scheduler: str | None = None, workers: int = 0, threads: int = 1
                 parse_address(scheduler, strict=True)
                 client = Client(scheduler, timeout=connect_timeout)
         except (OSError, ValueError, TypeError) as e:  # TimeoutError is an OSError
-            raise SchedulerError(f"--scheduler {scheduler}: no Dask scheduler answers there "
-                                 f"({type(e).__name__}: {str(e).splitlines()[0] if str(e) else 'no reply'})") from None
+            why = f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else 'no reply'}"
+        if why is not None:
+            # The half-made Client is garbage (once the traceback is gone) with a __del__ that stops
+            # its loop runner.  Finalise it now: collected later, inside another LocalCluster's loop
+            # start, that __del__ waits on the lock the start holds (a deadlock, seen in CI: the
+            # sweep tests' cluster fixture hung after the no-scheduler test).
+            gc.collect()
+            raise SchedulerError(f"--scheduler {scheduler}: no Dask scheduler answers there ({why})")
         try:
             if workers:
                 log(f"dask: waiting for {workers} workers at {scheduler} "
@@ -375,6 +383,7 @@ def start_local_cluster(attempts: int = 3, **kwargs):
     from distributed import LocalCluster
 
     for k in range(attempts):
+        gc.collect()  # stale Clients' __del__ must not run inside the loop start (see dask_client)
         try:
             return LocalCluster(**kwargs)
         except (AssertionError, TimeoutError):
