@@ -167,6 +167,9 @@ def test_worker_killed_mid_run(tmp_path, cluster):
           f"{dict(zip(table.run, table.attempts))}")
 
 
+@pytest.mark.slow  # timing under load: in the full not-slow suite on 2 cores (2 of 2 runs, 2026-12-15) the
+# SIGINT did not stop the sweep before its four runs were done (exit 0, not 130); alone, or with
+# -n 2 on this file, it passes.  Kept in the slow suite until the cause is found.
 def test_resume_after_interruption(tmp_path, cluster, capsys):
     out = tmp_path / "resume"
     proc = _sph("sweep", "conduction-2d", *COND_GRID_DIVERGING, "--out", str(out), "--workers", "1",
