@@ -81,6 +81,7 @@ from sph.boundary import (
     polyline_layers,
     polyline_walls,
     solid_mask,
+    still_water_masses,
     wall_layers,
 )
 from sph.config import ConfigError, StepConfig, param
@@ -113,6 +114,8 @@ class FlumeNumerics(StepConfig):
                             help="particle shifting coefficient A (Lind et al. 2012; dr = -A h^2 grad C; 0 = off)")
     bed_particles: str = param("polyline", choices=("polyline", "lattice"),
                                help="bed wall particles: rows along the outline, or a lattice staircase")
+    wall_masses: str = param("still-water", choices=("still-water", "rho0"),
+                             help="wall particle masses: the still water's rho(p) dx^2 at their depth, or rho0 dx^2")
     wall_slip: str = param("no-slip", choices=("no-slip", "free-slip"),
                            help="walls: no-slip (artificial viscosity on fluid-wall pairs) "
                                 "or free-slip (fluid pairs only)")
@@ -445,7 +448,11 @@ def build(spec: FlumeSpec, cfg: FlumeNumerics) -> Scene:
     # the paddle: nl columns behind its rest face, from the bed to the end wall's top
     paddle = lattice((spec.x_paddle - nl * dx, z0), (spec.x_paddle, top), dx)
     walls = np.concatenate([ground, paddle])
-    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * dx**2, rho=cfg.rho0, kind=WALL)
+    # the walls continue the still water's mass field (sph.boundary.still_water_masses; rho0 dx^2 above
+    # the still-water level; until 2026-12-18 rho0 dx^2 everywhere)
+    m_wall = still_water_masses(cfg.rho0 * cfg.g * (spec.level - walls[:, -1]), cfg.rho0, c0, dx**2) \
+        if cfg.wall_masses == "still-water" else cfg.rho0 * dx**2
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=m_wall, rho=cfg.rho0, kind=WALL)
     pa = Particles.concat(fl, wa)
     mask = np.zeros(pa.n, dtype=bool)
     mask[pa.n - paddle.shape[0]:] = True

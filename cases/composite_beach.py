@@ -146,7 +146,14 @@ class Config(fl.FlumeNumerics):
 
 
 def travel_time(bed: np.ndarray, level: float, x0: float, x1: float, g: float) -> float:
-    """Long-wave travel time int dx / sqrt(g h(x)) from x0 to x1 (h clipped at 1 mm)."""
+    """Long-wave travel time int dx / sqrt(g h(x)) from x0 to x1, or to the still-water shoreline where a
+    user's bed reaches the level before x1 (h clipped at 1 mm; integrable, 1/sqrt(h), at the shoreline).
+
+    Until 2026-12-18 the dry land behind such a shoreline counted at h = 1 mm (10 s per metre): a custom
+    beach 0.5 m short of its end wall ran 35 s instead of 14."""
+    x1 = min(x1, fl.wet_end(bed, level, x0))
+    if x1 <= x0:
+        return 0.0
     xs = np.linspace(x0, x1, 2001)
     h = np.maximum(level - np.interp(xs, bed[:, 0], bed[:, 1]), 1e-3)
     return float(np.trapezoid(1.0 / np.sqrt(g * h), xs))

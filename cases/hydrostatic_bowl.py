@@ -85,7 +85,7 @@ import numpy as np
 import pandas as pd
 
 from reference.analytic import hydrostatic_pressure
-from sph.boundary import box_walls, wall_layers
+from sph.boundary import box_walls, still_water_masses, wall_layers
 from sph.case import CaseResult, config_params
 from sph.config import ConfigError, StepConfig, check_memory, param
 from sph.particles import FLUID, WALL, Particles, lattice
@@ -178,12 +178,9 @@ def build(cfg: Config) -> Particles:
     # step in m at the floor: the bottom row starts with a 0.19 m/s^2 downward pull (0.2 m column,
     # 0.008 m/s^2 in the interior, the lattice's first moment) and the rows within 2h of the floor
     # settle with extra pressure; with these masses the bottom row starts like the interior.
-    if cfg.start == "rest":
-        m_wall = cfg.rho0 * cfg.dx**2
-    else:
-        rho_w = density_from_pressure(exact_pressure(cfg, np.maximum(cfg.depth - walls[:, 1], 0.0)),
-                                      cfg.rho0, cfg.c0, GAMMA)
-        m_wall = rho_w * cfg.dx**2
+    p_wall = (np.zeros(walls.shape[0]) if cfg.start == "rest"
+              else exact_pressure(cfg, np.maximum(cfg.depth - walls[:, 1], 0.0)))
+    m_wall = still_water_masses(p_wall, cfg.rho0, cfg.c0, cfg.dx**2, GAMMA)
     wa = Particles(x=walls, v=np.zeros_like(walls), m=m_wall, rho=cfg.rho0, kind=WALL)
     return Particles.concat(fl, wa)
 

@@ -12,6 +12,18 @@ import math
 import numpy as np
 
 from .particles import lattice
+from .terms.eos import density_from_pressure
+
+
+def still_water_masses(p, rho0: float, c0: float, cell: float, gamma: float = 7.0) -> np.ndarray:
+    """Masses m = rho(p) cell of particles that start in still water at pressure ``p`` [Pa] (rho from
+    the Tait equation), fluid and wall alike: the wall particles then continue the fluid's mass field.
+
+    Why the walls too: the pressure force's (p_i / rho_i^2) sum_j m_j grad W_ij part sees a step in m
+    where rho0 cell walls meet compressed water, and pulls the rows within 2h of the wall toward it
+    (a 0.2 m hydrostatic column at c0 = 10 sqrt(g d): 0.19 m/s^2 on the bottom row against 0.008 m/s^2
+    in the interior, cases/hydrostatic_bowl).  Wall particles above the water take p = 0, m = rho0 cell."""
+    return density_from_pressure(np.maximum(np.asarray(p, dtype=float), 0.0), rho0, c0, gamma) * cell
 
 
 def wall_layers(h: float, dx: float, support: float = 2.0) -> int:

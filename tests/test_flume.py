@@ -221,6 +221,31 @@ def test_still_water_fills_the_column_to_the_bed(depth, dx):
     assert column.shape[0] == round(depth / dz)
 
 
+def test_wall_masses_continue_the_still_water():
+    """Bed particles under still water carry the mass of the water at their depth, rho(rho0 g depth) dx^2
+    from the Tait equation (B = rho0 c0^2 / 7), as the fluid rows do; above the water rho0 dx^2."""
+    ccfg = cb.Config.quick()
+    sc = fl.build(cb.setup(ccfg).spec, ccfg)
+    pa = sc.pa
+    wall = (pa.kind != 0) & ~sc.paddle
+    depth_w = sc.spec.level - pa.x[wall, 1]
+    c0 = ccfg.c_factor * sc.spec.speed
+    expect = ccfg.rho0 * (1.0 + 7.0 * ccfg.g * np.maximum(depth_w, 0.0) / c0**2) ** (1 / 7)
+    np.testing.assert_allclose(pa.m[wall] / ccfg.dx**2, expect, rtol=1e-12)
+    assert np.all(pa.m[wall][depth_w <= 0] == ccfg.rho0 * ccfg.dx**2)
+
+
+def test_travel_time_ends_at_the_shoreline():
+    """The default run length of a user's site sums long-wave travel times: a beach that reaches the
+    still-water level before its end wall is dry beyond the shoreline, so the time ends there: flat run
+    L / sqrt(g d) plus 2 L_s / sqrt(g d) over a plane slope L_s long (dry land counted at h = 1 mm added
+    5 s here, until 2026-12-18)."""
+    bed, d, g = np.array([[0.0, 0.0], [5.0, 0.0], [8.0, 0.4]]), 0.25, 9.81
+    slope_len = 3.0 * d / 0.4
+    exact = (5.0 - 0.3) / math.sqrt(g * d) + 2.0 * slope_len / math.sqrt(g * d)
+    assert cb.travel_time(bed, d, 0.3, 8.0, g) == pytest.approx(exact, rel=0.03)
+
+
 def test_first_peak_is_the_incident_crest():
     """A record with an incident crest and a reflected one as high (BP5's G10): the first crest is read,
     not whichever the maximum lands on; a lower first bump (under half the maximum) and a one-sample
