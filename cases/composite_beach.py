@@ -15,7 +15,9 @@ the colour-function level set (cases/_flume.surface_elevation), and ``wall``, th
 user's bed reaches the still-water level before the wall, the wet contact line on that beach is tracked
 too (``beach_runup_max`` [m], from its rest position, as in solitary-beach).
 
-Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], and for A and B against the lab records
+Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], ``gauge_rest_<name>`` [m] (the gauge's reading on
+the still water at t = 0: its offset where the water is shallow for the spacing, see :func:`shallow_gauges`,
+which also warns before the run), and for A and B against the lab records
 (reference/data/nthmp/bp5_gauges_*.csv, bp5_runup.csv): ``runup_rel_error`` (|R_sph - R_lab| / R_lab),
 ``gauge_peak_rel_error_mean`` (mean over G5..G10 of |peak_sph - peak_lab| / peak_lab) and
 ``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10) and ``gauge_arrival_shift_mean``
@@ -76,6 +78,7 @@ water fallen 8 mm before the wave, as session 2's dx = 0.02.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from importlib import resources
 
@@ -240,6 +243,26 @@ def setup(cfg: Config) -> Setup:
     return Setup(spec, t_end, lab_geom and not cfg.gauges, H_over_d)
 
 
+def shallow_gauges(spec: fl.FlumeSpec, dx: float) -> list[str]:
+    """One line for each gauge whose still water is under 2.5 dx deep: there the colour-function level set
+    reads low at rest, the kernel support reaching the bed (measured 2026-12-18 at t = 0, python
+    /tmp-style check of cases/_flume.surface_elevations on the built scene: a 1:7.5 slope at dx = 0.03
+    reads -0.41 / -0.11 / -0.04 dx at 1.7 / 2.1 / 3.0 dx deep, and within 0.001 dx at dx = 0.015 down to
+    3.3 dx; BP5's G10, 0.080 m deep, -0.22 dx at dx = 0.04 (2.0 dx), -0.05 dx at 0.03 (2.7 dx)), or it
+    stands on dry land (NaN until the water comes)."""
+    out = []
+    for name, xg in spec.gauges.items():
+        depth = spec.level - float(np.interp(xg, spec.bed[:, 0], spec.bed[:, 1]))
+        if depth <= 0:
+            out.append(f"gauge {name} (x = {xg:g} m) stands on dry land at rest ({-depth:g} m above the still "
+                       f"water): it reads NaN until water reaches it")
+        elif depth < 2.5 * dx:
+            out.append(f"gauge {name} (x = {xg:g} m) stands in {depth:.3g} m of still water, {depth / dx:.1f} dx: "
+                       f"its level set reads low there (gauge_rest_{name} gives the offset at rest); "
+                       f"dx <= {depth / 3:.3g} m (3 spacings deep) resolves it")
+    return out
+
+
 def scene_preview(cfg: Config) -> dict:
     """The t = 0 geometry (bed, walls, water polygon, gauge x) without running (for the GUI)."""
     return fl.scene_preview(setup(cfg).spec, cfg.dx, cfg.h)
@@ -273,6 +296,8 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
     st = setup(cfg)
     spec = st.spec
+    for line in shallow_gauges(spec, cfg.dx):
+        print(f"{NAME}: warning: {line}", file=sys.stderr)
     res = fl.run_flume(spec, cfg, st.t_end, cfg.output_every or 0.05, out_dir, vtk, progress, desc=NAME,
                        runup_key="wall")
     h = res.history
@@ -285,6 +310,8 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12)}
     for name in names:
         metrics[f"gauge_peak_{name}"] = fl.peak(h.t_clock, h[name])[0]
+        # the reader's offset on the still water at t = 0 (about 0 where the water is 3 dx deep or more)
+        metrics[f"gauge_rest_{name}"] = float(h[name].iloc[0])
     if spec.beach is not None:  # the water's edge on a beach before the wall (NaN wall run-up if dry)
         metrics["beach_runup_max"] = float(np.nanmax(h.runup))
     lab = None

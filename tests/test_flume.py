@@ -246,6 +246,22 @@ def test_travel_time_ends_at_the_shoreline():
     assert cb.travel_time(bed, d, 0.3, 8.0, g) == pytest.approx(exact, rel=0.03)
 
 
+def test_shallow_and_dry_gauges_are_named_before_the_run(tmp_path):
+    """A user's gauge in water under 2.5 spacings deep, or on dry land, is named with its depth before
+    computing; the lab gauges at the default spacing are not."""
+    bed = tmp_path / "bed.csv"
+    bed.write_text("x,z\n0,0\n5,0\n8,0.4\n")
+    paddle = tmp_path / "paddle.csv"
+    paddle.write_text("t,x\n0,0.3\n1,0.35\n2,0.4\n")
+    cfg = cb.Config(case="custom", bathymetry=str(bed), water_level=0.25, paddle=str(paddle),
+                    gauges="2,6.2,6.5,7.2", dx=0.03)
+    lines = cb.shallow_gauges(cb.setup(cfg).spec, cfg.dx)
+    assert len(lines) == 2
+    assert "x_6.5" in lines[0] and "0.05 m of still water, 1.7 dx" in lines[0]
+    assert "x_7.2" in lines[1] and "dry land" in lines[1]
+    assert cb.shallow_gauges(cb.setup(cb.Config(case="B")).spec, cb.Config().dx) == []
+
+
 def test_first_peak_is_the_incident_crest():
     """A record with an incident crest and a reflected one as high (BP5's G10): the first crest is read,
     not whichever the maximum lands on; a lower first bump (under half the maximum) and a one-sample
