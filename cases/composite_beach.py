@@ -24,7 +24,7 @@ which also warns before the run), and for A and B against the lab records
 [s] (mean t_peak_sph - t_peak_lab: negative when SPH is early), each peak the record's first crest
 (cases/_flume.first_peak: the incident wave's; until 2026-12-15 session 3 the record's maximum, which at G9
 and G10 can be the crest reflected from the wall), over the common time window.  c0 = c_factor sqrt(g d) (1 + H/d), H/d the lab's measured wave (custom: the long-wave
-piston height of the file's fastest stroke, U d / sqrt(g d)).
+piston height of the file's fastest stroke, :func:`piston_height`; until 2026-12-18 the linear U d / sqrt(g d)).
 
 Walls are free-slip by default (``wall_slip``; cases/_flume's docstring: the no-slip walls' artificial
 viscosity is a bed friction a thousand times water's, and BP5's shallow water lies within the kernel
@@ -148,6 +148,14 @@ class Config(fl.FlumeNumerics):
         return self.paddle or _lab_file(f"bp5_paddle_{self.case}.csv")
 
 
+def piston_height(u: float, depth: float, g: float) -> float:
+    """Height [m] of the wave a piston pushing at speed ``u`` makes in water ``depth`` deep: the shallow-
+    water simple wave, u = 2 (sqrt(g (d + H)) - sqrt(g d)), so H = d [(1 + u / (2 sqrt(g d)))^2 - 1]
+    (linear theory's H = u d / sqrt(g d) to first order).  For a Goring paddle, whose peak speed is
+    c H / (d + H), the lab's case-B paddle file gives 0.267 d (0.264 d measured, 0.30 programmed; the linear form 0.250 d), case A's 0.052 d (0.039 measured, 0.05 programmed)."""
+    return depth * ((1.0 + u / (2.0 * math.sqrt(g * depth))) ** 2 - 1.0)
+
+
 def travel_time(bed: np.ndarray, level: float, x0: float, x1: float, g: float) -> float:
     """Long-wave travel time int dx / sqrt(g h(x)) from x0 to x1, or to the still-water shoreline where a
     user's bed reaches the level before x1 (h clipped at 1 mm; integrable, 1/sqrt(h), at the shoreline).
@@ -213,7 +221,7 @@ def setup(cfg: Config) -> Setup:
     else:
         tt = np.linspace(0.0, wave.t_stop, 8 * len(t))
         u = max(float(np.max(np.abs([wave.velocity(s) for s in tt]))), 1e-6)
-        H_over_d = u / math.sqrt(cfg.g * depth)
+        H_over_d = piston_height(u, depth, cfg.g) / depth
     moving = np.flatnonzero(np.abs(x - x[0]) > 1e-9)
     t_move = float(t[moving[0]] - t[0]) if moving.size else 0.0
     x_wall = float(bed[-1, 0])

@@ -287,26 +287,19 @@ def cmd_sweep(args) -> int:
     return 1 if res["failed"] else EXIT_OK
 
 
-class _Terminated(KeyboardInterrupt):
-    """SIGTERM, raised where Ctrl-C would be, so that a cluster is closed and what finished kept."""
-
-
 @contextlib.contextmanager
 def _sigterm_as_interrupt():
-    import signal
+    """SIGINT and SIGTERM raise sph.sweep.Interrupted where Ctrl-C would, so that a cluster is closed and
+    what finished kept (and, through a flag, even where Python would drop the exception: see
+    sph.sweep.stop_on_signals)."""
+    from sph.sweep import stop_on_signals
 
-    def on_term(signum, frame):
-        raise _Terminated()
-
-    previous = signal.signal(signal.SIGTERM, on_term)
-    try:
+    with stop_on_signals():
         yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 def _interrupt_code(e: KeyboardInterrupt) -> int:
-    return 143 if isinstance(e, _Terminated) else 130
+    return 128 + getattr(e, "signum", 2)   # 130 for SIGINT (and a plain Ctrl-C), 143 for SIGTERM
 
 
 def _sweep_command(sub) -> None:

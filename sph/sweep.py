@@ -400,6 +400,49 @@ def _has_bokeh() -> bool:
     return True
 
 
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM (``signum``) during :func:`stop_on_signals`: the sweep or report stops, keeping
+    what finished (exit 128 + signum)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+_STOP: dict = {"signum": None}   # the signal that asked to stop, set by stop_on_signals' handler
+
+
+@contextlib.contextmanager
+def stop_on_signals():
+    """SIGINT and SIGTERM stop the runs: the handler raises :class:`Interrupted` where the main thread
+    is, and also leaves a flag that :func:`map_runs` checks every 0.2 s and raises from.
+
+    Why the flag: a handler's exception that lands while the main thread runs a finaliser (an object's
+    __del__, a weakref callback: Dask's futures and comms have many, and the garbage collector runs
+    them at any allocation) is printed as "Exception ignored in ..." and dropped.  The sweep then
+    carried on to its last run and exited 0 (seen twice in CI under the full suite's load, 2026-12-15,
+    tests/test_sweep.py::test_resume_after_interruption)."""
+    import signal
+
+    def on_signal(signum, frame):
+        _STOP["signum"] = signum
+        raise Interrupted(signum)
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    _STOP["signum"] = None
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        _STOP["signum"] = None
+
+
+def _check_stop() -> None:
+    if _STOP["signum"] is not None:
+        raise Interrupted(_STOP["signum"])
+
+
 def map_runs(client, fn, tasks: list, labels: list[str], *, threads: int = 1, retries: int = 2,
              progress: bool = True, desc: str = "runs", on_result=None, priority=None, reused: int = 0) -> list:
     """``fn(task)`` for every task on the cluster; returns the results in task order.
@@ -443,6 +486,7 @@ def map_runs(client, fn, tasks: list, labels: list[str], *, threads: int = 1, re
     bar.set_postfix_str(shown[0])
     try:
         while live:
+            _check_stop()
             if not ac.has_ready():
                 if status() != shown[0]:  # redraw on a change only (a log file gets one line each)
                     shown[0] = status()

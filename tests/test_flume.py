@@ -9,6 +9,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from cases import _flume as fl
@@ -260,6 +261,18 @@ def test_shallow_and_dry_gauges_are_named_before_the_run(tmp_path):
     assert "x_6.5" in lines[0] and "0.05 m of still water, 1.7 dx" in lines[0]
     assert "x_7.2" in lines[1] and "dry land" in lines[1]
     assert cb.shallow_gauges(cb.setup(cb.Config(case="B")).spec, cb.Config().dx) == []
+
+
+def test_custom_paddle_wave_height_from_its_stroke():
+    """A user's paddle file gives the wave height that sets c0 from its fastest stroke (the shallow-water
+    simple wave of cb.piston_height): the lab's files, read as custom paddles, give H/d between what the
+    lab measured and what its paddle was programmed for (bp5_runup.csv), within 5 %: B 0.267 (0.264 /
+    0.30; the linear U / sqrt(g d) 0.250), A 0.052 (0.039 / 0.05)."""
+    runup = pd.read_csv(cb._lab_file("bp5_runup.csv"), comment="#").set_index("case")
+    for case in ("A", "B"):
+        st = cb.setup(cb.Config(case="custom", paddle=cb._lab_file(f"bp5_paddle_{case}.csv")))
+        lo, hi = sorted(runup.loc[case, ["actual_H_over_d", "target_H_over_d"]])
+        assert 0.95 * lo <= st.H_over_d <= 1.05 * hi, (case, st.H_over_d, lo, hi)
 
 
 def test_first_peak_is_the_incident_crest():

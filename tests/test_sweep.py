@@ -22,7 +22,8 @@ import pandas as pd
 import pytest
 
 from sph.cli import main
-from sph.sweep import STATE_FILE, code_version, expand, parse_grid, read_state, run_key
+from sph.sweep import STATE_FILE, Interrupted, _check_stop, code_version, expand, parse_grid, read_state, run_key, \
+    stop_on_signals
 
 ROOT = Path(__file__).resolve().parents[1]
 # h/dx, not the kernel: a second kernel is a second compilation in every worker
@@ -197,6 +198,26 @@ def test_resume_after_interruption(tmp_path, cluster, capsys):
     assert set(table.run[table.attempts == 0]) == done and (table.attempts <= 1).all()  # diverged: not retried
     assert {n: (out / "runs" / n / "metrics.json").stat().st_mtime_ns for n in done} == stamps  # never redone
     print(f"resume: {len(done)} reused, {4 - len(done)} computed")
+
+
+def test_a_signal_dropped_in_a_finaliser_still_stops_the_runs(monkeypatch):
+    """SIGINT handled while a finaliser runs: Python prints and drops the exception there, so the
+    handler's flag is what stops the sweep (sph.sweep.stop_on_signals; map_runs checks it every 0.2 s)."""
+
+    class Finalised:
+        def __del__(self):
+            signal.raise_signal(signal.SIGINT)   # the handler's Interrupted is raised here, and dropped
+
+    dropped = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda u: dropped.append(u.exc_type))
+    with stop_on_signals():
+        Finalised()   # collected at once
+        assert dropped == [Interrupted]   # what Python does with it: "Exception ignored in ..."
+        with pytest.raises(Interrupted) as e:
+            _check_stop()
+    assert e.value.signum == signal.SIGINT
+    _check_stop()   # the flag is cleared with the handlers: nothing raised outside
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
 
 def test_run_key_names_case_configuration_and_code(monkeypatch):
