@@ -121,6 +121,8 @@ class Config(fl.FlumeNumerics):
     repulsion_range: float = param(0.0, nonnegative=True, max=1.0,
                                    help="Monaghan (1994) wall repulsion range r0 / dx (0 = off: the bed's "
                                         "pressure holds the tongue, the repulsion's bumps brake it)")
+    nswe_dx: float = param(0.01, nonnegative=True, max=0.1,
+                           help="cell size / d of the shallow-water reference (reference/nswe.py; 0 = off)")
     t_end: float = param(0.0, nonnegative=True, help="end time on the lab clock [s] (0 = 45 sqrt(d/g))")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = sqrt(d/g)/2)")
 
@@ -240,16 +242,71 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
             e = float(np.mean(np.concatenate(errs)))
             metrics["profile_error_lab_over_d"] = e
             metrics["profile_error_lab"] = e / cfg.H_over_d
+    series = {"profiles.csv": profiles, "shoreline.csv": shore}
+    if cfg.nswe_dx > 0 and t_lab[-1] > 0:
+        ref, more = nswe_comparison(cfg, [t for t in times if t <= t_lab[-1]] + [float(t_lab[-1])],
+                                    t_lab, x_grid, prof, lab, runup)
+        series["nswe_profiles.csv"] = ref
+        metrics.update(more)
     m0 = float(np.sum(res.sim.pa.m[res.sim.pa.fluid]))
     metrics["mass_drift"] = abs(res.sim.fluid_mass() - m0) / m0
     result = CaseResult(NAME, res.outcome.status, config_params(cfg, h=cfg.h, c0=cfg.c_factor * spec.speed,
                                                                 t_lab0=t_lab0, T=T, H=H), res.sim.pa.n,
                         res.outcome.n_steps, res.outcome.wall_time_s, metrics,
-                        {"profiles.csv": profiles, "shoreline.csv": shore}, res.outcome.reason,
+                        series, res.outcome.reason,
                         extra={"max_runup_state": res.best, "profile_history": (t_lab, x_grid, prof)})
     if out_dir is not None:
         result.write(out_dir)
     return result
+
+
+def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) -> tuple[pd.DataFrame, dict]:
+    """The same wave on the same beach in the nonlinear shallow-water equations (reference/nswe.py, the
+    model class NTHMP approves; cells nswe_dx d wide): its profiles at ``times`` (t/T, on the dry beach the
+    bed, as SPH's), and metrics ``nswe_runup_over_d`` and ``runup_rel_error_nswe`` (SPH against it) for
+    a non-breaking wave (H/d <= 0.045; NaN above: without friction a breaking wave's bore runs on up the
+    beach, R/d 0.43 / 0.63 / 0.88 at t/T = 30 / 35 / 45 for H/d = 0.3, against the lab's 0.55 maximum),
+    ``profile_error_nswe_over_d`` (mean |eta_sph - eta_nswe| / d over the still water, x/d in [0, 20], at
+    ``times``) and,
+    for a lab H/d, ``nswe_profile_error_lab_over_d`` (what the shallow-water model itself reaches against
+    the lab: the context for SPH's profile_error_lab_over_d).
+
+    Why: for a user's own H/d and slope there is no lab record, and Synolakis' law holds only for
+    non-breaking waves; the NSWE solution is the tsunami modeller's reference for either.  Its own
+    accuracy: run-up within 4.6 % of the law at H/d = 0.0185 (dx -> 0; tests/test_reference.py), BP4 profiles
+    0.021 d from the lab at H/d = 0.3, converged in dx.  It has no dispersion: a breaking wave is a bore
+    that steepens earlier than the lab's (its crest at t/T = 15 is at x/d = 6.0, SPH's 7.4, the lab's 8.4)."""
+    from reference.nswe import plane_beach_solitary
+
+    wanted = sorted(set(float(t) for t in times) | (set(float(t) for t in lab.t_over_T) if lab is not None
+                                                   else set()))
+    wanted = [t for t in wanted if 0.0 <= t <= t_lab[-1] + 1e-9]
+    nprof, _, r_nswe = plane_beach_solitary(cfg.H_over_d, cfg.beach_cot, wanted, dx=cfg.nswe_dx,
+                                            long_wave_velocity=cfg.initial_velocity == "long-wave")
+
+    def at(t):   # the NSWE surface on the SPH grid (dry: the bed)
+        x, eta = nprof[t]
+        zb = np.where(x < cfg.beach_cot, -x / cfg.beach_cot, -1.0)
+        return np.interp(x_grid, x, np.where(np.isnan(eta), zb, eta))
+
+    rows, errs = [], []
+    for t in wanted:
+        e = at(t)
+        rows.append(pd.DataFrame({"t_over_T": t, "x_over_d": x_grid, "eta_over_d": e}))
+        sph = np.array([np.interp(t, t_lab, prof[:, k]) for k in range(prof.shape[1])])
+        keep = x_grid >= 0.0
+        errs.append(np.abs(sph[keep] - e[keep]))
+    if cfg.H_over_d > LAW_MAX_H_OVER_D:
+        r_nswe = math.nan   # a breaking wave's frictionless bore runs on up the beach: no reference run-up
+    out = {"nswe_runup_over_d": r_nswe, "runup_rel_error_nswe": abs(runup - r_nswe) / r_nswe,
+           "profile_error_nswe_over_d": float(np.mean(np.concatenate(errs))) if errs else math.nan,
+           "nswe_profile_error_lab_over_d": math.nan}
+    if lab is not None:
+        le = [np.abs(np.interp(g.x_over_d, x_grid, at(float(tt))) - g.eta_over_d)
+              for tt, g in lab.groupby("t_over_T") if float(tt) in nprof]
+        if le:
+            out["nswe_profile_error_lab_over_d"] = float(np.mean(np.concatenate(le)))
+    return pd.concat(rows, ignore_index=True), out
 
 
 # ---------------------------------------------------------------------------- report
@@ -265,6 +322,10 @@ def plot(result: CaseResult):
     for ax, tt in zip(axes, times):
         s = prof[np.isclose(prof.t_over_T, tt)]
         ax.plot(s.x_over_d, s.eta_over_d, "b-", lw=1, label="SPH")
+        ref = result.series.get("nswe_profiles.csv")
+        if ref is not None and np.isclose(ref.t_over_T, tt).any():
+            r = ref[np.isclose(ref.t_over_T, tt)]
+            ax.plot(r.x_over_d, r.eta_over_d, "g--", lw=0.8, label="shallow water (reference/nswe)")
         if lab is not None:
             g = lab[lab.t_over_T == tt]
             ax.plot(g.x_over_d, g.eta_over_d, "k.", ms=3, label="lab (Synolakis 1987)")
@@ -282,6 +343,8 @@ def plot(result: CaseResult):
     for h_d, r in LAB_RUNUP.items():
         ax.loglog([h_d], [r], "ks", mfc="none", label="lab (issue 14)")
     ax.loglog([p["H_over_d"]], [result.metrics["runup_over_d"]], "ro", label="SPH")
+    if math.isfinite(result.metrics.get("nswe_runup_over_d", math.nan)):
+        ax.loglog([p["H_over_d"]], [result.metrics["nswe_runup_over_d"]], "g^", mfc="none", label="shallow water")
     ax.set_xlabel("H/d")
     ax.set_ylabel("R/d")
     ax.legend(fontsize=7)

@@ -241,3 +241,34 @@ def test_experiment_loaders(loader, columns, decreasing):
     assert np.all(np.diff(time) > 0)
     assert np.all(np.diff(value) < 0) if decreasing else np.all(np.diff(value) > 0)
     assert value[0] == pytest.approx(1.0)  # every series starts from the column at rest
+
+
+# ------------------------------------------------------------------ shallow water (issue 14) ----
+
+def test_nswe_keeps_a_lake_at_rest_over_a_beach_and_dry_land():
+    """Audusse's hydrostatic reconstruction: still water over a 1:5 beach that rises on to dry land stays
+    still to round-off (bound: thresholds.toml)."""
+    from conftest import assert_bounds
+    from reference.nswe import Solver
+
+    x = np.arange(-2.0, 10.0, 0.05) + 0.025
+    z = np.where(x < 5.0, -x / 5.0, -1.0)
+    h = np.maximum(-z, 0.0)
+    s = Solver(x=x, z=z, h=h.copy(), hu=np.zeros_like(h))
+    s.advance(20.0)
+    assert s.t == pytest.approx(20.0)
+    assert_bounds("reference/nswe[lake at rest]", {"lake_at_rest_max_speed": float(np.abs(s.velocity()).max()),
+                                     "lake_at_rest_depth_change": float(np.abs(s.h - h).max())})
+
+
+def test_nswe_runup_follows_synolakis_law():
+    """The non-breaking BP4 wave (H/d = 0.0185, 1:19.85) in the shallow-water reference runs up to
+    Synolakis' (1987) law within the NTHMP's 5 % (bound: thresholds.toml)."""
+    from conftest import assert_bounds
+    from reference.nswe import plane_beach_solitary
+    from reference.solitary import synolakis_runup
+
+    _, shore, runup = plane_beach_solitary(0.0185, 19.85, [50.0, 60.0], dx=0.02)
+    law = float(synolakis_runup(0.0185, 19.85))
+    assert shore[-1, 1] == pytest.approx(runup)   # the maximum is reached by t/T = 60 and held
+    assert_bounds("reference/nswe[BP4 non-breaking]", {"runup_rel_error_law": abs(runup - law) / law})
