@@ -30,8 +30,9 @@ def _run(*args) -> dict:
 # Bonet-Lok correction, KDK with walls and delta-SPH, a moving wall with viscosity, a still tank, the
 # surface-tension rows.  The other cases (flume scenes, 3D, conduction) compare the same way in the
 # slow suite: together they cost about 5 min of CPU on the simulator (measured 2026-12-15).
-CI_ON_SIMULATOR = {"pressure-gradient", "dam-break-2d", "couette-moving", "hydrostatic-bowl",
-                   "surface-tension-square"}
+# hydrostatic-bowl (a still tank: the device path of dam-break-2d's KDK with walls and delta-SPH, about
+# 55 s on the simulator) moved to the slow suite on 2026-12-18 (CI over 20 min on a slower 2-core machine)
+CI_ON_SIMULATOR = {"pressure-gradient", "dam-break-2d", "couette-moving", "surface-tension-square"}
 
 
 def _slow(case: str) -> bool:

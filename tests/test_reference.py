@@ -257,7 +257,7 @@ def test_nswe_keeps_a_lake_at_rest_over_a_beach_and_dry_land():
     s = Solver(x=x, z=z, h=h.copy(), hu=np.zeros_like(h))
     s.advance(20.0)
     assert s.t == pytest.approx(20.0)
-    assert_bounds("reference/nswe[lake at rest]", {"lake_at_rest_max_speed": float(np.abs(s.velocity()).max()),
+    assert_bounds("solitary-beach/nswe[lake at rest]", {"lake_at_rest_max_speed": float(np.abs(s.velocity()).max()),
                                      "lake_at_rest_depth_change": float(np.abs(s.h - h).max())})
 
 
@@ -271,4 +271,4 @@ def test_nswe_runup_follows_synolakis_law():
     _, shore, runup = plane_beach_solitary(0.0185, 19.85, [50.0, 60.0], dx=0.02)
     law = float(synolakis_runup(0.0185, 19.85))
     assert shore[-1, 1] == pytest.approx(runup)   # the maximum is reached by t/T = 60 and held
-    assert_bounds("reference/nswe[BP4 non-breaking]", {"runup_rel_error_law": abs(runup - law) / law})
+    assert_bounds("solitary-beach/nswe[BP4 non-breaking]", {"runup_rel_error_law": abs(runup - law) / law})

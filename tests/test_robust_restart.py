@@ -42,7 +42,10 @@ SCENES = {
 }
 
 
-@pytest.mark.parametrize("scene", list(SCENES))
+# conduction (75 s of CI on the 2-core AMD machine of 2026-12-18) in the slow suite: the same checkpoint
+# code as the three particle scenes, with its temperature array among the state
+@pytest.mark.parametrize("scene", [pytest.param(s, marks=pytest.mark.slow if s == "conduction" else ())
+                                   for s in SCENES])
 def test_stopped_and_restarted_equals_uninterrupted(scene, tmp_path):
     mod, over = SCENES[scene]
     cfg = dataclasses.replace(mod.Config.quick(), **over)

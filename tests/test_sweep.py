@@ -143,6 +143,7 @@ def test_scheduler_that_does_not_answer(tmp_path, capsys):
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
 
 
+@pytest.mark.slow  # 91 s of CI on the 2-core AMD machine of 2026-12-18: a lost worker's retry is checked in make test-all
 def test_worker_killed_mid_run(tmp_path, cluster):
     """SIGKILL the worker process in the middle of a run: the run is retried, the table complete."""
     out = tmp_path / "kill"
@@ -210,6 +211,7 @@ def test_a_signal_dropped_in_a_finaliser_still_stops_the_runs(monkeypatch):
 
     dropped = []
     monkeypatch.setattr(sys, "unraisablehook", lambda u: dropped.append(u.exc_type))
+    before = signal.getsignal(signal.SIGINT)   # (an xdist worker ignores SIGINT)
     with stop_on_signals():
         Finalised()   # collected at once
         assert dropped == [Interrupted]   # what Python does with it: "Exception ignored in ..."
@@ -217,7 +219,7 @@ def test_a_signal_dropped_in_a_finaliser_still_stops_the_runs(monkeypatch):
             _check_stop()
     assert e.value.signum == signal.SIGINT
     _check_stop()   # the flag is cleared with the handlers: nothing raised outside
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert signal.getsignal(signal.SIGINT) is before
 
 
 def test_run_key_names_case_configuration_and_code(monkeypatch):

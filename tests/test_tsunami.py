@@ -199,6 +199,7 @@ def sweep_metrics(vols, dx):
             "volume_gain": float(vols[-1] - vols[0])}
 
 
+@pytest.mark.slow  # three more tsunami runs: 231 s of the CI's 1346 on the 2-core AMD machine of 2026-12-18
 def test_overtopping_never_decreases_with_piston_speed(quick_runs):
     """Slope, quick spacing: overtopped_volume over four piston speeds does not decrease (bound:
     thresholds.toml, tsunami-bowl[piston_speed sweep]) and grows from the slowest to the fastest."""
