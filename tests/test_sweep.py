@@ -40,6 +40,8 @@ def cluster():
     """A LocalCluster of 2 worker processes on 127.0.0.1, one Numba thread each; like the one
     `sph sweep` starts itself, a dead worker fails its task at once (the sweep counts retries)."""
     import dask
+    import distributed  # noqa: F401 - its config defaults must be loaded before the set below: a key the
+    # set finds missing is deleted on exit, and distributed imported inside it would lose them all
 
     from sph.sweep import start_local_cluster
 
