@@ -29,6 +29,7 @@ def test_bench_json_fields():
     assert sum(out["dt_limits"].values()) == out["steps"]
 
 
+@pytest.mark.slow  # 33 s (CI over 20 min on the 2-core AMD machine of 2026-12-18)
 def test_bench_cuda_backend_on_the_simulator():
     import os
 

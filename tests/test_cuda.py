@@ -85,6 +85,7 @@ def test_device_neighbour_list_is_the_cpu_list_without_wall_wall_pairs():
         assert d["rows_equal"] and d["wall_wall"] == 0 and d["pairs_cuda"] < d["pairs_all"], d
 
 
+@pytest.mark.slow  # 35 s (CI over 20 min on the 2-core AMD machine of 2026-12-18); restarts are checked bit for bit on the CPU in CI
 def test_restart_on_cuda_equals_uninterrupted():
     """A dam break (n_across = 6) stopped at step 2 and restarted on the CUDA backend (load_state onto the device
     arrays) ends bit for bit where the uninterrupted CUDA run ends, metrics identical

@@ -32,7 +32,8 @@ def _run(*args) -> dict:
 # slow suite: together they cost about 5 min of CPU on the simulator (measured 2026-12-15).
 # hydrostatic-bowl (a still tank: the device path of dam-break-2d's KDK with walls and delta-SPH, about
 # 55 s on the simulator) moved to the slow suite on 2026-12-18 (CI over 20 min on a slower 2-core machine)
-CI_ON_SIMULATOR = {"pressure-gradient", "dam-break-2d", "couette-moving", "surface-tension-square"}
+# pressure-gradient (its one evaluation with the Bonet-Lok correction, about 45 s) likewise
+CI_ON_SIMULATOR = {"dam-break-2d", "couette-moving", "surface-tension-square"}
 
 
 def _slow(case: str) -> bool:

@@ -17,7 +17,7 @@ CI_FULL_CASES = [
     pytest.param(pressure_gradient, id="pressure-gradient dx=0.1"),
     pytest.param(couette_fixed, id="couette-fixed gap/40"),
     pytest.param(couette_moving, id="couette-moving gap/40"),
-    pytest.param(conduction_2d, id="conduction-2d length/100"),
+    pytest.param(conduction_2d, id="conduction-2d length/100", marks=pytest.mark.slow),  # 46 s (CI over 20 min on the 2-core AMD machine of 2026-12-18)
 ]
 
 

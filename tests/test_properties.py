@@ -163,8 +163,9 @@ def _finite_or_listed(m: dict):
             assert v is not None and math.isfinite(v), (k, v)
 
 
-@settings(max_examples=3, deadline=None)   # each example is a run and may compile a kernel variant (6 took
-# 115 s of CI on the 2-core AMD machine of 2026-12-18)
+@pytest.mark.slow  # 125 s of CI even at 3 examples, mostly compiling the cubic kernel's variant (CI over 20 min
+# on the 2-core AMD machine of 2026-12-18); the slow suite keeps the 6 examples
+@settings(max_examples=6, deadline=None)   # each example is a run (about a second on a quiet machine)
 @given(width=st.floats(4.0, 12.0), rho=st.sampled_from([1e-12, 1e-3, 1.0, 1000.0, 1e6, 1e12]),
        p_right=st.sampled_from([-1e12, -450.0, 0.0, 1e-12, 1e9]), h_factor=st.floats(1.2, 2.0),
        kernel=st.sampled_from(["wendland", "cubic"]))

@@ -163,6 +163,7 @@ def test_fipy_single_material_matches_series():
     assert np.abs(T - exact).max() <= TOL_FIPY_K
 
 
+@pytest.mark.slow  # 46 s (CI over 20 min on the 2-core AMD machine of 2026-12-18); test_conduction's aluminium-plate run uses the same adapted reference
 def test_fipy_reference_adapts_to_the_aluminium_plate():
     """The plate of issue 13 (5 cm of aluminium, outputs every 0.3 s from 0.012 L^2/alpha): the
     refined reference is within its own estimate of the series, and that within 0.01 K."""

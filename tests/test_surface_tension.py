@@ -48,7 +48,9 @@ def test_laplace_pressure_sign(quick):
 
 @pytest.mark.parametrize("scale", [
     # other side, sigma and nu at the quick run's Ohnesorge number and R/dx, t_end = same number of t_c
-    dict(side=1e-2, sigma=0.2184, nu=1e-4 * math.sqrt(30.0), dx=5e-4, t_end=0.016 * math.sqrt(1000.0 / 3.0)),
+    # (107 s: slow suite, CI over 20 min on the 2-core AMD machine of 2026-12-18; the ten-times-sigma variant stays in CI)
+    pytest.param(dict(side=1e-2, sigma=0.2184, nu=1e-4 * math.sqrt(30.0), dx=5e-4,
+                      t_end=0.016 * math.sqrt(1000.0 / 3.0)), marks=pytest.mark.slow),
     # ten times the surface tension: Oh = 0.16
     dict(sigma=0.728, t_end=0.005),
 ])
