@@ -114,8 +114,12 @@ class FlumeNumerics(StepConfig):
                             help="particle shifting coefficient A (Lind et al. 2012; dr = -A h^2 grad C; 0 = off)")
     bed_particles: str = param("polyline", choices=("polyline", "lattice"),
                                help="bed wall particles: rows along the outline, or a lattice staircase")
-    wall_masses: str = param("still-water", choices=("still-water", "rho0"),
-                             help="wall particle masses: the still water's rho(p) dx^2 at their depth, or rho0 dx^2")
+    # rho0 stays the default: still-water masses (as hydrostatic-bowl's) made BP5 quick worse, measured
+    # 2026-12-18 (dx = 0.04, case B, 1 thread): gauge peaks 0.423 -> 0.456 low, arrival error 1.00 -> 1.35 s,
+    # run-up error 0.819 -> 0.812; BP4 quick R/d 0.363 -> 0.354 (tip 0.445 -> 0.459), profiles 0.0406 ->
+    # 0.0404 d; the still-water shoreline creep unchanged (0.0416 d after 6 T)
+    wall_masses: str = param("rho0", choices=("still-water", "rho0"),
+                             help="wall particle masses: rho0 dx^2, or the still water's rho(p) dx^2 at their depth")
     wall_slip: str = param("no-slip", choices=("no-slip", "free-slip"),
                            help="walls: no-slip (artificial viscosity on fluid-wall pairs) "
                                 "or free-slip (fluid pairs only)")
@@ -448,8 +452,8 @@ def build(spec: FlumeSpec, cfg: FlumeNumerics) -> Scene:
     # the paddle: nl columns behind its rest face, from the bed to the end wall's top
     paddle = lattice((spec.x_paddle - nl * dx, z0), (spec.x_paddle, top), dx)
     walls = np.concatenate([ground, paddle])
-    # the walls continue the still water's mass field (sph.boundary.still_water_masses; rho0 dx^2 above
-    # the still-water level; until 2026-12-18 rho0 dx^2 everywhere)
+    # wall_masses=still-water: the walls continue the still water's mass field (sph.boundary.still_water_masses;
+    # rho0 dx^2 above the still-water level); the default rho0 dx^2 everywhere (see FlumeNumerics)
     m_wall = still_water_masses(cfg.rho0 * cfg.g * (spec.level - walls[:, -1]), cfg.rho0, c0, dx**2) \
         if cfg.wall_masses == "still-water" else cfg.rho0 * dx**2
     wa = Particles(x=walls, v=np.zeros_like(walls), m=m_wall, rho=cfg.rho0, kind=WALL)

@@ -223,12 +223,15 @@ def test_still_water_fills_the_column_to_the_bed(depth, dx):
 
 
 def test_wall_masses_continue_the_still_water():
-    """Bed particles under still water carry the mass of the water at their depth, rho(rho0 g depth) dx^2
-    from the Tait equation (B = rho0 c0^2 / 7), as the fluid rows do; above the water rho0 dx^2."""
-    ccfg = cb.Config.quick()
+    """With wall_masses=still-water, bed particles under still water carry the mass of the water at their
+    depth, rho(rho0 g depth) dx^2 from the Tait equation (B = rho0 c0^2 / 7), as the fluid rows do; above the
+    water rho0 dx^2.  The default keeps rho0 dx^2 (BP5 quick measured worse with still-water masses)."""
+    ccfg = dataclasses.replace(cb.Config.quick(), wall_masses="still-water")
     sc = fl.build(cb.setup(ccfg).spec, ccfg)
     pa = sc.pa
     wall = (pa.kind != 0) & ~sc.paddle
+    rho0_scene = fl.build(cb.setup(cb.Config.quick()).spec, cb.Config.quick()).pa   # the default
+    assert np.all(rho0_scene.m[rho0_scene.kind != 0] == ccfg.rho0 * ccfg.dx**2)
     depth_w = sc.spec.level - pa.x[wall, 1]
     c0 = ccfg.c_factor * sc.spec.speed
     expect = ccfg.rho0 * (1.0 + 7.0 * ccfg.g * np.maximum(depth_w, 0.0) / c0**2) ** (1 / 7)
