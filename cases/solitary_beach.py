@@ -276,7 +276,7 @@ def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) 
     accuracy: run-up within 4.6 % of the law at H/d = 0.0185 (dx -> 0; tests/test_reference.py), BP4 profiles
     0.021 d from the lab at H/d = 0.3, converged in dx.  It has no dispersion: a breaking wave is a bore
     that steepens earlier than the lab's (its crest at t/T = 15 is at x/d = 6.0, SPH's 7.4, the lab's 8.4)."""
-    from reference.nswe import plane_beach_solitary
+    from reference.nswe import plane_beach_bed, plane_beach_solitary
 
     wanted = sorted(set(float(t) for t in times) | (set(float(t) for t in lab.t_over_T) if lab is not None
                                                    else set()))
@@ -286,8 +286,7 @@ def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) 
 
     def at(t):   # the NSWE surface on the SPH grid (dry: the bed)
         x, eta = nprof[t]
-        zb = np.where(x < cfg.beach_cot, -x / cfg.beach_cot, -1.0)
-        return np.interp(x_grid, x, np.where(np.isnan(eta), zb, eta))
+        return np.interp(x_grid, x, np.where(np.isnan(eta), plane_beach_bed(x, cfg.beach_cot), eta))
 
     rows, errs = [], []
     for t in wanted:

@@ -130,6 +130,12 @@ def _advance(h, hu, z, x, dx, g, t, t_out, cfl, x_lo, wet):
     return h, hu, t, zmax
 
 
+def plane_beach_bed(x, cot_beta: float):
+    """BP4's bed in d = 1: the beach z = -x / cot(beta) for x < cot(beta) (on to dry land at x < 0), flat
+    z = -1 beyond."""
+    return np.where(x < cot_beta, -x / cot_beta, -1.0)
+
+
 def plane_beach_solitary(H_over_d: float, cot_beta: float, times, dx: float = 0.01,
                          x_far: float | None = None, x_land: float | None = None, wet: float | None = None,
                          long_wave_velocity: bool = True):
@@ -146,7 +152,7 @@ def plane_beach_solitary(H_over_d: float, cot_beta: float, times, dx: float = 0.
     x_far = x_far if x_far is not None else x_s + math.acosh(math.sqrt(500.0)) / gamma
     x_land = x_land if x_land is not None else -cot_beta * max(3.0 * H, 0.3)
     x = np.arange(x_land + 0.5 * dx, x_far, dx)
-    z = np.where(x < cot_beta, -x / cot_beta, -1.0)
+    z = plane_beach_bed(x, cot_beta)
     eta = H / np.cosh(gamma * (x - x_s)) ** 2
     h = np.maximum(eta - z, 0.0) * (x > 0)
     eta_w = np.where(h > 0, eta, 0.0)
