@@ -187,6 +187,24 @@ def read_paddle(path: str) -> tuple[np.ndarray, np.ndarray, list]:
     return tx[:, 0], tx[:, 1], where
 
 
+def read_record(path: str, depth: float, param_name: str = "record") -> tuple[np.ndarray, np.ndarray, list]:
+    """(t [s], eta [m], file lines) of a free-surface record CSV with columns t, eta (elevation above still
+    water), t strictly increasing, for a piston in water ``depth`` deep: every eta above -depth, the highest
+    crest H with 0 < H/depth <= 0.8 (the range of solitary-beach's H/d)."""
+    te, where = _data_rows(path, param_name, ("t", "eta"))
+    _increasing(te[:, 0], where, param_name, path, "t")
+    eta = te[:, 1]
+    k = int(np.argmin(eta))
+    if eta[k] <= -depth:
+        raise ConfigError(f"parameter '{param_name}': {path} line {where[k]}: eta = {eta[k]:g} m leaves no water "
+                          f"over the piston (still water {depth:g} m deep)")
+    k = int(np.argmax(eta))
+    if not 0.0 < eta[k] <= 0.8 * depth:
+        raise ConfigError(f"parameter '{param_name}': {path} line {where[k]}: the highest crest, eta = {eta[k]:g} m, "
+                          f"makes H/d = {eta[k] / depth:g} (still water {depth:g} m deep); H/d must lie in (0, 0.8]")
+    return te[:, 0], eta, where
+
+
 def check_water(bed: np.ndarray, level: float, x_paddle: float, what: str = "water_level") -> None:
     """The still water must stand above the bed at the paddle (else the flume holds no water)."""
     zb = float(np.interp(x_paddle, bed[:, 0], bed[:, 1]))
@@ -276,6 +294,49 @@ class TrajectoryPaddle:
         tt = np.linspace(0.0, self.t_stop, 4 * len(self.t_rows))
         xs = self.spline(tt)
         return float(min(xs.min(), 0.0)), float(max(xs.max(), 0.0))
+
+
+class RecordPiston(TrajectoryPaddle):
+    """A piston whose face sends a measured free-surface record eta(t) (absolute times, the record's clock)
+    into still water ``depth`` deep: Goring's (1978) solitary-wave relation with the record in place of the
+    sech^2 profile, dX/dt = c eta(tau) / (d + eta(tau)), tau = t - X / c, c = sqrt(g (d + H)), H the record's
+    highest crest: the face carries the water column's mass flux c eta of a wave of permanent form moving at
+    c, and sends at X the elevation the record had at the rest face X / c earlier.  For a solitary wave of
+    height H it is Goring's paddle; for a small wave, the linear long-wave piston u = sqrt(g d) eta / d.
+    After ``t_cut`` (None: the record's end) the record reads still water: a record measured in a flume
+    holds, later, the reflection from the far end, which the piston would send in again.
+
+    Integrated by RK4 at a quarter of the record's finest spacing (eta linear between rows, zero before the
+    first row and after ``t_cut``); the positions then pass to :class:`TrajectoryPaddle`, whose spline
+    gives the face's velocity and acceleration.  Times from the record's first row, positions from the rest
+    face, as TrajectoryPaddle's."""
+
+    def __init__(self, t: np.ndarray, eta: np.ndarray, x_rest: float, depth: float, g: float, t_cut=None):
+        t = np.asarray(t, dtype=float)
+        e = np.asarray(eta, dtype=float).copy()
+        if t_cut is not None:
+            e[t > t_cut] = 0.0
+        self.H, self.depth = float(np.max(e)), depth
+        self.c = math.sqrt(g * (depth + self.H))
+        step = 0.25 * float(np.min(np.diff(t)))
+        n = int(math.ceil((t[-1] - t[0]) / step))
+        ts = t[0] + np.arange(n + 1) * (t[-1] - t[0]) / n
+        dt = ts[1] - ts[0]
+        c, d = self.c, depth
+
+        def rate(s, X):
+            z = float(np.interp(s - X / c, t, e, left=0.0, right=0.0))
+            return c * z / (d + z)
+
+        X = np.zeros(n + 1)
+        for i in range(n):
+            s, x0 = ts[i], X[i]
+            k1 = rate(s, x0)
+            k2 = rate(s + 0.5 * dt, x0 + 0.5 * dt * k1)
+            k3 = rate(s + 0.5 * dt, x0 + 0.5 * dt * k2)
+            k4 = rate(s + dt, x0 + dt * k3)
+            X[i + 1] = x0 + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        super().__init__(ts, x_rest + X)
 
 
 class GoringPaddle:

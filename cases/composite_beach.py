@@ -8,6 +8,19 @@ the user's ``paddle`` file (CSV t,x: the face's absolute position on the file's 
 The run starts at the file's first row and ends at ``t_end`` on that clock (0: the paddle's start plus 1.1 x
 the long-wave travel time to the wall and back past the first gauge seaward of the slopes).
 
+Or (``wave_maker=record``) a piston sends a free-surface record: the lab's incident gauge G4 of case A or B
+(the NTHMP's way to run BP5, and the shallow-water reference's here), or the user's ``record`` (CSV t,eta)
+taken at ``record_x`` (a gauge, or an offshore model's output point: SPH nested in a regional model).  The
+piston's rest face stands at record_x and moves by Goring's relation with the record in place of the sech^2
+profile (cases/_flume.RecordPiston): for a solitary wave its stroke is Goring's within 3.4e-6 at the lab's
+20 Hz.  The record is cut to still water after ``record_until`` (0: its highest crest plus the long-wave
+travel time to the wall; later a measured record holds the wall's reflection); the run starts at the
+record's first row, its clock the record's, and the flume begins at record_x (the lab's: 9.2 m instead of
+23.4 m, 40 % of the particles); G4A..G4C, behind the piston, are not written.  What it removes is the 64 d
+of flat bed from the paddle to G4, over which the paddle-driven wave arrives 9-25 % low and 0.25-0.3 s
+early at the CPU spacings (the table below); what stays is SPH's shoaling on the slopes and the jet at the
+wall (figures in the section "Driven from G4" below).
+
 Gauges: the lab's G4A, G4B, G4C (the incident gauge's position in cases A, B, C), G5..G10, or the user's
 ``gauges`` (comma-separated x [m], columns x_<value>); each the free-surface elevation above still water from
 the colour-function level set (cases/_flume.surface_elevation), and ``wall``, the waterline at the wall face
@@ -82,6 +95,33 @@ against 0.080 m), every crest 0.25-0.5 s early.  The run-up over dx = 0.03 / 0.0
 model has no dispersion; SPH's wave shoals some).  A run of the code before the bottom-row fix at
 dx = 0.015, h = 1.5 dx (24478 particles, 70303 steps) read the peaks 59 % low with the water fallen 8 mm
 before the wave, as session 2's dx = 0.02.
+
+Driven from G4 (``wave_maker=record``; 2026-12-20, case B to the run-up, stop=wall, each record's first crest,
+wall seconds on 2 threads of a quiet Intel Xeon unless marked; python -m sph run composite-beach --set
+wave_maker=record --set stop=wall --set dx=DX):
+
+  dx [m]  particles  steps   wall s  wall run-up  peak error  arrival max  mean shift  G5 / G7 / G9 / G10 crest [m]
+  0.03     2865      18255     60*   0.125 m      0.29        0.30 s       -0.12 s     0.0506 / 0.0493 / 0.0440 / 0.0437
+  0.02     5580      27421    111    0.177 m      0.148       0.15 s       -0.06 s     0.0547 / 0.0568 / 0.0548 / 0.0556
+  0.015    9188      36561    270    0.183 m      0.147       0.15 s       -0.04 s     0.0537 / 0.0583 / 0.0625 / 0.0659
+  0.01    18324      54913    756    0.294 m      0.122       0.15 s       -0.06 s     0.0559 / 0.0623 / 0.0737 / 0.0727
+  0.0075  30521      73348   1943**  0.367 m      0.125       0.20 s       -0.08 s     0.0557 / 0.0636 / 0.0738 / 0.0772
+  lab                                0.457 m                                          0.0530 / 0.0704 / 0.0799 / 0.0533
+  (* 1 thread; ** beside other runs)
+
+  * the arrival target (0.2 s) is met from dx = 0.02: the paddle-driven runs' 0.3-0.5 s lead is set on the
+    64 d of flat before G4, not on the slopes;
+  * the wave shoals on the slopes as the spacing falls (G9's crest 0.044 -> 0.074 m, the lab's 0.080 m): G5..G9
+    within 0.7-9.7 % at dx = 0.0075; G10 reads 36-45 % high at 1 cm and below because the lab's wave breaks
+    between G9 and G10 (its crest falls from 0.080 to 0.053 m) and SPH's there does not yet: the peak error
+    without G10 is 0.074 at dx = 0.01 and 0.060 at 0.0075;
+  * the wall run-up grows with resolution, 0.125 -> 0.367 m (error 0.73 -> 0.20), fastest below 1.5 cm where
+    the still water at the wall (0.047 m) is 3 to 6 spacings deep and a jet forms: on the way to the lab's
+    0.457 m, unlike the paddle-driven runs at the same spacings (0.156 m at 1.5 cm) and the shallow-water
+    model (0.087 m), and not yet there; the next run is dx = 5 mm (about 7e4 particles and 1.1e5 steps,
+    8e9 particle-steps, some 2 h on these 2 cores, minutes on a GPU: python -m sph run composite-beach
+    --backend cuda --set wave_maker=record --set stop=wall --set dx=0.005), with c_factor raised (c0 was
+    8.9 x the jet's speed at dx = 0.0075, under the 10 x rule: --set c_factor=13).
 """
 from __future__ import annotations
 
@@ -106,7 +146,12 @@ EQUATIONS = "(4), (5), (9)"
 
 LAB_GAUGES = ("G5", "G6", "G7", "G8", "G9", "G10")   # the gauges the lab comparison averages over
 BACK_GAUGE = "G5"
-WALL_RUNUP_TIME = 2.5   # s after the long-wave arrival at the wall: the lab's run-up peaks 0.5 s after G10's
+# stop=wall: the run ends this long after the crest's long-wave arrival at the wall (the crest leaving the paddle
+# at its peak speed, or the record's crest, plus int dx / sqrt(g h) to the wall): the lab's run-up comes about
+# 0.5 s after G10's crest, 0.43 m before the wall.  Until 2026-12-20 it was 2.5 s after the paddle's first move
+# plus the travel time: case A's slow paddle (peak speed 3.5 s after its first move, B's 2.15 s) then ended
+# at 279.1 s, before the lab's crest reached G10 (280.2 s), and its run-up was not compared
+WALL_RUNUP_TIME = 1.5
 
 
 def _lab_file(name: str) -> str:
@@ -137,6 +182,18 @@ class Config(fl.FlumeNumerics):
     nswe_dx: float = param(0.005, nonnegative=True,
                            help="cell size [m] of the shallow-water reference run from the lab's incident gauge "
                                 "(cases A and B on the lab's beach; 0 = off)")
+    wave_maker: str = param("paddle", choices=("paddle", "record"),
+                            help="paddle: the paddle file's trajectory; record: a piston at record_x sending a "
+                                 "free-surface record (the lab's incident gauge G4 for A and B, as the NTHMP "
+                                 "runs BP5)")
+    record: str = param("", help="wave_maker=record: free-surface record CSV (columns t,eta: elevation above still "
+                                 "water [m] vs time [s]); empty = the lab's G4 record of case A or B")
+    record_x: str = param("", help="wave_maker=record: x [m] where the record was taken (the piston's rest face); "
+                                   "empty = the lab's G4 of case A or B")
+    record_until: float = param(0.0, nonnegative=True,
+                                help="wave_maker=record: time on the record's clock after which it reads still "
+                                     "water (0 = its highest crest plus the long-wave travel time to the end wall, "
+                                     "before the wall's reflection comes back)")
     stop: str = param("reflection", choices=("reflection", "wall"),
                       help="with t_end = 0: stop after the reflection passes back the first gauge, or "
                            "2.5 s after the long-wave arrival at the wall (the run-up)")
@@ -146,10 +203,39 @@ class Config(fl.FlumeNumerics):
 
     @classmethod
     def quick(cls):
-        # CI: to just after the run-up on the wall (lab: t = 279 s), at h = 1.5 dx: at dx = 0.04, h = 2 dx the
-        # water over G9 (2.9 dx deep) throws up a 0.05 m bump at 268 s, 7 s before the wave (measured
-        # 2026-12-15 session 3: arrival error 7.65 s there), which h = 1.5 dx does not
+        # CI: to just after the run-up on the wall (t = 280.1 s; 279 s until 2026-12-20, see WALL_RUNUP_TIME), at
+        # h = 1.5 dx: at dx = 0.04, h = 2 dx the water over G9 (2.9 dx deep) throws up a 0.05 m bump at 268 s,
+        # 7 s before the wave (measured 2026-12-15 session 3: arrival error 7.65 s there), which h = 1.5 dx
+        # does not
         return cls(dx=0.04, h_factor=1.5, stop="wall")
+
+    def lab_wave(self) -> bool:
+        """The lab's own wave (its paddle file, or its G4 record), which the lab's records measure."""
+        return self.case in ("A", "B") and not (self.record if self.wave_maker == "record" else self.paddle)
+
+    def record_source(self, depth_at) -> tuple:
+        """(t, eta, x_rest, label) of the record a wave_maker=record piston sends; ``depth_at(x)`` is the still
+        water's depth there."""
+        if self.record_x:
+            try:
+                x_rest = float(self.record_x)
+            except ValueError:
+                raise ConfigError(f"parameter 'record_x' must be a number (x [m]), got {self.record_x!r}") from None
+            if not math.isfinite(x_rest):
+                raise ConfigError(f"parameter 'record_x' must be finite, got {self.record_x!r}")
+        elif self.case in ("A", "B"):
+            x_rest = bp5_gauge_positions()[f"G4{self.case}"]
+        else:
+            raise ConfigError("parameter 'record_x' is required for case=custom with wave_maker=record (x [m] "
+                              "where the record was taken)")
+        if self.record:
+            t, eta, _ = fl.read_record(self.record, depth_at(x_rest))
+            return t, eta, x_rest, self.record
+        if self.case == "custom":
+            raise ConfigError("parameter 'record' is required for case=custom with wave_maker=record "
+                              "(CSV with columns t,eta)")
+        lab = load(f"bp5_gauges_{self.case}.csv")
+        return lab.t.to_numpy(dtype=float), lab.G4.to_numpy(dtype=float), x_rest, f"the lab's G4 ({self.case})"
 
     def paddle_file(self) -> str:
         if self.case == "custom":
@@ -198,12 +284,33 @@ def setup(cfg: Config) -> Setup:
     else:
         bed = load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
         level = cfg.water_level
-    t, x, where = fl.read_paddle(cfg.paddle_file())
-    x_paddle = float(x[0])
-    fl.check_water(bed, level, x_paddle)
-    if x_paddle >= bed[-1, 0]:
-        raise ConfigError(f"parameter 'paddle': its first x ({x_paddle:g} m) lies beyond the end wall "
-                          f"({bed[-1, 0]:g} m)")
+    x_wall = float(bed[-1, 0])
+    if cfg.wave_maker == "record":
+        def depth_at(xr):
+            if not bed[0, 0] <= xr < x_wall:
+                raise ConfigError(f"parameter 'record_x' ({xr:g} m) lies outside the bed ({bed[0, 0]:g} .. "
+                                  f"{x_wall:g} m)")
+            fl.check_water(bed, level, xr)
+            return level - float(np.interp(xr, bed[:, 0], bed[:, 1]))
+        tr, eta, x_paddle, source = cfg.record_source(depth_at)
+        d_rec = depth_at(x_paddle)
+        if cfg.record_until > 0:
+            if not tr[0] < cfg.record_until:
+                raise ConfigError(f"parameter 'record_until' ({cfg.record_until:g} s) must come after the record's "
+                                  f"first row (t = {tr[0]:g} s)")
+            t_cut = cfg.record_until
+        else:
+            t_cut = record_cut(tr, eta, bed, level, x_paddle, cfg.g)
+        wave = fl.RecordPiston(tr, eta, x_paddle, d_rec, cfg.g, t_cut)
+        t, x = wave.t_rows + wave.t0, wave.x_rows + wave.x0
+    else:
+        t, x, where = fl.read_paddle(cfg.paddle_file())
+        x_paddle = float(x[0])
+        fl.check_water(bed, level, x_paddle)
+        if x_paddle >= x_wall:
+            raise ConfigError(f"parameter 'paddle': its first x ({x_paddle:g} m) lies beyond the end wall "
+                              f"({x_wall:g} m)")
+        wave = fl.TrajectoryPaddle(t, x)
     lab_geom = not cfg.bathymetry
     if cfg.gauges:
         try:
@@ -212,7 +319,9 @@ def setup(cfg: Config) -> Setup:
             raise ConfigError(f"parameter 'gauges' must be comma-separated numbers, got {cfg.gauges!r}") from None
         gauges = {f"x_{v:g}": v for v in xs}
     elif lab_geom:
-        gauges = bp5_gauge_positions()
+        # a record's piston stands at the lab's incident gauge, which it reproduces: the incident gauges go
+        gauges = {k: v for k, v in bp5_gauge_positions().items()
+                  if cfg.wave_maker == "paddle" or not k.startswith("G4")}
     else:
         raise ConfigError("parameter 'gauges' is required with your own bathymetry (comma-separated x [m])")
     for name, xg in gauges.items():
@@ -222,30 +331,40 @@ def setup(cfg: Config) -> Setup:
     first = min(gauges.values())
     k = int(np.argmax(x))
     if x[k] >= first - 2.0 * cfg.dx:
+        if cfg.wave_maker == "record":
+            raise ConfigError(f"parameter 'record': the piston sending {source} reaches x = {x[k]:.4g} m at "
+                              f"t = {t[k]:.4g} s, at or past the first gauge ({first:g} m, less 2 dx)")
         raise ConfigError(f"parameter 'paddle': {cfg.paddle_file()} line {where[k]}: the stroke reaches "
                           f"x = {x[k]:g} m, at or past the first gauge ({first:g} m, less 2 dx)")
     depth = level - float(np.interp(x_paddle, bed[:, 0], bed[:, 1]))
     if depth < 4 * cfg.dx:
         raise ConfigError(f"parameter 'dx' ({cfg.dx:g} m) must be at most depth/4 ({depth / 4:g} m)")
-    wave = fl.TrajectoryPaddle(t, x)
-    if cfg.case in ("A", "B") and not cfg.paddle:
-        H_over_d = float(bp5_runup(cfg.case)["actual_H_over_d"])
+    if cfg.wave_maker == "record":
+        H_over_d = wave.H / depth
+        # the record's wave front (5 % of its crest) stands for the paddle's first move (the lab record's
+        # still water jitters the piston from its first row); the crest leaves at the record's highest
+        t_move = float(tr[np.flatnonzero(eta >= 0.05 * wave.H)[0]] - t[0])
+        t_crest = float(tr[np.argmax(eta)] - t[0])
     else:
         tt = np.linspace(0.0, wave.t_stop, 8 * len(t))
-        u = max(float(np.max(np.abs([wave.velocity(s) for s in tt]))), 1e-6)
-        H_over_d = piston_height(u, depth, cfg.g) / depth
-    moving = np.flatnonzero(np.abs(x - x[0]) > 1e-9)
-    t_move = float(t[moving[0]] - t[0]) if moving.size else 0.0
-    x_wall = float(bed[-1, 0])
+        u = np.abs([wave.velocity(s) for s in tt])
+        if cfg.case in ("A", "B") and not cfg.paddle:
+            H_over_d = float(bp5_runup(cfg.case)["actual_H_over_d"])
+        else:
+            H_over_d = piston_height(max(float(u.max()), 1e-6), depth, cfg.g) / depth
+        moving = np.flatnonzero(np.abs(x - x[0]) > 1e-9)
+        t_move = float(t[moving[0]] - t[0]) if moving.size else 0.0
+        t_crest = float(tt[np.argmax(u)])   # the crest leaves the paddle at its peak speed
     back = gauges.get(BACK_GAUGE, first)
     t_wall = travel_time(bed, level, x_paddle, x_wall, cfg.g)
     if cfg.t_end > 0:
         if cfg.t_end <= t[0]:
-            raise ConfigError(f"parameter 't_end' ({cfg.t_end:g} s) must come after the paddle file's first "
+            what = "record's" if cfg.wave_maker == "record" else "paddle file's"
+            raise ConfigError(f"parameter 't_end' ({cfg.t_end:g} s) must come after the {what} first "
                               f"row (t = {t[0]:g} s)")
         t_end = cfg.t_end - t[0]
     elif cfg.stop == "wall":
-        t_end = t_move + t_wall + WALL_RUNUP_TIME
+        t_end = t_crest + t_wall + WALL_RUNUP_TIME
     else:
         t_end = t_move + 1.1 * (t_wall + travel_time(bed, level, back, x_wall, cfg.g))
     # a user's bed may reach the still-water level before the wall: then the run-up is the wet contact
@@ -261,6 +380,14 @@ def setup(cfg: Config) -> Setup:
     L = x_wall - x_paddle
     check_memory(L * depth * 2.0 / cfg.dx**2, 2)
     return Setup(spec, t_end, lab_geom and not cfg.gauges, H_over_d, depth)
+
+
+def record_cut(t: np.ndarray, eta: np.ndarray, bed: np.ndarray, level: float, x_in: float, g: float) -> float:
+    """The time after which a record taken at ``x_in`` is cut to still water: its highest crest plus the
+    long-wave travel time from x_in to the end wall (later it holds the wall's reflection, which a wave maker
+    there would send in again).  Shared by the SPH piston (wave_maker=record) and the shallow-water
+    reference's inflow (:func:`nswe_comparison`)."""
+    return float(t[np.argmax(eta)]) + travel_time(bed, level, x_in, float(bed[-1, 0]), g)
 
 
 def shallow_gauges(spec: fl.FlumeSpec, dx: float) -> list[str]:
@@ -349,8 +476,7 @@ def nswe_comparison(cfg: Config, t_stop: float) -> tuple[dict, pd.DataFrame | No
     x_in = pos[f"G4{cfg.case}"]
     t = lab.t.to_numpy(dtype=float)
     eta = lab.G4.to_numpy(dtype=float).copy()
-    t_cut = float(t[np.argmax(eta)]) + travel_time(bed, cfg.water_level, x_in, float(bed[-1, 0]), cfg.g)
-    eta[t > t_cut] = 0.0
+    eta[t > record_cut(t, eta, bed, cfg.water_level, x_in, cfg.g)] = 0.0
     gauges = {k: pos[k] for k in LAB_GAUGES}
     keep = (t > t[0]) & (t <= t_stop + 1e-9)
     keys = ("wall_runup_max", "runup_rel_error", "gauge_peak_rel_error_mean", "gauge_arrival_error_max",
@@ -389,7 +515,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         metrics["beach_runup_max"] = float(np.nanmax(h.runup))
     lab = nswe = None
     series = {"gauges.csv": gauges, "history.csv": h}
-    if st.lab and cfg.case in ("A", "B") and not cfg.paddle:
+    if st.lab and cfg.lab_wave():
         more, lab = lab_comparison(cfg.case, h)
         metrics.update(more)
         if cfg.nswe_dx > 0 and not cfg.bathymetry:
@@ -436,7 +562,8 @@ def plot(result: CaseResult):
 
 
 MEDIA = True
-SWEEP = dict(metric="runup_rel_error", dx=(0.05, 0.04, 0.03), quick_dx=(0.05, 0.04), order=None)
+SWEEP = dict(metric="runup_rel_error", dx=(0.05, 0.04, 0.03), quick_dx=(0.05, 0.04), order=None,
+             variants={"lab paddle file": {}, "piston sending the lab's G4 record": {"wave_maker": "record"}})
 
 
 if __name__ == "__main__":

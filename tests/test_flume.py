@@ -80,6 +80,31 @@ def test_custom_needs_paddle():
         validate(cb.Config(case="custom"))
 
 
+RECORD_OK = "t,eta\n0,0\n1,0.02\n2,0\n"
+
+
+@pytest.mark.parametrize("text, sets, match", [
+    ("t,eta\n0,0\n1,0.02\n1,0\n", {}, r"'record'.*line 4\b.*does not increase"),
+    ("t,eta\n0,0\n1,0.02\n2,-0.25\n", {}, r"'record'.*line 4\b.*leaves no water"),   # still water 0.2 m
+    ("t,eta\n0,0\n1,0.17\n2,0\n", {}, r"'record'.*line 3\b.*H/d = 0.85"),
+    ("t,eta\n0,0\n1,-0.01\n2,0\n", {}, r"'record'.*line 2\b.*H/d = 0\b"),           # no crest
+    ("t,eta\n0,0\n1,nan\n2,0\n", {}, r"'record'.*line 3\b.*NaN"),
+    (RECORD_OK, {"record_x": "12.5"}, r"'record_x' \(12.5 m\) lies outside the bed"),
+    (RECORD_OK, {"record_x": "near"}, r"'record_x' must be a number"),
+    (RECORD_OK, {"record_x": ""}, r"'record_x' is required"),
+    (RECORD_OK, {"record": ""}, r"'record' is required"),
+    # a long, strong crest (H/d = 0.5 for 8 s): the piston travels about 4 m, past the gauge at 5 m
+    ("t,eta\n0,0\n1,0.1\n9,0.1\n10,0\n", {}, r"'record'.*reaches x = [\d.]+ m at t = [\d.]+ s.*first gauge"),
+])
+def test_bad_record_names_parameter_and_line(tmp_path, text, sets, match):
+    """wave_maker=record: a bad record file or position is refused naming the parameter (and the file's
+    line), before any computing; so is a record whose piston would run into the first gauge."""
+    cfg = cb.Config(case="custom", wave_maker="record", record=write(tmp_path, "r.csv", text), record_x="1",
+                    bathymetry=write(tmp_path, "b.csv", BATHY_OK), water_level=0.2, gauges="5")
+    with pytest.raises(ConfigError, match=match):
+        validate(dataclasses.replace(cfg, **sets))
+
+
 def test_cli_refuses_bad_file_with_exit_2(tmp_path):
     bad = write(tmp_path, "b.csv", "x,z\n0,0\n10,0\n9,0.1\n")
     proc = subprocess.run([sys.executable, "-m", "sph", "run", "composite-beach", "--set", f"bathymetry={bad}",
@@ -116,6 +141,37 @@ def test_goring_piston_follows_its_formula():
     np.testing.assert_allclose(np.gradient(U, t)[inner], A[inner], atol=2e-4 * np.abs(A).max())
     assert X[-1] == pytest.approx(p.stroke - 2 * p.x_start, rel=1e-9)
     assert p.velocity(-1.0) == 0.0 and p.velocity(p.duration + 1.0) == 0.0
+
+
+def test_record_piston_sends_a_solitary_record_as_gorings_paddle():
+    """A piston driven by the record a solitary wave leaves at a fixed point, eta(t) = H sech^2(k c (t - tc)),
+    sampled at the lab's 20 Hz (fl.RecordPiston, wave_maker=record), moves as Goring's (1978) paddle for that
+    wave: its stroke 2 H / (k d), its positions and its velocity c eta / (d + eta) (bounds: thresholds.toml,
+    flume/record-piston).  With the record cut after its crest, the face stands still from there on."""
+    H, d, g, tc = 0.06, 0.2, 9.81, 106.0
+    p = GoringPiston(H, d, g)
+    k, c = wave_number(H, d), celerity(H, d, g)
+    t = np.arange(100.0, 112.0 + 1e-9, 0.05)
+    r = fl.RecordPiston(t, H / np.cosh(k * c * (t - tc)) ** 2, 3.0, d, g)
+    assert r.x0 == 3.0 and r.t0 == 100.0
+    tg = np.linspace(0.0, p.duration, 2001)
+    tr = tg - p.t0 + tc - t[0]          # the same phase on the record's clock (from its first row)
+    X = np.array([r.position(s) for s in tr])
+    U = np.array([r.velocity(s) for s in tr])
+    Xg = np.array([p.position(s) for s in tg]) + p.x_start   # Goring's face from its rest at theta -> -inf
+    Ug = np.array([p.velocity(s) for s in tg])
+    assert_bounds("flume/record-piston", {
+        "stroke_rel_error_goring": abs(r.position(t[-1] - t[0]) - p.stroke) / p.stroke,
+        "position_error_over_stroke": float(np.abs(X - Xg).max() / p.stroke),
+        "velocity_error_over_peak": float(np.abs(U - Ug).max() / Ug.max())}, "both")
+    cut = fl.RecordPiston(t, H / np.cosh(k * c * (t - tc)) ** 2, 3.0, d, g, t_cut=tc)
+    after = [cut.position(s) for s in np.linspace(tc - t[0] + 0.5, t[-1] - t[0], 50)]
+    assert max(after) - min(after) < 1e-6 * p.stroke
+    # half the wave sent: Goring's face at the crest (half the stroke), or a record interval later (the record
+    # falls to still water linearly between its crest's row and the next)
+    t_crest = p.t0 + 0.5 * p.stroke / c            # theta = 0: the crest at the face, half the stroke done
+    assert p.position(t_crest) + p.x_start == pytest.approx(0.5 * p.stroke, rel=1e-6)
+    assert 0.5 * p.stroke <= cut.position(t[-1] - t[0]) <= p.position(t_crest + 0.05) + p.x_start
 
 
 def test_trajectory_paddle_passes_its_rows_and_rests_outside():
@@ -430,12 +486,39 @@ def test_composite_beach_quick_stroke():
     assert "nswe_gauges.csv" not in r.series and math.isnan(r.metrics["nswe_wall_runup_max"])
 
 
+RECORD_DX = 0.03   # the record-driven flume is 9.2 m long (the paddle's 23.4 m): dx = 0.03 costs about 1 min
+
+
+def test_composite_beach_from_the_lab_incident_gauge():
+    """Case B driven, as the NTHMP runs BP5, by the lab's G4 record (wave_maker=record: a piston at G4 sends
+    it, cases/_flume.RecordPiston) at dx = 0.03 to the run-up: the record's clock, no incident-gauge columns,
+    and G5..G10 and the wall against the lab (bounds: thresholds.toml, composite-beach[wave_maker=record])."""
+    cfg = dataclasses.replace(cb.Config(), wave_maker="record", dx=RECORD_DX, stop="wall")
+    r = cb.run(cfg, progress=False)
+    assert r.status == "ok", r.reason
+    g = r.series["gauges.csv"]
+    assert list(g.columns) == ["t", "G5", "G6", "G7", "G8", "G9", "G10", "wall"]
+    assert g.t.iloc[0] == pytest.approx(cb.load("bp5_gauges_B.csv").t.iloc[0])   # the record's first row
+    assert r.params["t_start"] == pytest.approx(265.05)
+    assert_bounds(f"{cb.NAME}[wave_maker=record]", r.metrics)
+
+
 # ---------------------------------------------------------------------------- default spacing (slow)
 @pytest.mark.slow
 def test_solitary_beach_default():
     r = sb.run(sb.Config(), progress=False)
     assert r.status == "ok", r.reason
     assert_bounds(sb.NAME, r.metrics, "full")
+
+
+@pytest.mark.slow
+def test_composite_beach_from_the_lab_incident_gauge_2cm():
+    """Case B driven from the lab's G4 record at dx = 0.02 (about 2 min on 2 cores), the largest spacing that
+    meets the issue's 0.2 s arrival target this way (bounds: thresholds.toml,
+    composite-beach[wave_maker=record,dx=0.02])."""
+    r = cb.run(dataclasses.replace(cb.Config(), wave_maker="record", dx=0.02, stop="wall"), progress=False)
+    assert r.status == "ok", r.reason
+    assert_bounds(f"{cb.NAME}[wave_maker=record,dx=0.02]", r.metrics, "full")
 
 
 @pytest.mark.slow

@@ -27,7 +27,7 @@ MAX_UPLOAD_BYTES = 1 << 20
 MAX_UPLOAD_ROWS = 100_000
 # str parameters that hold a CSV file (the flume scenes) and the columns each must have;
 # a case may override with a module attribute CSV_COLUMNS = {"name": ("col", ...)}.
-CSV_PARAMS = {"bathymetry": ("x", "z"), "paddle": ("t", "x")}
+CSV_PARAMS = {"bathymetry": ("x", "z"), "paddle": ("t", "x"), "record": ("t", "eta")}
 # Keys of metrics.json that describe the run rather than measure it.
 RUN_KEYS = ("case", "status", "params", "n_particles", "n_steps", "wall_time_s", "compile_s", "backend", "reason")
 _PARAM_IN_MESSAGE = re.compile(r"parameter '([^']+)'")
