@@ -147,7 +147,7 @@ def test_record_piston_sends_a_solitary_record_as_gorings_paddle():
     """A piston driven by the record a solitary wave leaves at a fixed point, eta(t) = H sech^2(k c (t - tc)),
     sampled at the lab's 20 Hz (fl.RecordPiston, wave_maker=record), moves as Goring's (1978) paddle for that
     wave: its stroke 2 H / (k d), its positions and its velocity c eta / (d + eta) (bounds: thresholds.toml,
-    flume/record-piston).  With the record cut after its crest, the face stands still from there on."""
+    composite-beach/record-piston).  With the record cut after its crest, the face stands still from there on."""
     H, d, g, tc = 0.06, 0.2, 9.81, 106.0
     p = GoringPiston(H, d, g)
     k, c = wave_number(H, d), celerity(H, d, g)
@@ -160,7 +160,7 @@ def test_record_piston_sends_a_solitary_record_as_gorings_paddle():
     U = np.array([r.velocity(s) for s in tr])
     Xg = np.array([p.position(s) for s in tg]) + p.x_start   # Goring's face from its rest at theta -> -inf
     Ug = np.array([p.velocity(s) for s in tg])
-    assert_bounds("flume/record-piston", {
+    assert_bounds("composite-beach/record-piston", {
         "stroke_rel_error_goring": abs(r.position(t[-1] - t[0]) - p.stroke) / p.stroke,
         "position_error_over_stroke": float(np.abs(X - Xg).max() / p.stroke),
         "velocity_error_over_peak": float(np.abs(U - Ug).max() / Ug.max())}, "both")
