@@ -285,6 +285,15 @@ def setup(cfg: Config) -> Setup:
         bed = load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
         level = cfg.water_level
     x_wall = float(bed[-1, 0])
+    # a file or value the chosen wave maker does not read is refused, not ignored (a record given without
+    # wave_maker=record would otherwise run the lab's paddle)
+    unread = ({"paddle": cfg.paddle} if cfg.wave_maker == "record" else
+              {"record": cfg.record, "record_x": cfg.record_x, "record_until": cfg.record_until})
+    for key, value in unread.items():
+        if value:
+            other = "paddle" if cfg.wave_maker == "record" else "record"
+            raise ConfigError(f"parameter '{key}' is read only with wave_maker={other} (this run: "
+                              f"wave_maker={cfg.wave_maker}); set wave_maker={other} or leave {key} out")
     if cfg.wave_maker == "record":
         def depth_at(xr):
             if not bed[0, 0] <= xr < x_wall:

@@ -93,6 +93,8 @@ RECORD_OK = "t,eta\n0,0\n1,0.02\n2,0\n"
     (RECORD_OK, {"record_x": "near"}, r"'record_x' must be a number"),
     (RECORD_OK, {"record_x": ""}, r"'record_x' is required"),
     (RECORD_OK, {"record": ""}, r"'record' is required"),
+    (RECORD_OK, {"wave_maker": "paddle", "paddle": "p.csv"}, r"'record' is read only with wave_maker=record"),
+    (RECORD_OK, {"paddle": "p.csv"}, r"'paddle' is read only with wave_maker=paddle"),
     # a long, strong crest (H/d = 0.5 for 8 s): the piston travels about 4 m, past the gauge at 5 m
     ("t,eta\n0,0\n1,0.1\n9,0.1\n10,0\n", {}, r"'record'.*reaches x = [\d.]+ m at t = [\d.]+ s.*first gauge"),
 ])
