@@ -205,6 +205,22 @@ def read_record(path: str, depth: float, param_name: str = "record") -> tuple[np
     return te[:, 0], eta, where
 
 
+RECORD_LEAD = 1.0   # [s] of still water a record's run keeps before its wave (the lab paddle files' 1.1 s)
+RECORD_QUIET = 0.01  # |eta| under this fraction of the record's largest |eta| reads as still water
+
+
+def record_start(t: np.ndarray, eta: np.ndarray, lead: float = RECORD_LEAD) -> int:
+    """The row a record's run starts at: the last row at least ``lead`` before the record first leaves still
+    water (|eta| above RECORD_QUIET of its largest |eta|, so a leading trough counts), or the first row.
+    The rows before it are still water, which the piston would not move for (the lab's G4 records read 0
+    for 3-4 s before their wave: a quarter of a run to the wall)."""
+    t, eta = np.asarray(t, dtype=float), np.asarray(eta, dtype=float)
+    wet = np.flatnonzero(np.abs(eta) > RECORD_QUIET * float(np.max(np.abs(eta))))
+    if not wet.size:
+        return 0
+    return max(int(np.searchsorted(t, t[wet[0]] - lead, side="right")) - 1, 0)
+
+
 def check_water(bed: np.ndarray, level: float, x_paddle: float, what: str = "water_level") -> None:
     """The still water must stand above the bed at the paddle (else the flume holds no water)."""
     zb = float(np.interp(x_paddle, bed[:, 0], bed[:, 1]))

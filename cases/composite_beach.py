@@ -5,8 +5,10 @@ Geometry: the lab's bed (reference/data/nthmp/bp5_geometry.csv: flat, then 1:53,
 x = 23.23 m, still water z = 0.218 m) unless ``bathymetry`` (CSV x,z [m]; last x = the end wall) and
 ``water_level`` are given.  Wave: the paddle trajectory of the lab's case A (H/d = 0.039) or B (0.264), or
 the user's ``paddle`` file (CSV t,x: the face's absolute position on the file's clock) for ``case=custom``.
-The run starts at the file's first row and ends at ``t_end`` on that clock (0: the paddle's start plus 1.1 x
-the long-wave travel time to the wall and back past the first gauge seaward of the slopes).
+The run starts at the file's first row (or sooner, the paddle at rest at its first x, where it moves within
+STILL_TIME = 1 s of that row: the gauges are zeroed on the still water before it moves, below) and ends at
+``t_end`` on that clock (0: the paddle's start plus 1.1 x the long-wave travel time to the wall and back
+past the first gauge seaward of the slopes).
 
 Or (``wave_maker=record``) a piston sends a free-surface record: the lab's incident gauge G4 of case A or B
 (the NTHMP's way to run BP5, and the shallow-water reference's here), or the user's ``record`` (CSV t,eta)
@@ -14,23 +16,31 @@ taken at ``record_x`` (a gauge, or an offshore model's output point: SPH nested 
 piston's rest face stands at record_x and moves by Goring's relation with the record in place of the sech^2
 profile (cases/_flume.RecordPiston): for a solitary wave its stroke is Goring's within 3.4e-6 at the lab's
 20 Hz.  The record is cut to still water after ``record_until`` (0: its highest crest plus the long-wave
-travel time to the wall; later a measured record holds the wall's reflection); the run starts at the
-record's first row, its clock the record's, and the flume begins at record_x (the lab's: 9.2 m instead of
-23.4 m, 40 % of the particles); G4A..G4C, behind the piston, are not written.  What it removes is the 64 d
-of flat bed from the paddle to G4, over which the paddle-driven wave arrives 9-25 % low and 0.25-0.3 s
-early at the CPU spacings (the table below); what stays is SPH's shoaling on the slopes and the jet at the
-wall (figures in the section "Driven from G4" below).
+travel time to the wall; later a measured record holds the wall's reflection); the run starts 1 s before the
+record first leaves still water (|eta| over 1 % of its largest; cases/_flume.record_start: the lab's G4
+reads 0 for 3-4 s, a quarter of a run) or at its first row, at least STILL_TIME before its 5 % front (a
+record wet from its first row rises from still water over that time), its clock the record's; the flume
+begins at record_x (the lab's: 9.2 m instead of 23.4 m, 40 % of the particles); G4A..G4C, behind the piston,
+are not written.  What it removes is the 64 d of flat bed from the paddle to G4, over which the
+paddle-driven wave arrives 9-25 % low and 0.25-0.3 s early at the CPU spacings (the table below); what stays
+is SPH's shoaling on the slopes and the jet at the wall (figures in the section "Driven from G4" below).
 
 Gauges: the lab's G4A, G4B, G4C (the incident gauge's position in cases A, B, C), G5..G10, or the user's
-``gauges`` (comma-separated x [m], columns x_<value>); each the free-surface elevation above still water from
-the colour-function level set (cases/_flume.surface_elevation), and ``wall``, the waterline at the wall face
-(the highest fluid within 2 dx of it, cases/_flume.wall_runup; NaN while no water is there).  Where a
-user's bed reaches the still-water level before the wall, the wet contact line on that beach is tracked
-too (``beach_runup_max`` [m], from its rest position, as in solitary-beach).
+``gauges`` (comma-separated x [m], columns x_<value>); each the free-surface elevation above still water
+from the colour-function level set (cases/_flume.surface_elevation), and ``wall``, the waterline at the wall
+face (the highest fluid within 2 dx of it, cases/_flume.wall_runup; NaN while no water is there).  Each is
+zeroed on its own still water, as a lab's gauges are (``gauge_zero=still``, :func:`zero_gauges`): its mean
+reading over the last 0.5 s before the wave maker's first move (``gauge_zero=nominal``: above the nominal
+level).  SPH's still water sinks 0.15-0.25 dx in its first 0.5 s (the lattice packs down, the first row
+nearer the bed), 2-5 % of BP5's crests at the CPU spacings.  Where a user's bed reaches the still-water
+level before the wall, the wet contact line on that beach is tracked too (``beach_runup_max`` [m], from its
+rest position, as in solitary-beach).
 
-Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], ``gauge_rest_<name>`` [m] (the gauge's reading on
-the still water at t = 0: its offset where the water is shallow for the spacing, see :func:`shallow_gauges`,
-which also warns before the run), and for A and B against the lab records
+Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], ``gauge_rest_<name>`` and ``wall_rest`` [m] (the
+reading on the settled still water, subtracted with gauge_zero=still: the surface's sinking, and the
+reader's offset where the water is shallow for the spacing, see :func:`shallow_gauges`, which also warns
+before the run),
+and for A and B against the lab records
 (reference/data/nthmp/bp5_gauges_*.csv, bp5_runup.csv): ``runup_rel_error`` (|R_sph - R_lab| / R_lab),
 ``gauge_peak_rel_error_mean`` (mean over G5..G10 of |peak_sph - peak_lab| / peak_lab) and
 ``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10) and ``gauge_arrival_shift_mean``
@@ -152,6 +162,14 @@ BACK_GAUGE = "G5"
 # plus the travel time: case A's slow paddle (peak speed 3.5 s after its first move, B's 2.15 s) then ended
 # at 279.1 s, before the lab's crest reached G10 (280.2 s), and its run-up was not compared
 WALL_RUNUP_TIME = 1.5
+# SPH's still water settles in its first 0.5 s: the lattice packs down and the surface sinks 0.15-0.25 dx
+# (2026-12-21: -0.17 / -0.16 / -0.18 / -0.19 dx over G6..G10 at dx = 0.03 / 0.02 / 0.01 / 0.0075, case B
+# from G4; the first row 0.2 of a spacing nearer the bed, the density unchanged), 2-5 % of BP5's crests.
+# Each gauge, and the wall, is zeroed on its mean reading over the last ZERO_WINDOW before the wave maker's
+# first move, as a lab's gauges are zeroed on still water; a run whose wave maker moves before STILL_TIME
+# starts that much sooner, the maker at rest (a paddle at its first x, a record at still water)
+STILL_TIME = 1.0
+ZERO_WINDOW = 0.5
 
 
 def _lab_file(name: str) -> str:
@@ -179,6 +197,9 @@ class Config(fl.FlumeNumerics):
                          help="end time on the paddle file's clock [s] (0 = run-up on the wall and the "
                               "reflection back past the first gauge)")
     output_every: float = param(0.05, nonnegative=True, help="gauge interval [s] (the lab's: 0.05)")
+    gauge_zero: str = param("still", choices=("still", "nominal"),
+                            help="still: gauges and wall zeroed on their settled still water before the wave "
+                                 "maker moves, as a lab's are; nominal: above the nominal still-water level")
     nswe_dx: float = param(0.005, nonnegative=True,
                            help="cell size [m] of the shallow-water reference run from the lab's incident gauge "
                                 "(cases A and B on the lab's beach; 0 = off)")
@@ -274,6 +295,7 @@ class Setup:
     lab: bool              # lab geometry and gauges
     H_over_d: float
     depth: float           # still water at the paddle [m]
+    t_move: float = 0.0    # the wave maker's first move (the record's 5 % front) on the run's clock
 
 
 def setup(cfg: Config) -> Setup:
@@ -310,11 +332,22 @@ def setup(cfg: Config) -> Setup:
             t_cut = cfg.record_until
         else:
             t_cut = record_cut(tr, eta, bed, level, x_paddle, cfg.g)
+        k = fl.record_start(tr, eta)   # the still water before the wave is not computed
+        tr, eta = tr[k:], eta[k:]
+        # STILL_TIME of still water before the wave's 5 % front (the piston's first move; a measured
+        # record's still water may jitter it from its first row)
+        lag = STILL_TIME - float(tr[np.flatnonzero(np.abs(eta) >= 0.05 * np.max(np.abs(eta)))[0]] - tr[0])
+        if lag > 0:
+            tr, eta = np.concatenate([[tr[0] - lag], tr]), np.concatenate([[0.0], eta])
         wave = fl.RecordPiston(tr, eta, x_paddle, d_rec, cfg.g, t_cut)
         t, x = wave.t_rows + wave.t0, wave.x_rows + wave.x0
     else:
         t, x, where = fl.read_paddle(cfg.paddle_file())
         x_paddle = float(x[0])
+        moving = np.flatnonzero(np.abs(x - x[0]) > 1e-9)
+        lag = STILL_TIME - (float(t[moving[0]] - t[0]) if moving.size else STILL_TIME)
+        if lag > 0:   # at rest at its first x before the first row
+            t, x, where = np.concatenate([[t[0] - lag], t]), np.concatenate([[x[0]], x]), [where[0]] + list(where)
         fl.check_water(bed, level, x_paddle)
         if x_paddle >= x_wall:
             raise ConfigError(f"parameter 'paddle': its first x ({x_paddle:g} m) lies beyond the end wall "
@@ -350,9 +383,9 @@ def setup(cfg: Config) -> Setup:
         raise ConfigError(f"parameter 'dx' ({cfg.dx:g} m) must be at most depth/4 ({depth / 4:g} m)")
     if cfg.wave_maker == "record":
         H_over_d = wave.H / depth
-        # the record's wave front (5 % of its crest) stands for the paddle's first move (the lab record's
-        # still water jitters the piston from its first row); the crest leaves at the record's highest
-        t_move = float(tr[np.flatnonzero(eta >= 0.05 * wave.H)[0]] - t[0])
+        # the record's wave front (5 % of its crest) stands for the paddle's first move (a measured
+        # record's still water may jitter the piston from its first row); the crest leaves at its highest
+        t_move = float(tr[np.flatnonzero(np.abs(eta) >= 0.05 * np.max(np.abs(eta)))[0]] - t[0])
         t_crest = float(tr[np.argmax(eta)] - t[0])
     else:
         tt = np.linspace(0.0, wave.t_stop, 8 * len(t))
@@ -368,9 +401,10 @@ def setup(cfg: Config) -> Setup:
     t_wall = travel_time(bed, level, x_paddle, x_wall, cfg.g)
     if cfg.t_end > 0:
         if cfg.t_end <= t[0]:
-            what = "record's" if cfg.wave_maker == "record" else "paddle file's"
-            raise ConfigError(f"parameter 't_end' ({cfg.t_end:g} s) must come after the {what} first "
-                              f"row (t = {t[0]:g} s)")
+            what = ("run's start, RECORD_LEAD before the record's wave" if cfg.wave_maker == "record"
+                    else "paddle file's first row")
+            raise ConfigError(f"parameter 't_end' ({cfg.t_end:g} s) must come after the {what} "
+                              f"(t = {t[0]:g} s)")
         t_end = cfg.t_end - t[0]
     elif cfg.stop == "wall":
         t_end = t_crest + t_wall + WALL_RUNUP_TIME
@@ -388,7 +422,22 @@ def setup(cfg: Config) -> Setup:
                         beach=beach, speed=math.sqrt(cfg.g * depth) * (1.0 + H_over_d), t_clock=float(t[0]))
     L = x_wall - x_paddle
     check_memory(L * depth * 2.0 / cfg.dx**2, 2)
-    return Setup(spec, t_end, lab_geom and not cfg.gauges, H_over_d, depth)
+    return Setup(spec, t_end, lab_geom and not cfg.gauges, H_over_d, depth, t_move)
+
+
+def zero_gauges(h: pd.DataFrame, names: list, t_move: float, subtract: bool = True) -> dict:
+    """Zero each column ``names`` of the history ``h`` (in place) on its mean over the last ZERO_WINDOW
+    before the wave maker's first move ``t_move`` (the run's clock), as a lab zeroes its gauges on still
+    water; return the still-water readings (NaN for a column dry there).  ``subtract=False``: read them
+    only (gauge_zero=nominal)."""
+    still = (h.t >= t_move - ZERO_WINDOW - 1e-9) & (h.t <= t_move + 1e-9)
+    rest = {}
+    for name in names:
+        r = h.loc[still, name].to_numpy(dtype=float)
+        rest[name] = float(np.mean(r)) if r.size and np.isfinite(r).all() else math.nan
+        if subtract and math.isfinite(rest[name]):
+            h[name] = h[name] - rest[name]
+    return rest
 
 
 def record_cut(t: np.ndarray, eta: np.ndarray, bed: np.ndarray, level: float, x_in: float, g: float) -> float:
@@ -510,6 +559,8 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                        runup_key="wall")
     h = res.history
     names = list(spec.gauges)
+    rest = (zero_gauges(h, names + ["wall"], st.t_move) if cfg.gauge_zero == "still" else
+            zero_gauges(h, names + ["wall"], st.t_move, subtract=False))
     gauges = pd.concat([h[["t_clock"]].rename(columns={"t_clock": "t"}), h[names], h[["wall"]]], axis=1)
     wall = h.wall.to_numpy(dtype=float)
     metrics = {"wall_runup_max": float(np.nanmax(wall)) if np.isfinite(wall).any() else math.nan,
@@ -518,8 +569,9 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12)}
     for name in names:
         metrics[f"gauge_peak_{name}"] = fl.peak(h.t_clock, h[name])[0]
-        # the reader's offset on the still water at t = 0 (about 0 where the water is 3 dx deep or more)
-        metrics[f"gauge_rest_{name}"] = float(h[name].iloc[0])
+        # the settled still water's reading above the nominal level, subtracted (zero_gauges)
+        metrics[f"gauge_rest_{name}"] = rest[name]
+    metrics["wall_rest"] = rest["wall"]
     if spec.beach is not None:  # the water's edge on a beach before the wall (NaN wall run-up if dry)
         metrics["beach_runup_max"] = float(np.nanmax(h.runup))
     lab = nswe = None

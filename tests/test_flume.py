@@ -176,6 +176,73 @@ def test_record_piston_sends_a_solitary_record_as_gorings_paddle():
     assert 0.5 * p.stroke <= cut.position(t[-1] - t[0]) <= p.position(t_crest + 0.05) + p.x_start
 
 
+def test_record_run_starts_a_lead_before_the_wave_and_the_piston_moves_as_from_the_first_row():
+    """A record's still water before its wave is not computed (fl.record_start): the run starts RECORD_LEAD
+    before |eta| first passes RECORD_QUIET of its largest (a leading trough counts), at the first row when
+    the wave is there from the start; and the piston driven from that row moves as the piston driven from
+    the record's first row (the dropped rows are still water)."""
+    H, d, g, tc = 0.05, 0.25, 9.81, 20.0
+    k, c = wave_number(H, d), celerity(H, d, g)
+    t = np.arange(0.0, 30.0 + 1e-9, 0.05)
+    eta = H / np.cosh(k * c * (t - tc)) ** 2
+    eta[np.abs(eta) < 1e-4 * H] = 0.0                     # a gauge's zero before the wave
+    i = fl.record_start(t, eta)
+    t_wet = t[np.flatnonzero(np.abs(eta) > fl.RECORD_QUIET * H)[0]]
+    assert t_wet - fl.RECORD_LEAD - 0.05 < t[i] <= t_wet - fl.RECORD_LEAD
+    trough = -eta * np.sin(0.5 * (t - tc))                 # an N-wave: its trough comes first
+    j = fl.record_start(t, trough)
+    assert t[j] <= t[np.flatnonzero(np.abs(trough) > fl.RECORD_QUIET * np.abs(trough).max())[0]] - fl.RECORD_LEAD
+    assert fl.record_start(t[i + 40:], eta[i + 40:]) == 0  # wet from the first row
+    whole, cut = fl.RecordPiston(t, eta, 2.0, d, g), fl.RecordPiston(t[i:], eta[i:], 2.0, d, g)
+    s = np.linspace(0.0, t[-1] - t[i], 400)
+    stroke = whole.position(t[-1])
+    # within 1e-5 of the stroke: the two splines through the same positions differ near the cut row
+    assert np.abs([whole.position(v + t[i]) - cut.position(v) for v in s]).max() < 1e-5 * stroke
+
+
+def test_gauges_are_zeroed_on_the_still_water_before_the_wave_maker_moves():
+    """cb.zero_gauges subtracts each column's mean over the last ZERO_WINDOW before the first move (a
+    surface that sank 2 mm reads 0 there and its wave's crest in full), leaves a dry (NaN) gauge alone,
+    and returns what it subtracted."""
+    t = np.arange(0.0, 4.0 + 1e-9, 0.05)
+    crest = 0.05 * np.exp(-((t - 3.0) / 0.3) ** 2)
+    h = pd.DataFrame({"t": t, "a": crest - 0.002 + 1e-4 * np.sin(40.0 * t), "dry": np.nan})
+    rest = cb.zero_gauges(h, ["a", "dry"], t_move=1.5)
+    assert rest["a"] == pytest.approx(-0.002, abs=5e-5) and math.isnan(rest["dry"])
+    assert h.a.max() == pytest.approx(0.05, abs=2e-4) and h.dry.isna().all()
+
+
+@pytest.mark.parametrize("maker", ["paddle", "record"])
+def test_a_wave_maker_that_moves_at_once_gets_still_water_before_it(tmp_path, maker):
+    """A user's paddle that moves soon after its first row, or a record wet from its first row, runs after
+    STILL_TIME of still water before its first move, so that its gauges can be zeroed: the paddle at rest
+    at its first x, its rows on their own clock; the record rising from still water STILL_TIME before its
+    first row (a record reads still water before its first row, fl.RecordPiston)."""
+    bed = tmp_path / "bed.csv"
+    bed.write_text("x,z\n0,0\n6,0\n10,0.3\n")
+    if maker == "paddle":
+        f = tmp_path / "paddle.csv"
+        f.write_text("t,x\n10,0\n10.5,0.05\n11,0.1\n12,0.12\n")
+        sets = {"paddle": str(f)}
+    else:
+        f = tmp_path / "record.csv"
+        tt = np.arange(10.0, 14.0 + 1e-9, 0.05)
+        f.write_text("t,eta\n" + "".join(f"{a},{0.02 / np.cosh(3.0 * (a - 10.6)) ** 2}\n" for a in tt))
+        sets = {"wave_maker": "record", "record": str(f), "record_x": "0"}
+    cfg = dataclasses.replace(cb.Config(), case="custom", bathymetry=str(bed), water_level=0.2, gauges="3,5",
+                              dx=0.04, **sets)
+    st = cb.setup(cfg)
+    assert st.t_move == pytest.approx(cb.STILL_TIME, abs=1e-9)
+    # its first move: the paddle's first row off its first x (10.5 s), the record's 5 % front
+    first_move = 10.5 if maker == "paddle" else float(tt[np.flatnonzero(0.02 / np.cosh(3.0 * (tt - 10.6)) ** 2 >= 0.001)[0]])
+    assert st.spec.t_clock == pytest.approx(first_move - cb.STILL_TIME)
+    w = st.spec.wave
+    assert w.position(0.0) == 0.0 and w.velocity(0.0) == pytest.approx(0.0, abs=1e-9)
+    if maker == "paddle":   # at rest at its first x, then the file's rows on its clock
+        assert w.position(0.5 * cb.STILL_TIME) == pytest.approx(0.0, abs=1e-12)
+        assert w.position(11.0 - st.spec.t_clock) == pytest.approx(0.1, abs=1e-12)
+
+
 def test_trajectory_paddle_passes_its_rows_and_rests_outside():
     t = np.array([10.0, 10.5, 11.0, 11.5, 12.0])
     x = np.array([1.0, 1.0, 1.2, 1.3, 1.3])
@@ -412,9 +479,21 @@ def test_composite_beach_quick(bp5_quick):
     assert_bounds(cb.NAME, r.metrics)
     g = r.series["gauges.csv"]
     assert list(g.columns) == ["t", "G4A", "G4B", "G4C", "G5", "G6", "G7", "G8", "G9", "G10", "wall"]
-    assert g.t.iloc[0] == pytest.approx(258.0)   # the paddle file's clock
-    # still water at the start: every gauge reads the level
-    assert np.nanmax(np.abs(g.iloc[0, 1:-1].to_numpy(dtype=float))) < 0.25 * r.params["dx"]
+    assert g.t.iloc[0] == pytest.approx(258.0)   # the paddle file's clock (it moves 1.1 s after its first row)
+    assert_still_water_zeroed(r, t_move=259.1)   # the lab paddle's first move
+
+
+def assert_still_water_zeroed(r, t_move):
+    """Still water before the wave maker moves (``t_move`` on the run's clock): every gauge reads its zero
+    there (gauge_zero=still), and that zero, the settled surface, lies from 0.5 dx below the nominal level
+    to 0.05 dx above it (measured -0.15 to -0.25 dx in 3 dx of water or more, cb.STILL_TIME's comment; the
+    quick stroke's G9, in 2.9 dx, -0.43 dx)."""
+    g, dx = r.series["gauges.csv"], r.params["dx"]
+    still = g[(g.t >= t_move - cb.ZERO_WINDOW - 1e-9) & (g.t <= t_move + 1e-9)].iloc[:, 1:-1].to_numpy(dtype=float)
+    assert still.shape[0] >= 5
+    assert np.abs(still.mean(axis=0)).max() < 1e-12
+    rest = {k: r.metrics[f"gauge_rest_{k}"] for k in g.columns[1:-1]}
+    assert all(-0.5 * dx < v < 0.05 * dx for v in rest.values()), rest
 
 
 # CI's share of the quick runs (the full quick runs above take 2-6 min on 2 cores: slow suite)
@@ -479,7 +558,7 @@ def test_composite_beach_quick_stroke():
     g = r.series["gauges.csv"]
     assert list(g.columns) == ["t", "G4A", "G4B", "G4C", "G5", "G6", "G7", "G8", "G9", "G10", "wall"]
     assert g.t.iloc[0] == pytest.approx(t0) and g.t.iloc[-1] == pytest.approx(t0 + 3.5)
-    assert np.nanmax(np.abs(g.iloc[0, 1:-1].to_numpy(dtype=float))) < 0.25 * cfg.dx
+    assert_still_water_zeroed(r, t_move=t0 + st.t_move)
     u_paddle = max(abs(st.spec.wave.velocity(s)) for s in np.linspace(0.0, 3.5, 351))
     assert r.metrics["max_speed"] >= 0.9 * u_paddle
     both = [v for v in check(cb.NAME, r.metrics, "quick") if v.bound.mode == "both"]
@@ -500,8 +579,11 @@ def test_composite_beach_from_the_lab_incident_gauge():
     assert r.status == "ok", r.reason
     g = r.series["gauges.csv"]
     assert list(g.columns) == ["t", "G5", "G6", "G7", "G8", "G9", "G10", "wall"]
-    assert g.t.iloc[0] == pytest.approx(cb.load("bp5_gauges_B.csv").t.iloc[0])   # the record's first row
-    assert r.params["t_start"] == pytest.approx(265.05)
+    lab = cb.load("bp5_gauges_B.csv")
+    # the run starts RECORD_LEAD before G4 first leaves still water, not at the record's first row
+    t_wet = lab.t[lab.G4.abs() > fl.RECORD_QUIET * lab.G4.abs().max()].iloc[0]
+    assert lab.t.iloc[0] < r.params["t_start"] <= t_wet - fl.RECORD_LEAD
+    assert g.t.iloc[0] == pytest.approx(r.params["t_start"])
     assert_bounds(f"{cb.NAME}[wave_maker=record]", r.metrics)
 
 
