@@ -22,7 +22,7 @@ verify-quick: $(STAMP)      ## the quick subset CI checks, in a few minutes
 	$(PY) -m sph verify --quick
 
 test: $(STAMP)              ## unit + quick verification tests (what CI runs), 2 processes (pytest-xdist)
-	$(PY) -m pytest -q -m "not slow" -n 2 --dist loadfile
+	$(PY) -m pytest -q -m "not slow" -n 2 --dist loadfile --no-loadscope-reorder
 
 test-all: $(STAMP)          ## also the slow tests (full spacings, sweeps)
 	$(PY) -m pytest -q

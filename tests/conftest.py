@@ -30,3 +30,23 @@ def assert_bounds(case: str, metrics, mode: str = "quick", *, metric: str | None
     bad = failures(verdicts)
     assert not bad, "; ".join(v.line() for v in bad)
     return verdicts
+
+
+# The longest test files first (seconds on one of CI's two workers, 2026-12-20, Intel Xeon): with
+# ``--dist loadfile --no-loadscope-reorder`` (Makefile ``test``) each file runs whole on one worker, in
+# this order, so the two workers end close together instead of one finishing a long file alone
+# (xdist's default order, by test count, started test_cuda_cases' 150 s near the end).
+LONGEST_FIRST = ("test_flume.py",         # ~340 s: the record-driven BP5 run, the quick stroke, BP4 short
+                 "test_tsunami.py",       # ~280 s: two tsunami-bowl quick runs (module fixture)
+                 "test_cuda_cases.py",    # ~150 s: cases on the CUDA simulator
+                 "test_conduction.py",    # ~100 s
+                 "test_gui.py",           # ~90 s: the browser end-to-end test
+                 "test_dam_break.py",     # ~70 s
+                 "test_surface_tension.py",
+                 "test_couette.py",
+                 "test_verification_basic.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))   # stable: the rest keep their order
