@@ -493,7 +493,8 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
             p_lab, t_lab = fl.first_peak(ls.t, ls[name])
             p_sph, t_sph = fl.first_peak(ss.t_clock, ss[name])
             rel.append(abs(p_sph - p_lab) / p_lab)
-            arr.append(t_sph - t_lab)
+            # both on 0.05 s samples: rounded to 1 us, so that 275.9 - 275.7 reads 0.2 on either side
+            arr.append(round(t_sph - t_lab, 6))
         else:
             rel.append(math.nan)
             arr.append(math.nan)

@@ -212,6 +212,19 @@ def test_gauges_are_zeroed_on_the_still_water_before_the_wave_maker_moves():
     assert h.a.max() == pytest.approx(0.05, abs=2e-4) and h.dry.isna().all()
 
 
+def test_gauge_zero_nominal_is_the_same_run_above_the_nominal_level():
+    """gauge_zero=nominal reads the same run as gauge_zero=still plus each column's still-water reading
+    (gauge_rest_<name>, wall_rest): the datum moves, the flow does not (case B from G4, dx = 0.04, to
+    0.4 s after the wave maker's first move)."""
+    cfg = dataclasses.replace(cb.Config(), wave_maker="record", dx=0.04, t_end=269.8, nswe_dx=0)
+    still, nominal = (cb.run(dataclasses.replace(cfg, gauge_zero=z), progress=False) for z in ("still", "nominal"))
+    a, b = still.series["gauges.csv"], nominal.series["gauges.csv"]
+    for name in a.columns[1:]:
+        rest = still.metrics["wall_rest" if name == "wall" else f"gauge_rest_{name}"]
+        assert rest == nominal.metrics["wall_rest" if name == "wall" else f"gauge_rest_{name}"]
+        np.testing.assert_allclose(b[name], a[name] + rest, rtol=0, atol=1e-12)
+
+
 @pytest.mark.parametrize("maker", ["paddle", "record"])
 def test_a_wave_maker_that_moves_at_once_gets_still_water_before_it(tmp_path, maker):
     """A user's paddle that moves soon after its first row, or a record wet from its first row, runs after
@@ -597,8 +610,8 @@ def test_solitary_beach_default():
 
 @pytest.mark.slow
 def test_composite_beach_from_the_lab_incident_gauge_2cm():
-    """Case B driven from the lab's G4 record at dx = 0.02 (about 2 min on 2 cores), the largest spacing that
-    meets the issue's 0.2 s arrival target this way (bounds: thresholds.toml,
+    """Case B driven from the lab's G4 record at dx = 0.02 (about 2 min on 2 cores): regression bounds on its
+    arrival (0.25 s, the issue's 0.2 s target met from dx = 0.015), peaks and run-up (thresholds.toml,
     composite-beach[wave_maker=record,dx=0.02])."""
     r = cb.run(dataclasses.replace(cb.Config(), wave_maker="record", dx=0.02, stop="wall"), progress=False)
     assert r.status == "ok", r.reason
