@@ -106,32 +106,37 @@ model has no dispersion; SPH's wave shoals some).  A run of the code before the 
 dx = 0.015, h = 1.5 dx (24478 particles, 70303 steps) read the peaks 59 % low with the water fallen 8 mm
 before the wave, as session 2's dx = 0.02.
 
-Driven from G4 (``wave_maker=record``; 2026-12-20, case B to the run-up, stop=wall, each record's first crest,
-wall seconds on 2 threads of a quiet Intel Xeon unless marked; python -m sph run composite-beach --set
-wave_maker=record --set stop=wall --set dx=DX):
+Driven from G4 (``wave_maker=record``; 2026-12-21, case B to the run-up, stop=wall, each record's first crest,
+gauges zeroed on the settled still water, the run from 1 s before G4's wave; wall seconds on 1 thread beside
+a 2-thread run unless marked; python -m sph run composite-beach --set wave_maker=record --set stop=wall
+--set dx=DX):
 
   dx [m]  particles  steps   wall s  wall run-up  peak error  arrival max  mean shift  G5 / G7 / G9 / G10 crest [m]
-  0.03     2865      18255     60*   0.125 m      0.29        0.30 s       -0.12 s     0.0506 / 0.0493 / 0.0440 / 0.0437
-  0.02     5580      27421    111    0.177 m      0.148       0.15 s       -0.06 s     0.0547 / 0.0568 / 0.0548 / 0.0556
-  0.015    9188      36561    270    0.183 m      0.147       0.15 s       -0.04 s     0.0537 / 0.0583 / 0.0625 / 0.0659
-  0.01    18324      54913    756    0.294 m      0.122       0.15 s       -0.06 s     0.0559 / 0.0623 / 0.0737 / 0.0727
-  0.0075  30521      73348   1943**  0.367 m      0.125       0.20 s       -0.08 s     0.0557 / 0.0636 / 0.0738 / 0.0772
+  0.03     2865      13903     80    0.126 m      0.201       0.15 s       -0.07 s     0.0536 / 0.0473 / 0.0565 / 0.0605
+  0.02     5580      20891    193    0.169 m      0.122       0.25 s       -0.12 s     0.0556 / 0.0565 / 0.0578 / 0.0552
+  0.015    9188      27873    458    0.207 m      0.116       0.20 s       -0.08 s     0.0556 / 0.0642 / 0.0658 / 0.0643
+  0.01    18324      41854   1127    0.258 m      0.140       0.20 s       -0.08 s     0.0557 / 0.0637 / 0.0703 / 0.0762
+  0.0075* 30521      73348   1943    0.370 m      0.131       0.20 s       -0.08 s     0.0589 / 0.0646 / 0.0746 / 0.0784
   lab                                0.457 m                                          0.0530 / 0.0704 / 0.0799 / 0.0533
-  (* 1 thread; ** beside other runs)
+  (* 2026-12-20, from the record's first row, 4.35 s of still water before the wave, 2 threads beside other
+  runs; its gauges zeroed afterwards the same way)
 
-  * the arrival target (0.2 s) is met from dx = 0.02: the paddle-driven runs' 0.3-0.5 s lead is set on the
-    64 d of flat before G4, not on the slopes;
-  * the wave shoals on the slopes as the spacing falls (G9's crest 0.044 -> 0.074 m, the lab's 0.080 m): G5..G9
-    within 0.7-9.7 % at dx = 0.0075; G10 reads 36-45 % high at 1 cm and below because the lab's wave breaks
-    between G9 and G10 (its crest falls from 0.080 to 0.053 m) and SPH's there does not yet: the peak error
-    without G10 is 0.074 at dx = 0.01 and 0.060 at 0.0075;
-  * the wall run-up grows with resolution, 0.125 -> 0.367 m (error 0.73 -> 0.20), fastest below 1.5 cm where
+  * the arrival target (0.2 s) is met at dx = 0.015 and 0.01 (at 0.2 s: G10, the last gauge), one sample
+    over at 0.02; the paddle-driven runs' 0.3-0.5 s lead is set on the 64 d of flat before G4, not on the
+    slopes.  From the record's first row (4.35 s of still water first) dx = 0.02 to 0.01 read 0.15 s: a
+    spacing's arrival moves by a sample or two with the still water's history;
+  * the wave shoals on the slopes as the spacing falls (G9's crest 0.057 -> 0.075 m, the lab's 0.080 m): G5..G9
+    within 12 % at dx = 0.01 (mean 0.082); G10 reads 20-47 % high at 1.5 cm and below because the lab's wave
+    breaks between G9 and G10 (its crest falls from 0.080 to 0.053 m) and SPH's there does not yet;
+  * the wall run-up grows with resolution, 0.126 -> 0.370 m (error 0.73 -> 0.19), fastest below 1.5 cm where
     the still water at the wall (0.047 m) is 3 to 6 spacings deep and a jet forms: on the way to the lab's
     0.457 m, unlike the paddle-driven runs at the same spacings (0.156 m at 1.5 cm) and the shallow-water
-    model (0.087 m), and not yet there; the next run is dx = 5 mm (about 7e4 particles and 1.1e5 steps,
-    8e9 particle-steps, some 2 h on these 2 cores, minutes on a GPU: python -m sph run composite-beach
-    --backend cuda --set wave_maker=record --set stop=wall --set dx=0.005), with c_factor raised (c0 was
-    8.9 x the jet's speed at dx = 0.0075, under the 10 x rule: --set c_factor=13).
+    model (0.087 m).  A jet's height varies from run to run at one spacing: dx = 0.01 reads 0.258 m from 1.3 s
+    of still water and 0.296 m from 4.35 s;
+  * zeroing the gauges on the settled still water (SPH's surface 0.15-0.25 dx below the nominal level) lowers
+    the peak error at the coarse spacings (0.250 -> 0.201 at 3 cm, 0.145 -> 0.122 at 2 cm) and raises it a
+    little at the fine ones (0.125 -> 0.131 at 0.75 cm: G5 reads 11 % over the lab's 0.053 m, which is itself
+    6 % under G4's 0.056 m one metre before it).
 """
 from __future__ import annotations
 
