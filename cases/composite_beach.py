@@ -106,7 +106,7 @@ model has no dispersion; SPH's wave shoals some).  A run of the code before the 
 dx = 0.015, h = 1.5 dx (24478 particles, 70303 steps) read the peaks 59 % low with the water fallen 8 mm
 before the wave, as session 2's dx = 0.02.
 
-Driven from G4 (``wave_maker=record``; 2026-12-21, case B to the run-up, stop=wall, each record's first crest,
+Driven from G4 (``wave_maker=record``; 2026-12-20 session 9, case B to the run-up, stop=wall, each record's first crest,
 gauges zeroed on the settled still water, the run from 1 s before G4's wave; wall seconds on 1 thread beside
 a 2-thread run unless marked; python -m sph run composite-beach --set wave_maker=record --set stop=wall
 --set dx=DX):
@@ -168,7 +168,7 @@ BACK_GAUGE = "G5"
 # at 279.1 s, before the lab's crest reached G10 (280.2 s), and its run-up was not compared
 WALL_RUNUP_TIME = 1.5
 # SPH's still water settles in its first 0.5 s: the lattice packs down and the surface sinks 0.15-0.25 dx
-# (2026-12-21: -0.17 / -0.16 / -0.18 / -0.19 dx over G6..G10 at dx = 0.03 / 0.02 / 0.01 / 0.0075, case B
+# (2026-12-20 session 9: -0.17 / -0.16 / -0.18 / -0.19 dx over G6..G10 at dx = 0.03 / 0.02 / 0.01 / 0.0075, case B
 # from G4; the first row 0.2 of a spacing nearer the bed, the density unchanged), 2-5 % of BP5's crests.
 # Each gauge, and the wall, is zeroed on its mean reading over the last ZERO_WINDOW before the wave maker's
 # first move, as a lab's gauges are zeroed on still water; a run whose wave maker moves before STILL_TIME
@@ -565,8 +565,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                        runup_key="wall")
     h = res.history
     names = list(spec.gauges)
-    rest = (zero_gauges(h, names + ["wall"], st.t_move) if cfg.gauge_zero == "still" else
-            zero_gauges(h, names + ["wall"], st.t_move, subtract=False))
+    rest = zero_gauges(h, names + ["wall"], st.t_move, subtract=cfg.gauge_zero == "still")
     gauges = pd.concat([h[["t_clock"]].rename(columns={"t_clock": "t"}), h[names], h[["wall"]]], axis=1)
     wall = h.wall.to_numpy(dtype=float)
     metrics = {"wall_runup_max": float(np.nanmax(wall)) if np.isfinite(wall).any() else math.nan,
