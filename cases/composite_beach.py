@@ -117,21 +117,26 @@ a 2-thread run unless marked; python -m sph run composite-beach --set wave_maker
   0.015    9188      27873    458    0.207 m      0.116       0.20 s       -0.08 s     0.0556 / 0.0642 / 0.0658 / 0.0643
   0.01    18324      41854   1127    0.258 m      0.140       0.20 s       -0.08 s     0.0557 / 0.0637 / 0.0703 / 0.0762
   0.0075* 30521      73348   1943    0.370 m      0.131       0.20 s       -0.08 s     0.0589 / 0.0646 / 0.0746 / 0.0784
+  0.005** 65415      84066   7236    0.519 m      0.118       0.20 s       -0.08 s     0.0567 / 0.0660 / 0.0808 / 0.0799
   lab                                0.457 m                                          0.0530 / 0.0704 / 0.0799 / 0.0533
   (* 2026-12-20, from the record's first row, 4.35 s of still water before the wave, 2 threads beside other
-  runs; its gauges zeroed afterwards the same way)
+  runs; its gauges zeroed afterwards the same way; ** 2 threads, partly beside other runs; c0 7.1 x the jet's
+  2.6 m/s, under the 10 x rule)
 
   * the arrival target (0.2 s) is met at dx = 0.015 and 0.01 (at 0.2 s: G10, the last gauge), one sample
     over at 0.02; the paddle-driven runs' 0.3-0.5 s lead is set on the 64 d of flat before G4, not on the
     slopes.  From the record's first row (4.35 s of still water first) dx = 0.02 to 0.01 read 0.15 s: a
     spacing's arrival moves by a sample or two with the still water's history;
-  * the wave shoals on the slopes as the spacing falls (G9's crest 0.057 -> 0.075 m, the lab's 0.080 m): G5..G9
-    within 12 % at dx = 0.01 (mean 0.082); G10 reads 20-47 % high at 1.5 cm and below because the lab's wave
+  * the wave shoals on the slopes as the spacing falls (G9's crest 0.057 -> 0.081 m, the lab's 0.080 m): G5..G9
+    within 12 % at dx = 0.01 (mean 0.082) and within 7 % at 0.005 (mean 0.042); G10 reads 20-47 % high at 1.5 cm and below because the lab's wave
     breaks between G9 and G10 (its crest falls from 0.080 to 0.053 m) and SPH's there does not yet;
-  * the wall run-up grows with resolution, 0.126 -> 0.370 m (error 0.73 -> 0.19), fastest below 1.5 cm where
-    the still water at the wall (0.047 m) is 3 to 6 spacings deep and a jet forms: on the way to the lab's
-    0.457 m, unlike the paddle-driven runs at the same spacings (0.156 m at 1.5 cm) and the shallow-water
-    model (0.087 m).  A jet's height varies from run to run at one spacing: dx = 0.01 reads 0.258 m from 1.3 s
+  * the wall run-up grows with resolution, 0.126 -> 0.519 m, fastest below 1.5 cm where the still water at
+    the wall (0.047 m) is 3 to 10 spacings deep and a jet forms, and at dx = 5 mm it passes the lab's 0.457 m
+    (14 % over: a coherent sheet at the wall, 0.14 -> 0.52 -> 0.29 m over 0.5 s, not a droplet).  It has not
+    converged (0.258 / 0.370 / 0.519 m over 1 / 0.75 / 0.5 cm): the next spacings, and c_factor 13 (c0 was
+    7.1 x the jet's speed), are GPU runs (python -m sph run composite-beach --backend cuda --set
+    wave_maker=record --set stop=wall --set dx=0.0035 --set c_factor=13).  The paddle-driven runs at the
+    same spacings (0.156 m at 1.5 cm) and the shallow-water model (0.087 m) stay far under it.  A jet's height varies from run to run at one spacing: dx = 0.01 reads 0.258 m from 1.3 s
     of still water and 0.296 m from 4.35 s;
   * zeroing the gauges on the settled still water (SPH's surface 0.15-0.25 dx below the nominal level) lowers
     the peak error at the coarse spacings (0.250 -> 0.201 at 3 cm, 0.145 -> 0.122 at 2 cm) and raises it a
