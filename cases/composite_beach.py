@@ -106,10 +106,10 @@ model has no dispersion; SPH's wave shoals some).  A run of the code before the 
 dx = 0.015, h = 1.5 dx (24478 particles, 70303 steps) read the peaks 59 % low with the water fallen 8 mm
 before the wave, as session 2's dx = 0.02.
 
-Driven from G4 (``wave_maker=record``; 2026-12-20 session 9, case B to the run-up, stop=wall, each record's first crest,
-gauges zeroed on the settled still water, the run from 1 s before G4's wave; wall seconds on 1 thread beside
-a 2-thread run unless marked; python -m sph run composite-beach --set wave_maker=record --set stop=wall
---set dx=DX):
+Driven from G4 (``wave_maker=record``; 2026-12-20 session 9, case B to the run-up, stop=wall, each record's
+first crest, gauges zeroed on the settled still water, the run from 1 s before G4's wave; wall seconds on 1
+thread beside a 2-thread run unless marked; python -m sph run composite-beach --set wave_maker=record --set
+stop=wall --set dx=DX):
 
   dx [m]  particles  steps   wall s  wall run-up  peak error  arrival max  mean shift  G5 / G7 / G9 / G10 crest [m]
   0.03     2865      13903     80    0.126 m      0.201       0.15 s       -0.07 s     0.0536 / 0.0473 / 0.0565 / 0.0605
@@ -123,21 +123,22 @@ a 2-thread run unless marked; python -m sph run composite-beach --set wave_maker
   runs; its gauges zeroed afterwards the same way; ** 2 threads, partly beside other runs; c0 7.1 x the jet's
   2.6 m/s, under the 10 x rule)
 
-  * the arrival target (0.2 s) is met at dx = 0.015 and 0.01 (at 0.2 s: G10, the last gauge), one sample
+  * the arrival target (0.2 s) is met from dx = 0.015 to 0.005 (at 0.2 s: G10, the last gauge), one sample
     over at 0.02; the paddle-driven runs' 0.3-0.5 s lead is set on the 64 d of flat before G4, not on the
     slopes.  From the record's first row (4.35 s of still water first) dx = 0.02 to 0.01 read 0.15 s: a
     spacing's arrival moves by a sample or two with the still water's history;
-  * the wave shoals on the slopes as the spacing falls (G9's crest 0.057 -> 0.081 m, the lab's 0.080 m): G5..G9
-    within 12 % at dx = 0.01 (mean 0.082) and within 7 % at 0.005 (mean 0.042); G10 reads 20-47 % high at 1.5 cm and below because the lab's wave
-    breaks between G9 and G10 (its crest falls from 0.080 to 0.053 m) and SPH's there does not yet;
-  * the wall run-up grows with resolution, 0.126 -> 0.519 m, fastest below 1.5 cm where the still water at
-    the wall (0.047 m) is 3 to 10 spacings deep and a jet forms, and at dx = 5 mm it passes the lab's 0.457 m
-    (14 % over: a coherent sheet at the wall, 0.14 -> 0.52 -> 0.29 m over 0.5 s, not a droplet).  It has not
-    converged (0.258 / 0.370 / 0.519 m over 1 / 0.75 / 0.5 cm): the next spacings, and c_factor 13 (c0 was
-    7.1 x the jet's speed), are GPU runs (python -m sph run composite-beach --backend cuda --set
-    wave_maker=record --set stop=wall --set dx=0.0035 --set c_factor=13).  The paddle-driven runs at the
-    same spacings (0.156 m at 1.5 cm) and the shallow-water model (0.087 m) stay far under it.  A jet's height varies from run to run at one spacing: dx = 0.01 reads 0.258 m from 1.3 s
-    of still water and 0.296 m from 4.35 s;
+  * the wave shoals on the slopes as the spacing falls (G9's crest 0.057 -> 0.081 m, the lab's 0.080 m):
+    G5..G9 within 12 % at dx = 0.01 (mean 0.082) and within 7 % at 0.005 (mean 0.042); G10 reads 20-47 % high
+    at 1.5 cm and below because the lab's wave breaks between G9 and G10 (its crest falls from 0.080 to 0.053
+    m) and SPH's there does not yet;
+  * the wall run-up grows with resolution, 0.126 -> 0.519 m, fastest below 1.5 cm where the still water at the
+    wall (0.047 m) is 3 to 10 spacings deep and a jet forms, and at dx = 5 mm it passes the lab's 0.457 m (14
+    % over: a coherent sheet at the wall, 0.14 -> 0.52 -> 0.29 m over 0.5 s, not a droplet).  It has not
+    converged (0.258 / 0.370 / 0.519 m over 1 / 0.75 / 0.5 cm): the next spacings, and c_factor 13 (c0 was 7.1
+    x the jet's speed), are GPU runs (python -m sph run composite-beach --backend cuda --set wave_maker=record
+    --set stop=wall --set dx=0.0035 --set c_factor=13).  The paddle-driven runs at the same spacings (0.156 m
+    at 1.5 cm) and the shallow-water model (0.087 m) stay far under it.  A jet's height varies from run to run
+    at one spacing: dx = 0.01 reads 0.258 m from 1.3 s of still water and 0.296 m from 4.35 s;
   * zeroing the gauges on the settled still water (SPH's surface 0.15-0.25 dx below the nominal level) lowers
     the peak error at the coarse spacings (0.250 -> 0.201 at 3 cm, 0.145 -> 0.122 at 2 cm) and raises it a
     little at the fine ones (0.125 -> 0.131 at 0.75 cm: G5 reads 11 % over the lab's 0.053 m, which is itself
@@ -346,7 +347,8 @@ def setup(cfg: Config) -> Setup:
         tr, eta = tr[k:], eta[k:]
         # STILL_TIME of still water before the wave's 5 % front (the piston's first move; a measured
         # record's still water may jitter it from its first row)
-        lag = STILL_TIME - float(tr[np.flatnonzero(np.abs(eta) >= 0.05 * np.max(np.abs(eta)))[0]] - tr[0])
+        t_front = float(tr[np.flatnonzero(np.abs(eta) >= 0.05 * np.max(np.abs(eta)))[0]])
+        lag = STILL_TIME - (t_front - tr[0])
         if lag > 0:
             tr, eta = np.concatenate([[tr[0] - lag], tr]), np.concatenate([[0.0], eta])
         wave = fl.RecordPiston(tr, eta, x_paddle, d_rec, cfg.g, t_cut)
@@ -355,7 +357,8 @@ def setup(cfg: Config) -> Setup:
         t, x, where = fl.read_paddle(cfg.paddle_file())
         x_paddle = float(x[0])
         moving = np.flatnonzero(np.abs(x - x[0]) > 1e-9)
-        lag = STILL_TIME - (float(t[moving[0]] - t[0]) if moving.size else STILL_TIME)
+        t_front = float(t[moving[0]]) if moving.size else float(t[0]) + STILL_TIME   # its first move
+        lag = STILL_TIME - (t_front - t[0])
         if lag > 0:   # at rest at its first x before the first row
             t, x, where = np.concatenate([[t[0] - lag], t]), np.concatenate([[x[0]], x]), [where[0]] + list(where)
         fl.check_water(bed, level, x_paddle)
@@ -391,11 +394,12 @@ def setup(cfg: Config) -> Setup:
     depth = level - float(np.interp(x_paddle, bed[:, 0], bed[:, 1]))
     if depth < 4 * cfg.dx:
         raise ConfigError(f"parameter 'dx' ({cfg.dx:g} m) must be at most depth/4 ({depth / 4:g} m)")
+    # the wave maker's first move on the run's clock: a record's 5 % front stands for it (a measured record's
+    # still water may jitter the piston from its first row); a paddle that never moves, STILL_TIME
+    t_move = t_front - float(t[0])
     if cfg.wave_maker == "record":
         H_over_d = wave.H / depth
-        # the record's wave front (5 % of its crest) stands for the paddle's first move (a measured
-        # record's still water may jitter the piston from its first row); the crest leaves at its highest
-        t_move = float(tr[np.flatnonzero(np.abs(eta) >= 0.05 * np.max(np.abs(eta)))[0]] - t[0])
+        # the crest leaves at the record's highest
         t_crest = float(tr[np.argmax(eta)] - t[0])
     else:
         tt = np.linspace(0.0, wave.t_stop, 8 * len(t))
@@ -404,15 +408,13 @@ def setup(cfg: Config) -> Setup:
             H_over_d = float(bp5_runup(cfg.case)["actual_H_over_d"])
         else:
             H_over_d = piston_height(max(float(u.max()), 1e-6), depth, cfg.g) / depth
-        moving = np.flatnonzero(np.abs(x - x[0]) > 1e-9)
-        t_move = float(t[moving[0]] - t[0]) if moving.size else 0.0
         t_crest = float(tt[np.argmax(u)])   # the crest leaves the paddle at its peak speed
     back = gauges.get(BACK_GAUGE, first)
     t_wall = travel_time(bed, level, x_paddle, x_wall, cfg.g)
     if cfg.t_end > 0:
         if cfg.t_end <= t[0]:
             what = ("run's start, RECORD_LEAD before the record's wave" if cfg.wave_maker == "record"
-                    else "paddle file's first row")
+                    else "run's start, the paddle file's first row or STILL_TIME before its first move")
             raise ConfigError(f"parameter 't_end' ({cfg.t_end:g} s) must come after the {what} "
                               f"(t = {t[0]:g} s)")
         t_end = cfg.t_end - t[0]
