@@ -883,8 +883,8 @@ def first_peak(t: np.ndarray, eta: np.ndarray, frac: float = 0.5, min_samples: i
     """(eta, t) of a record's first crest: the first local maximum in the first run of at least
     ``min_samples`` consecutive samples at or above ``frac`` x the record's maximum (the incident
     wave's crest; near a wall the reflected crest that follows can be as high: BP5 case B's lab G10
-    reads 0.0533 m at 275.75 s and again 0.75 s later, so the record's maximum picks either).  The run
-    length passes over a one-sample spike (a particle thrown up over a shallow gauge: 0.045 m at G9,
+    reads 0.0533 m, where its gauge clipped, at 275.75 s and again 0.75 s later, so the record's
+    maximum picks either).  The run length passes over a one-sample spike (a particle thrown up over a shallow gauge: 0.045 m at G9,
     268.0 s, 7 s before the wave, dx = 0.04); a crest lasts about 10 samples at the lab's 20 Hz.
     NaN-safe; a record with no such run returns its maximum."""
     t, eta = np.asarray(t, dtype=float), np.asarray(eta, dtype=float)
@@ -899,6 +899,47 @@ def first_peak(t: np.ndarray, eta: np.ndarray, frac: float = 0.5, min_samples: i
     while k + 1 < end and eta[k + 1] >= eta[k]:
         k += 1
     return float(eta[k]), float(t[k])
+
+
+# A gauge record's crest is called clipped (the gauge at the top of its range) when it is held flat for at
+# least CLIP_SAMPLES samples and either (a steep wave) the samples on both sides of the plateau lie more than
+# CLIP_STEP x its level below it, or (a gentle one) a parabola through the CLIP_FLANK samples on each side
+# peaks more than CLIP_STEP x the level above it.  A smooth crest, however broad, leaves its plateau one
+# quantum at a time, and its flanks meet at its level.  BP5 case B's lab G10 holds 0.0533 m (0.175 ft) for 4
+# samples on its incident crest and 7 on the reflected one, entered from 0.0415 / 0.0451 m and left to
+# 0.0439 / 0.0448 m (steps of 16-22 %); case A's broad crests (G6..G9: 6-8 samples flat) step 0.0003 m (one
+# 0.001 ft quantum, 3 % of their 9-10 mm) and their flanks peak at most 4.5 % above the plateau.
+CLIP_SAMPLES = 3
+CLIP_STEP = 0.1
+CLIP_FLANK = 3
+
+
+def clipped_crest(t: np.ndarray, eta: np.ndarray, t_crest: float) -> tuple[float, float, float] | None:
+    """(level, t_first, t_last) of the flat plateau the crest at ``t_crest`` sits on, when that crest is
+    clipped (see CLIP_SAMPLES, CLIP_STEP), else None.  A clipped crest's height is a lower bound (the wave
+    rose at least that high) and its time lies within the plateau."""
+    t, eta = np.asarray(t, dtype=float), np.asarray(eta, dtype=float)
+    if not math.isfinite(t_crest) or len(t) < CLIP_SAMPLES + 2 * CLIP_FLANK:
+        return None
+    k = int(np.argmin(np.abs(t - t_crest)))
+    level = eta[k]
+    if not math.isfinite(level) or level <= 0:
+        return None
+    same = np.abs(eta - level) <= 1e-9 * abs(level)
+    a, b = k, k
+    while a > 0 and same[a - 1]:
+        a -= 1
+    while b + 1 < len(eta) and same[b + 1]:
+        b += 1
+    if b - a + 1 < CLIP_SAMPLES or a < CLIP_FLANK or b + CLIP_FLANK >= len(eta):
+        return None
+    steep = level - eta[a - 1] > CLIP_STEP * level and level - eta[b + 1] > CLIP_STEP * level
+    flank = np.r_[a - CLIP_FLANK:a, b + 1:b + 1 + CLIP_FLANK]
+    if not np.isfinite(eta[flank]).all():
+        return None
+    c2, c1, c0 = np.polyfit(t[flank] - t[k], eta[flank], 2)
+    gentle = c2 < 0 and c0 - c1 * c1 / (4.0 * c2) > (1.0 + CLIP_STEP) * level
+    return (float(level), float(t[a]), float(t[b])) if steep or gentle else None
 
 
 # ---------------------------------------------------------------------------- preview

@@ -42,8 +42,12 @@ reader's offset where the water is shallow for the spacing, see :func:`shallow_g
 before the run),
 and for A and B against the lab records
 (reference/data/nthmp/bp5_gauges_*.csv, bp5_runup.csv): ``runup_rel_error`` (|R_sph - R_lab| / R_lab),
-``gauge_peak_rel_error_mean`` (mean over G5..G10 of |peak_sph - peak_lab| / peak_lab) and
-``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10) and ``gauge_arrival_shift_mean``
+``gauge_peak_rel_error_mean`` (mean over G5..G10 of |peak_sph - peak_lab| / peak_lab; where the lab's
+crest is clipped, cases/_flume.clipped_crest, the shortfall max(0, clip - peak_sph) / clip, and
+``gauge_lab_clipped_<name>`` [m] and ``gauge_peak_over_clip_<name>`` are written (case B's G10);
+``gauge_peak_rel_error_mean_unclipped``: the mean over the unclipped gauges) and
+``gauge_arrival_error_max`` [s] (largest |t_peak_sph - t_peak_lab| over G5..G10; from a clipped crest's
+plateau, 0 inside it) and ``gauge_arrival_shift_mean``
 [s] (mean t_peak_sph - t_peak_lab: negative when SPH is early), and the same four for the shallow-water
 reference run from the lab's incident gauge (``nswe_*``, :func:`nswe_comparison`), each peak the record's first crest
 (cases/_flume.first_peak: the incident wave's; until 2026-12-15 session 3 the record's maximum, which at G9
@@ -109,28 +113,33 @@ before the wave, as session 2's dx = 0.02.
 Driven from G4 (``wave_maker=record``; 2026-12-20 session 9, case B to the run-up, stop=wall, each record's
 first crest, gauges zeroed on the settled still water, the run from 1 s before G4's wave; wall seconds on 1
 thread beside a 2-thread run unless marked; python -m sph run composite-beach --set wave_maker=record --set
-stop=wall --set dx=DX):
+stop=wall --set dx=DX).  Peaks and arrivals as read since session 10 (2026-12-20), the lab's clipped G10 a
+lower bound (below):
 
-  dx [m]  particles  steps   wall s  wall run-up  peak error  arrival max  mean shift  G5 / G7 / G9 / G10 crest [m]
-  0.03     2865      13903     80    0.126 m      0.201       0.15 s       -0.07 s     0.0536 / 0.0473 / 0.0565 / 0.0605
-  0.02     5580      20891    193    0.169 m      0.122       0.25 s       -0.12 s     0.0556 / 0.0565 / 0.0578 / 0.0552
-  0.015    9188      27873    458    0.207 m      0.116       0.20 s       -0.08 s     0.0556 / 0.0642 / 0.0658 / 0.0643
-  0.01    18324      41854   1127    0.258 m      0.140       0.20 s       -0.08 s     0.0557 / 0.0637 / 0.0703 / 0.0762
-  0.0075* 30521      73348   1943    0.370 m      0.131       0.20 s       -0.08 s     0.0589 / 0.0646 / 0.0746 / 0.0784
-  0.005** 65415      84066   7236    0.519 m      0.118       0.20 s       -0.08 s     0.0567 / 0.0660 / 0.0808 / 0.0799
-  lab                                0.457 m                                          0.0530 / 0.0704 / 0.0799 / 0.0533
+  dx [m]  particles  steps   wall s  wall run-up  peak error  G5..G9 only  arrival max  mean shift  G5 / G7 / G9 / G10 crest [m]
+  0.03     2865      13903     80    0.126 m      0.178       0.214        0.15 s       -0.06 s     0.0536 / 0.0473 / 0.0565 / 0.0605
+  0.02     5580      20891    193    0.169 m      0.116       0.139        0.15 s       -0.09 s     0.0556 / 0.0565 / 0.0578 / 0.0552
+  0.015    9188      27873    458    0.207 m      0.081       0.097        0.10 s       -0.06 s     0.0556 / 0.0642 / 0.0658 / 0.0643
+  0.01    18324      41854   1127    0.258 m      0.068       0.082        0.15 s       -0.06 s     0.0557 / 0.0637 / 0.0703 / 0.0762
+  0.0075* 30521      73348   1943    0.370 m      0.052       0.063        0.10 s       -0.05 s     0.0589 / 0.0646 / 0.0746 / 0.0784
+  0.005** 65415      84066   7236    0.519 m      0.035       0.042        0.10 s       -0.05 s     0.0567 / 0.0660 / 0.0808 / 0.0799
+  lab                                0.457 m                                                       0.0530 / 0.0704 / 0.0799 / >= 0.0533
   (* 2026-12-20, from the record's first row, 4.35 s of still water before the wave, 2 threads beside other
   runs; its gauges zeroed afterwards the same way; ** 2 threads, partly beside other runs; c0 7.1 x the jet's
   2.6 m/s, under the 10 x rule)
 
-  * the arrival target (0.2 s) is met from dx = 0.015 to 0.005 (at 0.2 s: G10, the last gauge), one sample
-    over at 0.02; the paddle-driven runs' 0.3-0.5 s lead is set on the 64 d of flat before G4, not on the
-    slopes.  From the record's first row (4.35 s of still water first) dx = 0.02 to 0.01 read 0.15 s: a
-    spacing's arrival moves by a sample or two with the still water's history;
-  * the wave shoals on the slopes as the spacing falls (G9's crest 0.057 -> 0.081 m, the lab's 0.080 m):
-    G5..G9 within 12 % at dx = 0.01 (mean 0.082) and within 7 % at 0.005 (mean 0.042); G10 reads 20-47 % high
-    at 1.5 cm and below because the lab's wave breaks between G9 and G10 (its crest falls from 0.080 to 0.053
-    m) and SPH's there does not yet;
+  * the lab's G10 was clipped: it holds 0.0533 m (0.175 ft) flat for 4 samples on the incident crest and
+    for 7 on the reflected one 0.75 s later, entered and left in steps of 8-12 mm, where every other
+    gauge's crest is a single sample (cases/_flume.clipped_crest).  Its crest is a lower bound, so G10's
+    error is SPH's shortfall below 0.0533 m (``gauge_peak_over_clip_G10`` gives SPH's crest over it) and
+    its arrival error the time outside the plateau (275.75-275.9 s); ``gauge_peak_rel_error_mean_unclipped``
+    is the mean over the gauges the lab measured (G5..G9).  Until session 10, G10 was read as a crest of
+    0.0533 m, and these runs read 20-50 % over it from 1.5 cm down: that was read as the lab's wave
+    breaking between G9 and G10, which the clipped record does not show;
+  * the peak target (10 %, G5..G10) is met from dx = 0.015 down, and also on G5..G9 alone (0.097 at 1.5 cm);
+    the wave shoals on the slopes as the spacing falls (G9's crest 0.057 -> 0.081 m, the lab's 0.080 m);
+  * the arrival target (0.2 s) is met at every spacing from 3 cm to 5 mm (G9 sets it); the
+    paddle-driven runs' 0.3-0.5 s lead is set on the 64 d of flat before G4, not on the slopes;
   * the wall run-up grows with resolution, 0.126 -> 0.519 m, fastest below 1.5 cm where the still water at the
     wall (0.047 m) is 3 to 10 spacings deep and a jet forms, and at dx = 5 mm it passes the lab's 0.457 m (14
     % over: a coherent sheet at the wall, 0.14 -> 0.52 -> 0.29 m over 0.5 s, not a droplet).  It has not
@@ -140,9 +149,9 @@ stop=wall --set dx=DX):
     at 1.5 cm) and the shallow-water model (0.087 m) stay far under it.  A jet's height varies from run to run
     at one spacing: dx = 0.01 reads 0.258 m from 1.3 s of still water and 0.296 m from 4.35 s;
   * zeroing the gauges on the settled still water (SPH's surface 0.15-0.25 dx below the nominal level) lowers
-    the peak error at the coarse spacings (0.250 -> 0.201 at 3 cm, 0.145 -> 0.122 at 2 cm) and raises it a
-    little at the fine ones (0.125 -> 0.131 at 0.75 cm: G5 reads 11 % over the lab's 0.053 m, which is itself
-    6 % under G4's 0.056 m one metre before it).
+    the peak error at the coarse spacings and raises it a little at the fine ones (session 9, G10 read as a
+    crest: 0.250 -> 0.201 at 3 cm, 0.145 -> 0.122 at 2 cm, 0.125 -> 0.131 at 0.75 cm: G5 reads 11 % over the
+    lab's 0.053 m, which is itself 6 % under G4's 0.056 m one metre before it).
 """
 from __future__ import annotations
 
@@ -307,6 +316,7 @@ class Setup:
     H_over_d: float
     depth: float           # still water at the paddle [m]
     t_move: float = 0.0    # the wave maker's first move (the record's 5 % front) on the run's clock
+    warnings: tuple = ()   # lines for stderr before the run (a clipped record)
 
 
 def setup(cfg: Config) -> Setup:
@@ -327,6 +337,7 @@ def setup(cfg: Config) -> Setup:
             other = "paddle" if cfg.wave_maker == "record" else "record"
             raise ConfigError(f"parameter '{key}' is read only with wave_maker={other} (this run: "
                               f"wave_maker={cfg.wave_maker}); set wave_maker={other} or leave {key} out")
+    warnings = []
     if cfg.wave_maker == "record":
         def depth_at(xr):
             if not bed[0, 0] <= xr < x_wall:
@@ -336,6 +347,12 @@ def setup(cfg: Config) -> Setup:
             return level - float(np.interp(xr, bed[:, 0], bed[:, 1]))
         tr, eta, x_paddle, source = cfg.record_source(depth_at)
         d_rec = depth_at(x_paddle)
+        clip = fl.clipped_crest(tr, eta, fl.first_peak(tr, eta)[1])
+        if clip:
+            warnings.append(f"{source}: its crest is held flat at {clip[0]:.4g} m from t = {clip[1]:g} to "
+                            f"{clip[2]:g} s and left in steps over {fl.CLIP_STEP:.0%} of it, as a gauge at the "
+                            "top of its range reads: the piston sends the clipped wave, lower than the wave that "
+                            "passed")
         if cfg.record_until > 0:
             if not tr[0] < cfg.record_until:
                 raise ConfigError(f"parameter 'record_until' ({cfg.record_until:g} s) must come after the record's "
@@ -434,7 +451,7 @@ def setup(cfg: Config) -> Setup:
                         beach=beach, speed=math.sqrt(cfg.g * depth) * (1.0 + H_over_d), t_clock=float(t[0]))
     L = x_wall - x_paddle
     check_memory(L * depth * 2.0 / cfg.dx**2, 2)
-    return Setup(spec, t_end, lab_geom and not cfg.gauges, H_over_d, depth, t_move)
+    return Setup(spec, t_end, lab_geom and not cfg.gauges, H_over_d, depth, t_move, tuple(warnings))
 
 
 def zero_gauges(h: pd.DataFrame, names: list, t_move: float, subtract: bool = True) -> dict:
@@ -495,7 +512,7 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
     lab = load(f"bp5_gauges_{case}.csv")
     t0, t1 = max(lab.t.iloc[0], g.t_clock.iloc[0]), min(lab.t.iloc[-1], g.t_clock.iloc[-1])
     ls, ss = lab[(lab.t >= t0) & (lab.t <= t1)], g[(g.t_clock >= t0) & (g.t_clock <= t1)]
-    rel, arr = [], []
+    rel, arr, clipped = [], [], []
     out = {}
     for name in LAB_GAUGES:
         # the incident crest of each record (fl.first_peak), not its maximum, which near the wall may be
@@ -504,9 +521,21 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
         if t0 <= t_crest <= t1:
             p_lab, t_lab = fl.first_peak(ls.t, ls[name])
             p_sph, t_sph = fl.first_peak(ss.t_clock, ss[name])
-            rel.append(abs(p_sph - p_lab) / p_lab)
-            # both on 0.05 s samples: rounded to 1 us, so that 275.9 - 275.7 reads 0.2 on either side
-            arr.append(round(t_sph - t_lab, 6))
+            clip = fl.clipped_crest(ls.t, ls[name], t_lab)
+            if clip is None:
+                rel.append(abs(p_sph - p_lab) / p_lab)
+                # both on 0.05 s samples: rounded to 1 us, so that 275.9 - 275.7 reads 0.2 on either side
+                arr.append(round(t_sph - t_lab, 6))
+            else:
+                # the lab's gauge was at the top of its range: its crest rose at least to the plateau's
+                # level, at a time within the plateau; the error is SPH's shortfall below that level and
+                # its time's distance from the plateau
+                level, ta, tb = clip
+                rel.append(max(0.0, level - p_sph) / level)
+                arr.append(round(min(0.0, t_sph - ta) + max(0.0, t_sph - tb), 6))
+                out[f"gauge_lab_clipped_{name}"] = level
+                out[f"gauge_peak_over_clip_{name}"] = p_sph / level - 1.0
+                clipped.append(name)
         else:
             rel.append(math.nan)
             arr.append(math.nan)
@@ -514,6 +543,9 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
         out[f"gauge_arrival_error_{name}"] = abs(arr[-1])
     seen = [k for k, e in enumerate(rel) if math.isfinite(e)]
     out["gauge_peak_rel_error_mean"] = float(np.mean([rel[k] for k in seen])) if seen else math.nan
+    measured = [rel[k] for k in seen if LAB_GAUGES[k] not in clipped]
+    # the strict reading: only the gauges whose crest the lab measured
+    out["gauge_peak_rel_error_mean_unclipped"] = float(np.mean(measured)) if measured else math.nan
     out["gauge_arrival_error_max"] = float(np.max([abs(arr[k]) for k in seen])) if seen else math.nan
     # SPH minus lab [s]; negative: SPH early
     out["gauge_arrival_shift_mean"] = float(np.mean([arr[k] for k in seen])) if seen else math.nan
@@ -566,7 +598,8 @@ def nswe_comparison(cfg: Config, t_stop: float) -> tuple[dict, pd.DataFrame | No
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
     st = setup(cfg)
     spec = st.spec
-    for line in filter(None, [fl.unresolved_wave(st.H_over_d * st.depth, cfg.dx)] + shallow_gauges(spec, cfg.dx)):
+    for line in filter(None, [fl.unresolved_wave(st.H_over_d * st.depth, cfg.dx)] + shallow_gauges(spec, cfg.dx)
+                       + list(st.warnings)):
         print(f"{NAME}: warning: {line}", file=sys.stderr)
     res = fl.run_flume(spec, cfg, st.t_end, cfg.output_every or 0.05, out_dir, vtk, progress, desc=NAME,
                        runup_key="wall")
@@ -623,6 +656,11 @@ def plot(result: CaseResult):
         ax.plot(g.t, g[c], "b-", lw=1, label="SPH")
         if lab is not None and c in lab:
             ax.plot(lab.t, lab[c], "k-", lw=0.7, alpha=0.7, label="lab (CHL 1995)")
+            level = result.metrics.get(f"gauge_lab_clipped_{c}")
+            if level is not None and math.isfinite(level):
+                ax.axhline(level, color="r", ls=":", lw=0.8)
+                ax.annotate(f"lab gauge clipped at {level:.4f} m: its crest a lower bound", (0.01, 0.85),
+                            xycoords="axes fraction", fontsize=7, color="r")
         if nswe is not None and c in nswe:
             ax.plot(nswe.t, nswe[c], "g--", lw=0.8, label="shallow water (from the lab's G4)")
         if c == "wall" and "wall_runup_lab" in result.metrics:

@@ -440,6 +440,62 @@ def test_first_peak_is_the_incident_crest():
     assert fl.peak(t, eta)[1] == pytest.approx(6.0)
 
 
+def test_clipped_crest_tells_a_gauge_at_the_top_of_its_range_from_a_broad_crest():
+    """fl.clipped_crest: a sech^2 crest cut flat at 80 % of its height (its flanks meet above the plateau) is
+    flagged, with the plateau's level and times; a broad crest quantized to 3 % of its height (held for
+    several samples, each step one quantum) is not, nor are the lab's case A records; case B's lab G10 (a
+    steep wave entering and leaving its plateau in 16-22 % steps) is, at 0.0533 m on both its incident and
+    its reflected crest, and no other case B gauge is."""
+    t = np.round(np.arange(0.0, 10.0, 0.05), 6)
+    eta = 0.05 / np.cosh((t - 5.0) / 0.4) ** 2
+    cut = np.minimum(eta, 0.04)
+    level, ta, tb = fl.clipped_crest(t, cut, fl.first_peak(t, cut)[1])
+    flat = t[cut == 0.04]
+    assert level == 0.04 and (ta, tb) == (flat[0], flat[-1]) and tb - ta >= 0.1
+    broad = 0.05 / np.cosh((t - 5.0) / 1.5) ** 2
+    quantized = np.round(broad / 0.0015) * 0.0015
+    assert np.count_nonzero(quantized == quantized.max()) >= fl.CLIP_SAMPLES
+    assert fl.clipped_crest(t, quantized, fl.first_peak(t, quantized)[1]) is None
+    assert fl.clipped_crest(t, eta, fl.first_peak(t, eta)[1]) is None
+    for case in ("A", "B"):
+        lab = cb.load(f"bp5_gauges_{case}.csv")
+        flagged = {}
+        for name in lab.columns[1:]:
+            for t_crest in (fl.first_peak(lab.t, lab[name])[1], fl.peak(lab.t, lab[name])[1]):
+                clip = fl.clipped_crest(lab.t, lab[name], t_crest)
+                if clip:
+                    flagged.setdefault(name, set()).add(clip)
+        if case == "A":
+            assert flagged == {}
+        else:
+            assert list(flagged) == ["G10"]
+            (level, ta, tb), = flagged["G10"]
+            assert level == pytest.approx(0.05334, abs=1e-5) and (ta, tb) == pytest.approx((275.75, 275.9))
+            # the reflected crest, 0.75 s later, on the same ceiling
+            level, ta, tb = fl.clipped_crest(lab.t, lab.G10, 276.6)
+            assert level == pytest.approx(0.05334, abs=1e-5) and (ta, tb) == pytest.approx((276.5, 276.8))
+
+
+def test_lab_comparison_reads_a_clipped_lab_crest_as_a_lower_bound():
+    """Case B's lab G10 is clipped at 0.0533 m (275.75-275.9 s): an SPH crest above it has no peak error
+    and one 10 % under it has 0.1; an SPH crest inside the plateau has no arrival error, one 0.1 s after
+    its end 0.1 s; the strict mean leaves G10 out."""
+    lab = cb.load("bp5_gauges_B.csv")
+    sph = lab.rename(columns={"t": "t_clock"}).assign(wall=0.0)
+    tall = 0.07 / np.cosh((sph.t_clock - 275.8) / 0.12) ** 2
+    m, _ = cb.lab_comparison("B", sph.assign(G10=tall))
+    assert m["gauge_lab_clipped_G10"] == pytest.approx(0.05334, abs=1e-5)
+    assert m["gauge_peak_rel_error_G10"] == 0.0 and m["gauge_arrival_error_G10"] == 0.0
+    assert m["gauge_peak_over_clip_G10"] == pytest.approx(0.07 / m["gauge_lab_clipped_G10"] - 1, rel=1e-3)
+    low = 0.9 * m["gauge_lab_clipped_G10"] / np.cosh((sph.t_clock - 276.0) / 0.12) ** 2
+    m, _ = cb.lab_comparison("B", sph.assign(G10=low))
+    assert m["gauge_peak_rel_error_G10"] == pytest.approx(0.1, rel=1e-6)
+    assert m["gauge_arrival_error_G10"] == pytest.approx(0.1)
+    assert m["gauge_peak_rel_error_mean"] == pytest.approx(0.1 / 6)
+    assert m["gauge_peak_rel_error_mean_unclipped"] == 0.0
+    assert "gauge_lab_clipped_G9" not in m
+
+
 def test_solitary_velocity_carries_the_wave_mass_flux():
     """u = c eta/(d + eta): (d + eta) u = c eta, the flux of a permanent wave moving at c; the long-wave
     u = eta sqrt(g/d) exceeds it at the crest by a factor sqrt(1 + H/d) (14 % at H/d = 0.3)."""
@@ -597,6 +653,9 @@ def test_composite_beach_from_the_lab_incident_gauge():
     t_wet = lab.t[lab.G4.abs() > fl.RECORD_QUIET * lab.G4.abs().max()].iloc[0]
     assert lab.t.iloc[0] < r.params["t_start"] <= t_wet - fl.RECORD_LEAD
     assert g.t.iloc[0] == pytest.approx(r.params["t_start"])
+    # the lab's G10 is clipped (fl.clipped_crest), and read as a lower bound
+    assert r.metrics["gauge_lab_clipped_G10"] == pytest.approx(0.05334, abs=1e-5)
+    assert not any(k.startswith("gauge_lab_clipped_") for k in r.metrics if k != "gauge_lab_clipped_G10")
     assert_bounds(f"{cb.NAME}[wave_maker=record]", r.metrics)
 
 
@@ -610,9 +669,9 @@ def test_solitary_beach_default():
 
 @pytest.mark.slow
 def test_composite_beach_from_the_lab_incident_gauge_2cm():
-    """Case B driven from the lab's G4 record at dx = 0.02 (about 2 min on 2 cores): regression bounds on its
-    arrival (0.25 s, the issue's 0.2 s target met from dx = 0.015), peaks and run-up (thresholds.toml,
-    composite-beach[wave_maker=record,dx=0.02])."""
+    """Case B driven from the lab's G4 record at dx = 0.02 (about 3 min on 2 cores): its arrival against the
+    issue's 0.2 s target (0.15 s, the lab's clipped G10 read as a bound), regression bounds on its peaks and
+    run-up (thresholds.toml, composite-beach[wave_maker=record,dx=0.02])."""
     r = cb.run(dataclasses.replace(cb.Config(), wave_maker="record", dx=0.02, stop="wall"), progress=False)
     assert r.status == "ok", r.reason
     assert_bounds(f"{cb.NAME}[wave_maker=record,dx=0.02]", r.metrics, "full")
