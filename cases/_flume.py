@@ -950,6 +950,28 @@ def clipped_crest(t: np.ndarray, eta: np.ndarray, t_crest: float) -> tuple[float
 RESOLVED_H_OVER_DX = 2.0
 
 
+# weakly compressible SPH holds the density within about (u / c0)^2 = 1 % while c0 is at least this many times
+# the fastest flow; BP5 case B's jet at the wall reached 2.6 m/s at dx = 5 mm, c0 7.1 x it (2026-12-20), and a
+# user's site 2.7 m/s (c0 7.0 x it), neither warned of until session 10
+SOUND_SPEED_RATIO = 10.0
+
+
+def fast_flow(c0: float, t: np.ndarray, speed: np.ndarray, knob: str, value: float) -> str:
+    """One warning line when the fastest particle of a run (``speed`` over ``t``) came within
+    SOUND_SPEED_RATIO of the speed of sound ``c0``, else '': when, how fast, and the ``knob`` (the case's
+    parameter scaling c0, now ``value``) that restores the ratio."""
+    speed = np.asarray(speed, dtype=float)
+    if not np.isfinite(speed).any() or np.nanmax(speed) <= 0:
+        return ""
+    k = int(np.nanargmax(speed))
+    ratio = c0 / speed[k]
+    if ratio >= SOUND_SPEED_RATIO:
+        return ""
+    return (f"the fastest particle reached {speed[k]:.3g} m/s at t = {float(np.asarray(t)[k]):.4g} s, and c0 = "
+            f"{c0:.3g} m/s is only {ratio:.2g} x it (under {SOUND_SPEED_RATIO:g} x, the density varies by more "
+            f"than 1 % there): --set {knob}={value * SOUND_SPEED_RATIO / ratio:.3g} gives {SOUND_SPEED_RATIO:g} x")
+
+
 def unresolved_wave(H: float, dx: float) -> str:
     """One warning line when the wave height ``H`` spans fewer than RESOLVED_H_OVER_DX spacings, else ''."""
     if H / dx >= RESOLVED_H_OVER_DX:

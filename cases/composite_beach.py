@@ -629,6 +629,9 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
             metrics.update(more)
             if nswe is not None:
                 series["nswe_gauges.csv"] = nswe
+    line = fl.fast_flow(cfg.c_factor * spec.speed, h.t_clock, h.max_speed, "c_factor", cfg.c_factor)
+    if line:
+        print(f"{NAME}: warning: {line}", file=sys.stderr)
     m = res.sim.pa.m[res.sim.pa.fluid]
     metrics["mass_drift"] = abs(res.sim.fluid_mass() - float(np.sum(m))) / float(np.sum(m))
     result = CaseResult(NAME, res.outcome.status,

@@ -496,6 +496,17 @@ def test_lab_comparison_reads_a_clipped_lab_crest_as_a_lower_bound():
     assert "gauge_lab_clipped_G9" not in m
 
 
+def test_fast_flow_warns_when_c0_is_under_ten_times_the_fastest_particle():
+    """fl.fast_flow: c0 = 10 m/s and a particle at 1.4 m/s (7.1 x, BP5's jet at dx = 5 mm) gives one line
+    naming the speed, its time and the c_factor that restores 10 x; at 0.9 m/s (11 x) nothing."""
+    t = np.linspace(0.0, 2.0, 21)
+    speed = 0.5 + 0.9 * np.exp(-((t - 1.2) / 0.2) ** 2)
+    line = fl.fast_flow(10.0, t, speed, "c_factor", 10.0)
+    assert "1.4 m/s at t = 1.2 s" in line and "7.1 x" in line and "--set c_factor=14 " in line
+    assert fl.fast_flow(10.0, t, speed * 0.9 / 1.4, "c_factor", 10.0) == ""
+    assert fl.fast_flow(10.0, t, np.full_like(t, np.nan), "c0", 10.0) == ""
+
+
 def test_solitary_velocity_carries_the_wave_mass_flux():
     """u = c eta/(d + eta): (d + eta) u = c eta, the flux of a permanent wave moving at c; the long-wave
     u = eta sqrt(g/d) exceeds it at the crest by a factor sqrt(1 + H/d) (14 % at H/d = 0.3)."""
