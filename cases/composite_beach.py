@@ -671,6 +671,7 @@ def plot(result: CaseResult):
         ax.set_ylabel(f"{c} [m]", fontsize=8)
     np.atleast_1d(axes)[0].legend(fontsize=7)
     np.atleast_1d(axes)[-1].set_xlabel("t [s] (paddle file's clock)")
+    np.atleast_1d(axes)[-1].set_xlim(float(g.t.iloc[0]), float(g.t.iloc[-1]))   # the run's span, not the lab's
     fig.tight_layout()
     return fl.with_picture(fig, result)
 
