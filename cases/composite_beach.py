@@ -140,6 +140,10 @@ lower bound (below):
     the wave shoals on the slopes as the spacing falls (G9's crest 0.057 -> 0.081 m, the lab's 0.080 m);
   * the arrival target (0.2 s) is met at every spacing from 3 cm to 5 mm (G9 sets it); the
     paddle-driven runs' 0.3-0.5 s lead is set on the 64 d of flat before G4, not on the slopes;
+  * the crests reflected from the wall (not in the metrics, which read the incident one) come back early:
+    at dx = 5 mm 0.10 / 0.20 / 0.25 s at G9 / G8 / G7, their heights 9 / 12 / 6 % over the lab's (at 1 cm
+    0.10 / 0.20 / 0.20 s, 6 / 7 / 0 %): SPH's reflected wave runs 5-9 % faster between the gauges than the
+    lab's;
   * the wall run-up grows with resolution, 0.126 -> 0.519 m, fastest below 1.5 cm where the still water at the
     wall (0.047 m) is 3 to 10 spacings deep and a jet forms, and at dx = 5 mm it passes the lab's 0.457 m (14
     % over: a coherent sheet at the wall, 0.14 -> 0.52 -> 0.29 m over 0.5 s, not a droplet).  It has not
