@@ -53,9 +53,12 @@ Profile error by lab time and region (2026-12-15 session 3, defaults, dx = 0.01;
 the dry beach; python -m sph run solitary-beach): t/T = 15: 0.037 d (0.039 / 0.036 / -), 20: 0.045 d
 (0.016 / 0.069 / -), 25: 0.019 d (0.013 / 0.021 / 0.027), 30: 0.013 d (0.012 / 0.013 / 0.013); mean 0.0294 d.
 The systematic part is a phase lead: the SPH crest runs on the beach as it did on the flat bed (x/d = 8.3
-at t/T = 14 against the flat-bed x_s - 1.14 t = 8.5) and reaches the lab's crest positions about 1.2 T early
-(crest at t/T = 15: x/d = 7.4, lab 8.4; at 20: 2.3, lab 3.7); the SPH profile 1.05 / 1.3 / 1.4 / 2.2 T
-earlier matches each lab profile within 0.014 / 0.015 / 0.010 / 0.009 d, and one shift of 1.25 T for all
+at t/T = 14 against the flat-bed x_s - 1.14 t = 8.5; 2026-12-20 session 10, every T from t/T = 5 to 15 within
+0.4 d of x_s - 1.14 t, while the depth under it falls from d to 0.37 d and sqrt(g (h + eta)) to 0.84
+sqrt(g d); from t/T = 13 to 17 it runs 1.02 sqrt(g d), a bore's speed there, 1.01: the wave steepens
+as a non-dispersive one would, less than the shallow-water model's, which leads further) and reaches the
+lab's crest positions about 1.2 T early (crest at t/T = 15: x/d = 7.4, lab 8.4; at 20: 2.3, lab 3.7);
+the SPH profile 1.05 / 1.3 / 1.4 / 2.2 T earlier matches each lab profile within 0.014 / 0.015 / 0.010 / 0.009 d, and one shift of 1.25 T for all
 gives 0.013 d.  What it is not: the lab's datum (SPH's offshore level reads +0.004 d at t = 0); the
 kernel's 4 % flat-bed excess speed at h = 1.5 dx (cases/_flume: at h = 2 dx, dx = 0.01, 8585 particles,
 18871 steps, 178 s, the lead is 1.15 T, profiles 0.0289 d, R/d 0.495); the initial wave (with
@@ -70,8 +73,12 @@ Metrics: ``runup_over_d`` (highest contact line / d), ``runup_tip_over_d``, ``ru
 R/d = 2.831 sqrt(cot beta) (H/d)^(5/4), for non-breaking H/d <= 0.045, else NaN), ``runup_rel_error_lab``
 (H/d = 0.3: against the issue's lab R/d = 0.55), ``profile_error_lab`` (mean |eta_sph - eta_lab| / H over
 the lab points, for a lab H/d) and ``profile_error_lab_over_d`` (the same / d).
-c0 = c_factor sqrt(g d) (1 + H/d) (the crest's particle speed is about sqrt(g d) H/d; the tongue's
-speed stays below sqrt(g d) (1 + H/d) in the runs measured, c0_over_max_speed reports it).
+c0 = c_factor sqrt(g d) (1 + H/d) (the crest's particle speed is about sqrt(g d) H/d).  The tongue can run
+faster than sqrt(g d) (1 + H/d): at the default dx = 0.01 a particle reaches 1.78 m/s at t/T = 22.5, c0
+only 8.9 x it, and the case warns after the run (cases/_flume.fast_flow).  With c_factor = 13 (10.6 x;
+2026-12-20 session 10, 7664 particles, 32056 steps, 179 s on 1 thread: python -m sph run solitary-beach
+--set c_factor=13) R/d reads 0.508 (0.4996 at c_factor 10, the same day) and the profiles 0.0298 d
+(0.0294 d): the speed of sound does not set either.
 """
 from __future__ import annotations
 
