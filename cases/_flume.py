@@ -884,8 +884,9 @@ def first_peak(t: np.ndarray, eta: np.ndarray, frac: float = 0.5, min_samples: i
     ``min_samples`` consecutive samples at or above ``frac`` x the record's maximum (the incident
     wave's crest; near a wall the reflected crest that follows can be as high: BP5 case B's lab G10
     reads 0.0533 m, where its gauge clipped, at 275.75 s and again 0.75 s later, so the record's
-    maximum picks either).  The run length passes over a one-sample spike (a particle thrown up over a shallow gauge: 0.045 m at G9,
-    268.0 s, 7 s before the wave, dx = 0.04); a crest lasts about 10 samples at the lab's 20 Hz.
+    maximum picks either).  The run length passes over a one-sample spike (a particle thrown up over a
+    shallow gauge: 0.045 m at G9, 268.0 s, 7 s before the wave, dx = 0.04); a crest lasts about 10
+    samples at the lab's 20 Hz.
     NaN-safe; a record with no such run returns its maximum."""
     t, eta = np.asarray(t, dtype=float), np.asarray(eta, dtype=float)
     if not np.isfinite(eta).any():
@@ -967,9 +968,10 @@ def fast_flow(c0: float, t: np.ndarray, speed: np.ndarray, knob: str, value: flo
     ratio = c0 / speed[k]
     if ratio >= SOUND_SPEED_RATIO:
         return ""
-    return (f"the fastest particle reached {speed[k]:.3g} m/s at t = {float(np.asarray(t)[k]):.4g} s, and c0 = "
-            f"{c0:.3g} m/s is only {ratio:.2g} x it (under {SOUND_SPEED_RATIO:g} x, the density varies by more "
-            f"than 1 % there): --set {knob}={value * SOUND_SPEED_RATIO / ratio:.3g} gives {SOUND_SPEED_RATIO:g} x")
+    want = value * SOUND_SPEED_RATIO / ratio
+    return (f"the fastest particle reached {speed[k]:.3g} m/s at t = {float(np.asarray(t)[k]):.4g} s, and "
+            f"c0 = {c0:.3g} m/s is only {ratio:.2g} x it (under {SOUND_SPEED_RATIO:g} x, the density varies "
+            f"by more than 1 % there): --set {knob}={want:.3g} gives {SOUND_SPEED_RATIO:g} x")
 
 
 def unresolved_wave(H: float, dx: float) -> str:

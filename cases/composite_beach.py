@@ -353,9 +353,9 @@ def setup(cfg: Config) -> Setup:
         d_rec = depth_at(x_paddle)
         clip = fl.clipped_crest(tr, eta, fl.first_peak(tr, eta)[1])
         if clip:
-            warnings.append(f"{source}: its crest is held flat at {clip[0]:.4g} m from t = {clip[1]:g} to "
-                            f"{clip[2]:g} s and left in steps over {fl.CLIP_STEP:.0%} of it, as a gauge at the "
-                            "top of its range reads: the piston sends the clipped wave, lower than the wave that "
+            warnings.append(f"{source}: its crest is held flat at {clip[0]:.4g} m from t = {clip[1]:g} "
+                            f"to {clip[2]:g} s, as a gauge at the top of its range reads (cases/_flume."
+                            "clipped_crest): the piston sends the clipped wave, lower than the wave that "
                             "passed")
         if cfg.record_until > 0:
             if not tr[0] < cfg.record_until:
@@ -602,8 +602,8 @@ def nswe_comparison(cfg: Config, t_stop: float) -> tuple[dict, pd.DataFrame | No
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
     st = setup(cfg)
     spec = st.spec
-    for line in filter(None, [fl.unresolved_wave(st.H_over_d * st.depth, cfg.dx)] + shallow_gauges(spec, cfg.dx)
-                       + list(st.warnings)):
+    lines = [fl.unresolved_wave(st.H_over_d * st.depth, cfg.dx), *shallow_gauges(spec, cfg.dx), *st.warnings]
+    for line in filter(None, lines):
         print(f"{NAME}: warning: {line}", file=sys.stderr)
     res = fl.run_flume(spec, cfg, st.t_end, cfg.output_every or 0.05, out_dir, vtk, progress, desc=NAME,
                        runup_key="wall")
@@ -675,7 +675,8 @@ def plot(result: CaseResult):
         ax.set_ylabel(f"{c} [m]", fontsize=8)
     np.atleast_1d(axes)[0].legend(fontsize=7)
     np.atleast_1d(axes)[-1].set_xlabel("t [s] (paddle file's clock)")
-    np.atleast_1d(axes)[-1].set_xlim(float(g.t.iloc[0]), float(g.t.iloc[-1]))   # the run's span, not the lab's
+    # the run's span, not the lab record's
+    np.atleast_1d(axes)[-1].set_xlim(float(g.t.iloc[0]), float(g.t.iloc[-1]))
     fig.tight_layout()
     return fl.with_picture(fig, result)
 

@@ -58,9 +58,10 @@ at t/T = 14 against the flat-bed x_s - 1.14 t = 8.5; 2026-12-20 session 10, ever
 sqrt(g d); from t/T = 13 to 17 it runs 1.02 sqrt(g d), a bore's speed there, 1.01: the wave steepens
 as a non-dispersive one would, less than the shallow-water model's, which leads further) and reaches the
 lab's crest positions about 1.2 T early (crest at t/T = 15: x/d = 7.4, lab 8.4; at 20: 2.3, lab 3.7);
-the SPH profile 1.05 / 1.3 / 1.4 / 2.2 T earlier matches each lab profile within 0.014 / 0.015 / 0.010 / 0.009 d, and one shift of 1.25 T for all
-gives 0.013 d.  What it is not: the lab's datum (SPH's offshore level reads +0.004 d at t = 0); the
-kernel's 4 % flat-bed excess speed at h = 1.5 dx (cases/_flume: at h = 2 dx, dx = 0.01, 8585 particles,
+the SPH profile 1.05 / 1.3 / 1.4 / 2.2 T earlier matches each lab profile within 0.014 / 0.015 /
+0.010 / 0.009 d, and one shift of 1.25 T for all gives 0.013 d.  What it is not: the lab's datum (SPH's
+offshore level reads +0.004 d at t = 0); the kernel's 4 % flat-bed excess speed at h = 1.5 dx (cases/_flume:
+at h = 2 dx, dx = 0.01, 8585 particles,
 18871 steps, 178 s, the lead is 1.15 T, profiles 0.0289 d, R/d 0.495); the initial wave (with
 ``initial_velocity=solitary``, u = c eta/(d + eta), which keeps the crest at H where BP4's long-wave
 velocity lifts it to 1.085 H: profiles 0.0258 d (t/T = 15..30: 0.035 / 0.038 / 0.017 / 0.011 d), the lead
