@@ -754,11 +754,23 @@ def tongue_tip(x: np.ndarray, outline: np.ndarray, x_lo: float, x_hi: float, h: 
     return xt, float(ground_profile(outline, np.array([xt]))[0])
 
 
-def wall_runup(x: np.ndarray, x_lo: float, x_hi: float, dz: float) -> float:
+def wall_runup(x: np.ndarray, x_lo: float, x_hi: float, dz: float, reach: float = math.inf) -> float:
     """Highest fluid at a wall face: the top particle with x_lo <= x <= x_hi (the flume takes 2 dx
-    seaward of the face to the face) plus dz/2 (its half spacing); NaN when none is there."""
+    seaward of the face to the face) plus dz/2 (its half spacing); NaN when none is there.
+
+    With ``reach`` (the kernel support 2 h: the sheet), the top of the water that climbs the face from
+    its lowest particle there without a vertical gap wider than ``reach``: a drop that has left the
+    sheet does not count, as a lab's run-up on a wall is the sheet's.  Why: in BP5 case B runs with
+    c_factor = 13 (dx = 0.01 and 0.0075, 2026-12-20 session 10) one particle stayed on the face at the
+    jet's top, 0.26 / 0.30 m, for the rest of the run while the sheet fell back to 0.05 m (the wall's
+    Adami pressure, extrapolated hydrostatically from the particle, holds it up); the highest fluid
+    read it as run-up to the end."""
     near = (x[:, 0] >= x_lo) & (x[:, 0] <= x_hi)
-    return float(x[near, -1].max() + 0.5 * dz) if near.any() else math.nan
+    if not near.any():
+        return math.nan
+    z = np.sort(x[near, -1])
+    gaps = np.flatnonzero(np.diff(z) > reach)
+    return float((z[gaps[0]] if gaps.size else z[-1]) + 0.5 * dz)
 
 
 class Overtopping:
@@ -808,7 +820,10 @@ class Probe:
             out.update(zip(spec.gauges, eta.tolist()))
         if spec.wall_x is not None:
             lo, hi = spec.wall_window or (spec.wall_x - 2.0 * dx, spec.wall_x + dx)
-            out["wall"] = wall_runup(x, lo, hi, self.sc.dz) - self.level
+            # the sheet climbing the face (what composite-beach reads), and the highest fluid there,
+            # detached drops too (tsunami-bowl's run-up, whose bounds were measured on it)
+            out["wall"] = wall_runup(x, lo, hi, self.sc.dz, SUPPORT * h) - self.level
+            out["wall_top"] = wall_runup(x, lo, hi, self.sc.dz) - self.level
         if spec.beach is not None:
             xc, zc = contact_line(water, None, self.wall, None, spec.bed, *spec.beach, h, dx, cfg.kernel)
             if self.memo["z_shore"] is None:

@@ -28,7 +28,9 @@ is SPH's shoaling on the slopes and the jet at the wall (figures in the section 
 Gauges: the lab's G4A, G4B, G4C (the incident gauge's position in cases A, B, C), G5..G10, or the user's
 ``gauges`` (comma-separated x [m], columns x_<value>); each the free-surface elevation above still water
 from the colour-function level set (cases/_flume.surface_elevation), and ``wall``, the waterline at the wall
-face (the highest fluid within 2 dx of it, cases/_flume.wall_runup; NaN while no water is there).  Each is
+face (the top of the sheet climbing it, within 2 dx of it: a drop that leaves the sheet by more than the
+kernel support does not count, cases/_flume.wall_runup; NaN while no water is there; ``wall_top_max``, the
+highest fluid there, drops too, as read until 2026-12-20 session 10).  Each is
 zeroed on its own still water, as a lab's gauges are (``gauge_zero=still``, :func:`zero_gauges`): its mean
 reading over the last 0.5 s before the wave maker's first move (``gauge_zero=nominal``: above the nominal
 level).  SPH's still water sinks 0.15-0.25 dx in its first 0.5 s (the lattice packs down, the first row
@@ -122,11 +124,12 @@ lower bound (below):
   0.015    9188      27873    458    0.207 m      0.081       0.097        0.10 s       -0.06 s     0.0556 / 0.0642 / 0.0658 / 0.0643
   0.01    18324      41854   1127    0.258 m      0.068       0.082        0.15 s       -0.06 s     0.0557 / 0.0637 / 0.0703 / 0.0762
   0.0075* 30521      73348   1943    0.370 m      0.052       0.063        0.10 s       -0.05 s     0.0589 / 0.0646 / 0.0746 / 0.0784
+  0.0075+ 30521      55911   2299    0.304 m      0.062       0.074        0.10 s       -0.06 s     0.0568 / 0.0636 / 0.0719 / 0.0770
   0.005** 65415      84066   7236    0.519 m      0.035       0.042        0.10 s       -0.05 s     0.0567 / 0.0660 / 0.0808 / 0.0799
   lab                                0.457 m                                                       0.0530 / 0.0704 / 0.0799 / >= 0.0533
   (* 2026-12-20, from the record's first row, 4.35 s of still water before the wave, 2 threads beside other
-  runs; its gauges zeroed afterwards the same way; ** 2 threads, partly beside other runs; c0 7.1 x the jet's
-  2.6 m/s, under the 10 x rule)
+  runs; its gauges zeroed afterwards the same way; + session 10, 1 thread beside another run; ** 2 threads,
+  partly beside other runs; c0 7.1 x the jet's 2.6 m/s, under the 10 x rule)
 
   * the lab's G10 was clipped: it holds 0.0533 m (0.175 ft) flat for 4 samples on the incident crest and
     for 7 on the reflected one 0.75 s later, entered and left in steps of 8-12 mm, where every other
@@ -151,7 +154,12 @@ lower bound (below):
     x the jet's speed), are GPU runs (python -m sph run composite-beach --backend cuda --set wave_maker=record
     --set stop=wall --set dx=0.0035 --set c_factor=13).  The paddle-driven runs at the same spacings (0.156 m
     at 1.5 cm) and the shallow-water model (0.087 m) stay far under it.  A jet's height varies from run to run
-    at one spacing: dx = 0.01 reads 0.258 m from 1.3 s of still water and 0.296 m from 4.35 s;
+    at one spacing: dx = 0.01 reads 0.258 m from 1.3 s of still water and 0.296 m from 4.35 s, dx = 0.0075
+    0.304 m and 0.370 m;
+  * the speed of sound does not set it at 1 cm and 7.5 mm: c_factor = 13 against 10 (session 10, 1 thread,
+    the same code) reads 0.2565 / 0.2584 m at dx = 0.01 (53974 / 41854 steps, 1224 / 1127 s) and 0.301 /
+    0.304 m at 0.0075 (72006 / 55911 steps, 3020 / 2299 s), the peaks 0.067 / 0.068 and 0.053 / 0.062;
+    at 5 mm, where c0 was 7.1 x the jet, it is not measured (a GPU run, above);
   * zeroing the gauges on the settled still water (SPH's surface 0.15-0.25 dx below the nominal level) lowers
     the peak error at the coarse spacings and raises it a little at the fine ones (session 9, G10 read as a
     crest: 0.250 -> 0.201 at 3 cm, 0.145 -> 0.122 at 2 cm, 0.125 -> 0.131 at 0.75 cm: G5 reads 11 % over the
@@ -610,9 +618,14 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     h = res.history
     names = list(spec.gauges)
     rest = zero_gauges(h, names + ["wall"], st.t_move, subtract=cfg.gauge_zero == "still")
+    if cfg.gauge_zero == "still" and math.isfinite(rest["wall"]):
+        h["wall_top"] = h["wall_top"] - rest["wall"]   # on the same datum as the sheet (equal on still water)
     gauges = pd.concat([h[["t_clock"]].rename(columns={"t_clock": "t"}), h[names], h[["wall"]]], axis=1)
     wall = h.wall.to_numpy(dtype=float)
+    top = h.wall_top.to_numpy(dtype=float)
     metrics = {"wall_runup_max": float(np.nanmax(wall)) if np.isfinite(wall).any() else math.nan,
+               # the highest fluid at the face, drops that left the sheet too (session 9 and before read this)
+               "wall_top_max": float(np.nanmax(top)) if np.isfinite(top).any() else math.nan,
                "H_over_d": st.H_over_d,
                "max_speed": float(h.max_speed.max()),
                "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12)}

@@ -55,7 +55,9 @@ Measurements, at every output (``output_every``):
     seaward crest edge (been at x > x_face), counted once each, so it never decreases in time;
     landed_volume: the fluid behind the barrier (x > x_back) at the output;
   * run-up: the highest fluid within 2h seaward of the barrier face or on its crest, plus half a
-    spacing, minus the still-water level (cases/_flume.wall_runup);
+    spacing, minus the still-water level (cases/_flume.wall_runup; drops over the crest count, and the
+    bounds were measured so: ``runup_sheet`` in history.csv reads the connected sheet only, as
+    composite-beach does since 2026-12-20 session 10);
   * penetration: how deep a fluid centre lies inside a wall particle's cell (0 when none does;
     see :func:`penetration`).
 """
@@ -257,11 +259,13 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         return {"penetration": penetration(s.pa.x[f], s.pa.x[~f], dx)}
 
     res = fl.run_flume(spec, cfg, cfg.t_end, cfg.output_every or 0.02, out_dir, vtk, progress, desc=NAME,
-                       runup_key="wall", extra_row=pen)
+                       runup_key="wall_top", extra_row=pen)
     sim, sc = res.sim, res.scene
     pa = sim.pa
     fluid = pa.kind == FLUID
-    g = res.history.rename(columns={"wall": "runup", "paddle_x": "piston_x"})
+    # run-up: the highest fluid at the barrier, drops over its crest too (the bounds were measured on it);
+    # runup_sheet: the connected sheet only (cases/_flume.wall_runup)
+    g = res.history.rename(columns={"wall_top": "runup", "wall": "runup_sheet", "paddle_x": "piston_x"})
     cols = list(spec.gauges)
     t_best = res.best[0] if res.best else 0.0
     m0 = float(np.sum(pa.m[fluid]))
