@@ -452,6 +452,11 @@ def test_clipped_crest_tells_a_gauge_at_the_top_of_its_range_from_a_broad_crest(
     level, ta, tb = fl.clipped_crest(t, cut, fl.first_peak(t, cut)[1])
     flat = t[cut == 0.04]
     assert level == 0.04 and (ta, tb) == (flat[0], flat[-1]) and tb - ta >= 0.1
+    # a broad crest cut as gently (steps of 4.5 % into the plateau): found by its flanks' parabola
+    gentle = np.minimum(0.05 / np.cosh((t - 5.0) / 1.0) ** 2, 0.04)
+    k = np.flatnonzero(gentle == 0.04)
+    assert (0.04 - gentle[k[0] - 1]) / 0.04 < fl.CLIP_STEP
+    assert fl.clipped_crest(t, gentle, fl.first_peak(t, gentle)[1])[0] == 0.04
     broad = 0.05 / np.cosh((t - 5.0) / 1.5) ** 2
     quantized = np.round(broad / 0.0015) * 0.0015
     assert np.count_nonzero(quantized == quantized.max()) >= fl.CLIP_SAMPLES
