@@ -44,7 +44,7 @@ reader's offset where the water is shallow for the spacing, see :func:`shallow_g
 before the run; after it, cases/_flume.fast_flow warns when c0 was under 10 x the fastest particle: at
 dx = 0.04 (quick) that is the still water by the wall, 1-3 spacings deep on the 1:13 slope, throwing
 particles down the slope at 1.8-2.6 m/s as it settles, 1.3 s into the run before any wave is there,
-2026-12-21; from dx = 0.0075 down, the jet at the wall),
+2026-12-21; at dx = 0.005, the jet at the wall, c0 7.1 x it),
 and for A and B against the lab records
 (reference/data/nthmp/bp5_gauges_*.csv, bp5_runup.csv): ``runup_rel_error`` (|R_sph - R_lab| / R_lab),
 ``gauge_peak_rel_error_mean`` (mean over G5..G10 of |peak_sph - peak_lab| / peak_lab; where the lab's
