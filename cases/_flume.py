@@ -69,6 +69,7 @@ axis; the outline and the colour function are the 2D parts.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -754,23 +755,24 @@ def tongue_tip(x: np.ndarray, outline: np.ndarray, x_lo: float, x_hi: float, h: 
     return xt, float(ground_profile(outline, np.array([xt]))[0])
 
 
-def wall_runup(x: np.ndarray, x_lo: float, x_hi: float, dz: float, reach: float = math.inf) -> float:
-    """Highest fluid at a wall face: the top particle with x_lo <= x <= x_hi (the flume takes 2 dx
-    seaward of the face to the face) plus dz/2 (its half spacing); NaN when none is there.
+def wall_runup(x: np.ndarray, x_lo: float, x_hi: float, dz: float, reach: float = math.inf
+               ) -> tuple[float, float]:
+    """(sheet, top) at a wall face, from the particles with x_lo <= x <= x_hi (the flume takes 2 dx
+    seaward of the face to the face), each plus dz/2 (a particle's half spacing); NaN when none is there.
 
-    With ``reach`` (the kernel support 2 h: the sheet), the top of the water that climbs the face from
-    its lowest particle there without a vertical gap wider than ``reach``: a drop that has left the
-    sheet does not count, as a lab's run-up on a wall is the sheet's.  Why: in BP5 case B runs with
+    ``top`` is the highest fluid there.  ``sheet`` (with ``reach``, the kernel support 2 h) is the top of
+    the water that climbs the face from its lowest particle there without a vertical gap wider than
+    ``reach``: a drop that has left the sheet does not count, as a lab's run-up on a wall is the sheet's.  Why: in BP5 case B runs with
     c_factor = 13 (dx = 0.01 and 0.0075, 2026-12-20 session 10) one particle stayed on the face at the
     jet's top, 0.26 / 0.30 m, for the rest of the run while the sheet fell back to 0.05 m (the wall's
     Adami pressure, extrapolated hydrostatically from the particle, holds it up); the highest fluid
     read it as run-up to the end."""
     near = (x[:, 0] >= x_lo) & (x[:, 0] <= x_hi)
     if not near.any():
-        return math.nan
+        return math.nan, math.nan
     z = np.sort(x[near, -1])
     gaps = np.flatnonzero(np.diff(z) > reach)
-    return float((z[gaps[0]] if gaps.size else z[-1]) + 0.5 * dz)
+    return float((z[gaps[0]] if gaps.size else z[-1]) + 0.5 * dz), float(z[-1] + 0.5 * dz)
 
 
 class Overtopping:
@@ -822,8 +824,8 @@ class Probe:
             lo, hi = spec.wall_window or (spec.wall_x - 2.0 * dx, spec.wall_x + dx)
             # the sheet climbing the face (what composite-beach reads), and the highest fluid there,
             # detached drops too (tsunami-bowl's run-up, whose bounds were measured on it)
-            out["wall"] = wall_runup(x, lo, hi, self.sc.dz, SUPPORT * h) - self.level
-            out["wall_top"] = wall_runup(x, lo, hi, self.sc.dz) - self.level
+            sheet, top = wall_runup(x, lo, hi, self.sc.dz, SUPPORT * h)
+            out["wall"], out["wall_top"] = sheet - self.level, top - self.level
         if spec.beach is not None:
             xc, zc = contact_line(water, None, self.wall, None, spec.bed, *spec.beach, h, dx, cfg.kernel)
             if self.memo["z_shore"] is None:
@@ -882,7 +884,12 @@ def run_flume(spec: FlumeSpec, cfg: FlumeNumerics, t_end: float, output_every: f
     if probe.over is not None:
         keep["crossed"] = probe.over.crossed
     out = run_simulation(sim, t_end, output_every, record, out_dir, vtk, progress, desc=desc, keep=keep)
-    return FlumeRun(out, pd.DataFrame(out.rows), sim, sc, best["state"])
+    history = pd.DataFrame(out.rows)
+    if len(history):   # every flume case: c0 against the fastest particle the run had
+        line = fast_flow(cfg.c_factor * spec.speed, history.t_clock, history.max_speed, "c_factor", cfg.c_factor)
+        if line:
+            print(f"{desc}: warning: {line}", file=sys.stderr)
+    return FlumeRun(out, history, sim, sc, best["state"])
 
 
 def peak(t: np.ndarray, eta: np.ndarray) -> tuple[float, float]:

@@ -620,9 +620,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                        runup_key="wall")
     h = res.history
     names = list(spec.gauges)
-    rest = zero_gauges(h, names + ["wall"], st.t_move, subtract=cfg.gauge_zero == "still")
-    if cfg.gauge_zero == "still" and math.isfinite(rest["wall"]):
-        h["wall_top"] = h["wall_top"] - rest["wall"]   # on the same datum as the sheet (equal on still water)
+    rest = zero_gauges(h, names + ["wall", "wall_top"], st.t_move, subtract=cfg.gauge_zero == "still")
     gauges = pd.concat([h[["t_clock"]].rename(columns={"t_clock": "t"}), h[names], h[["wall"]]], axis=1)
     wall = h.wall.to_numpy(dtype=float)
     top = h.wall_top.to_numpy(dtype=float)
@@ -649,9 +647,6 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
             metrics.update(more)
             if nswe is not None:
                 series["nswe_gauges.csv"] = nswe
-    line = fl.fast_flow(cfg.c_factor * spec.speed, h.t_clock, h.max_speed, "c_factor", cfg.c_factor)
-    if line:
-        print(f"{NAME}: warning: {line}", file=sys.stderr)
     m = res.sim.pa.m[res.sim.pa.fluid]
     metrics["mass_drift"] = abs(res.sim.fluid_mass() - float(np.sum(m))) / float(np.sum(m))
     result = CaseResult(NAME, res.outcome.status,

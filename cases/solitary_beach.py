@@ -239,9 +239,6 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                "max_speed": float(h.max_speed.max()),
                "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12),
                "mass_drift": 0.0}
-    line = fl.fast_flow(cfg.c_factor * spec.speed, h.t, h.max_speed, "c_factor", cfg.c_factor)
-    if line:
-        print(f"{NAME}: warning: {line}", file=sys.stderr)
     lab_r = LAB_RUNUP.get(round(cfg.H_over_d, 4))
     metrics["runup_rel_error_lab"] = abs(runup - lab_r) / lab_r if lab_r else math.nan
     lab = bp4_profiles(cfg.H_over_d)

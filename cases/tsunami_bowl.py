@@ -64,7 +64,6 @@ Measurements, at every output (``output_every``):
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -278,9 +277,6 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                "max_speed": float(g.max_speed.max()),
                "c0": cfg.c0, "c0_over_max_speed": cfg.c0 / max(float(g.max_speed.max()), 1e-12),
                "piston_travel": float(g.piston_x.iloc[-1] - g.piston_x.iloc[0])}
-    line = fl.fast_flow(cfg.c0, g.t, g.max_speed, "c0", cfg.c0)
-    if line:
-        print(f"{NAME}: warning: {line}", file=sys.stderr)
     incident = g[g.t <= t_best]  # up to the highest run-up: the incident wave, before its reflection
     for k, c in enumerate(cols):
         eta = incident[c]

@@ -514,18 +514,19 @@ def test_fast_flow_warns_when_c0_is_under_ten_times_the_fastest_particle():
 
 def test_wall_runup_reads_the_sheet_not_a_drop_left_on_the_face():
     """fl.wall_runup: a sheet 0.12 m up a wall face, a spacing apart, and one drop 0.3 m up (as one stayed in
-    BP5 case B runs with c_factor = 13): with the support as reach the sheet's top, 0.12 m plus half a
-    spacing; without it the drop; a drop within the support of the sheet is part of it; no water there: NaN."""
+    BP5 case B runs with c_factor = 13): with the support as reach the sheet reads its top, 0.12 m plus half
+    a spacing, and the top reads the drop; without a reach both read the drop; a drop within the support of
+    the sheet is part of it; no water there: NaN."""
     dx, h = 0.01, 0.02
     z = np.arange(0.0, 0.12 + 1e-9, dx)
     sheet = np.column_stack([np.full_like(z, 9.995), z])
     drop = np.array([[9.99, 0.30]])
     x = np.vstack([sheet, drop, [[5.0, 0.5]]])   # and a particle far from the face
-    assert fl.wall_runup(x, 9.98, 10.0, dx, 2.0 * h) == pytest.approx(0.125)
-    assert fl.wall_runup(x, 9.98, 10.0, dx) == pytest.approx(0.305)
+    assert fl.wall_runup(x, 9.98, 10.0, dx, 2.0 * h) == pytest.approx((0.125, 0.305))
+    assert fl.wall_runup(x, 9.98, 10.0, dx)[0] == pytest.approx(0.305)
     near = np.vstack([sheet, [[9.99, 0.12 + 0.9 * 2.0 * h]]])
-    assert fl.wall_runup(near, 9.98, 10.0, dx, 2.0 * h) == pytest.approx(0.12 + 0.9 * 2.0 * h + 0.005)
-    assert math.isnan(fl.wall_runup(x, 11.0, 12.0, dx, 2.0 * h))
+    assert fl.wall_runup(near, 9.98, 10.0, dx, 2.0 * h)[0] == pytest.approx(0.12 + 0.9 * 2.0 * h + 0.005)
+    assert all(math.isnan(v) for v in fl.wall_runup(x, 11.0, 12.0, dx, 2.0 * h))
 
 
 def test_solitary_velocity_carries_the_wave_mass_flux():
