@@ -8,6 +8,12 @@ This script runs one of them and stores its row, or stores the row of a run alre
     python benchmarks/flume_convergence.py run bp5 --dx 0.0075   # case B driven from G4, to the wall
     python benchmarks/flume_convergence.py run bp4 --dx 0.005           # BP4, H/d = 0.3
     python benchmarks/flume_convergence.py collect bp5 DIR [DIR ...] --commit HASH --threads N --note TEXT
+    python benchmarks/flume_convergence.py run bp4-h --dx 0.01 --set H_over_d=0.45   # BP4 at another H/d
+
+``bp4-h`` rows (any H/d, depth or slope of solitary-beach) go to benchmarks/results/bp4_runup_sweep.csv, the
+report's run-up-against-H/d chart: each with the lab's R/d near its H/d (cases/solitary_beach.lab_runup, on
+the lab's slope) and the shallow-water model's with the run's friction, computed by today's reference when
+the row is stored (reference/nswe.plane_beach_solitary, cells of d/100, to the run's end).
 
 A row is read from the run's own files (metrics.json, gauges.csv, history.csv) by today's readers: BP5's
 gauges against the lab with cases/composite_beach.lab_comparison (the clipped G10 read as a bound), zeroed on
@@ -32,6 +38,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 RESULTS = ROOT / "benchmarks" / "results" / "flume_convergence.csv"
@@ -44,6 +52,12 @@ COLUMNS = ("benchmark", "dx", "h_factor", "c_factor", "t_start", "particles", "s
            "peak_error_unclipped", "arrival_error_s", "arrival_shift_s", "profile_error_over_d",
            "c0_over_max_speed", "commit", "date", "machine", "command", "note")
 BP5_GAUGES = ["G5", "G6", "G7", "G8", "G9", "G10"]
+SWEEP = ROOT / "benchmarks" / "results" / "bp4_runup_sweep.csv"
+SWEEP_COLUMNS = ("H_over_d", "depth", "beach_cot", "bed_friction", "dx", "h_factor", "c_factor", "particles",
+                 "steps", "particle_steps", "wall_s", "threads", "status", "runup_over_d", "runup_tip_over_d",
+                 "lab_over_d", "lab_scatter", "runup_rel_error_lab", "nswe_runup_over_d", "runup_rel_error_nswe",
+                 "law_over_d", "c0_over_max_speed", "commit", "date", "machine", "command", "note")
+SWEEP_KEY = ["H_over_d", "depth", "beach_cot", "bed_friction", "dx", "commit"]
 
 
 def machine() -> str:
@@ -148,7 +162,38 @@ def row_bp4(run_dir) -> dict:
     )
 
 
-ROWS = {"bp5": row_bp5, "bp4": row_bp4}
+def row_bp4_h(run_dir) -> dict:
+    """The row of a solitary-beach run at any H/d, depth or slope: its run-up against the lab's runs near its
+    H/d and against the shallow-water model with its friction (run now)."""
+    import dataclasses
+
+    from cases import solitary_beach as sb
+    from reference.nswe import plane_beach_solitary
+
+    m = _metrics(Path(run_dir))
+    p = m["params"]
+    names = {f.name for f in dataclasses.fields(sb.Config)}
+    cfg = sb.Config(**{k: v for k, v in p.items() if k in names})
+    lab, scatter = sb.lab_runup(cfg)
+    t_end = (cfg.t_end or 45.0 * cfg.T) / cfg.T
+    _, _, r_nswe = plane_beach_solitary(cfg.H_over_d, cfg.beach_cot, list(np.arange(1.0, t_end + 1e-9, 1.0)),
+                                        dx=0.01, long_wave_velocity=cfg.initial_velocity == "long-wave",
+                                        friction=cfg.bed_friction)
+    runup = float(m["runup_over_d"])
+    return dict(
+        H_over_d=cfg.H_over_d, depth=cfg.depth, beach_cot=cfg.beach_cot, bed_friction=cfg.bed_friction,
+        dx=cfg.dx, h_factor=cfg.h_factor, c_factor=cfg.c_factor, particles=int(m["n_particles"]),
+        steps=int(m["n_steps"]), particle_steps=float(m["n_particles"]) * float(m["n_steps"]),
+        wall_s=float(m["wall_time_s"]), status=m.get("status", ""), runup_over_d=runup,
+        runup_tip_over_d=float(m.get("runup_tip_over_d", math.nan)), lab_over_d=lab, lab_scatter=scatter,
+        runup_rel_error_lab=abs(runup - lab) / lab, nswe_runup_over_d=r_nswe,
+        runup_rel_error_nswe=abs(runup - r_nswe) / r_nswe, law_over_d=cfg.law(),
+        c0_over_max_speed=float(m.get("c0_over_max_speed", math.nan)),
+    )
+
+
+ROWS = {"bp5": row_bp5, "bp4": row_bp4, "bp4-h": row_bp4_h}
+CASES["bp4-h"] = "solitary-beach"
 
 
 def changed_params(benchmark: str, params: dict) -> list[str]:
@@ -159,7 +204,7 @@ def changed_params(benchmark: str, params: dict) -> list[str]:
     from cases import composite_beach as cb
     from cases import solitary_beach as sb
 
-    default = {"bp5": cb.Config, "bp4": sb.Config}[benchmark]()
+    default = {"bp5": cb.Config, "bp4": sb.Config, "bp4-h": sb.Config}[benchmark]()
     out = []
     for f in dataclasses.fields(default):
         v = params.get(f.name, PARAMS_BEFORE.get(f.name))
@@ -174,19 +219,21 @@ def command_of(benchmark: str, params: dict) -> str:
     return f"python -m sph run {CASES[benchmark]}" + "".join(f" --set {s}" for s in sets)
 
 
-def store(rows: list[dict], path: Path = RESULTS) -> Path:
-    """Add rows to the CSV; a row with the same benchmark, dx, c_factor, t_start and commit replaces the
-    old one."""
+def store(rows: list[dict], path: Path = RESULTS, columns=COLUMNS,
+          key=("benchmark", "dx", "c_factor", "t_start", "commit"),
+          order=(["benchmark", "dx", "c_factor", "t_start"], [True, False, True, True])) -> Path:
+    """Add rows to the CSV; a row with the same ``key`` (benchmark, dx, c_factor, t_start and commit)
+    replaces the old one."""
     import pandas as pd
 
-    new = pd.DataFrame(rows, columns=list(COLUMNS))
+    new = pd.DataFrame(rows, columns=list(columns))
     if path.exists():
         old = pd.read_csv(path)
-        key = ["benchmark", "dx", "c_factor", "t_start", "commit"]
+        key = list(key)
         merged = old.merge(new[key], on=key, how="left", indicator=True)
         old = old[(merged["_merge"] == "left_only").to_numpy()]
         new = pd.concat([old, new], ignore_index=True)
-    new = new.sort_values(["benchmark", "dx", "c_factor", "t_start"], ascending=[True, False, True, True])
+    new = new.sort_values(order[0], ascending=order[1])
     path.parent.mkdir(parents=True, exist_ok=True)
     new.to_csv(path, index=False, float_format="%.6g")
     return path
@@ -259,6 +306,16 @@ def main(argv=None) -> int:
                 note=a.note,
             )
             rows.append(row)
+    if a.benchmark == "bp4-h":
+        path = store(rows, SWEEP, SWEEP_COLUMNS, SWEEP_KEY, (["beach_cot", "depth", "H_over_d", "dx"],
+                                                             [True, True, True, False]))
+        for row in rows:
+            print(f"BP4 H/d = {row['H_over_d']:g}, d = {row['depth']:g} m, 1:{row['beach_cot']:g}, "
+                  f"Cf = {row['bed_friction']:g}, dx = {row['dx']:g}: R/d {row['runup_over_d']:.4f} (lab "
+                  f"{row['lab_over_d']:.4f}, error {row['runup_rel_error_lab']:.3f}; shallow water "
+                  f"{row['nswe_runup_over_d']:.4f}); {row['particles']} particles, {row['steps']} steps, "
+                  f"{row['wall_s']:.0f} s -> {path}")
+        return 0
     path = store(rows)
     for row in rows:
         print(

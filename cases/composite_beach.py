@@ -649,7 +649,8 @@ def nswe_comparison(cfg: Config, t_stop: float) -> tuple[dict, pd.DataFrame | No
             "gauge_arrival_shift_mean")
     if keep.sum() < 2:  # the run ends before the lab's records begin: nothing to compare
         return {f"nswe_{k}": math.nan for k in keys}, None
-    r = composite_beach_from_record(bed, cfg.water_level, x_in, t, eta, t[keep], gauges, dx=cfg.nswe_dx, g=cfg.g)
+    r = composite_beach_from_record(bed, cfg.water_level, x_in, t, eta, t[keep], gauges, dx=cfg.nswe_dx, g=cfg.g,
+                                    friction=cfg.bed_friction)
     df = pd.DataFrame({"t_clock": r["t"], **{k: r[k] for k in gauges}, "wall": r["wall"]})
     m, _ = lab_comparison(cfg.case, df)
     if math.isfinite(m["runup_rel_error"]):  # NaN: the run ends before the lab's wave reaches the wall

@@ -118,8 +118,11 @@ import numpy as np
 import pandas as pd
 
 from reference.solitary import (
+    BP4_LAB_COT,
+    bp4_lab_runup,
     bp4_profiles,
     celerity,
+    lab_runup_near,
     synolakis_runup,
     wave_number,
 )
@@ -230,6 +233,21 @@ def lab_times(cfg: Config, t_end_lab: float) -> list:
     return sorted(set(float(t) for t in (*lab, *every5) if t * cfg.T <= t_end_lab + 1e-9))
 
 
+def lab_runup(cfg: Config) -> tuple[float, float]:
+    """The lab's R/d for this wave on the lab's 1:19.85 beach, and the relative scatter of the lab's runs
+    there (NaN, NaN on another slope or outside the runs' H/d, 0.005..0.633).  At H/d = 0.3 the issue's
+    0.55; elsewhere the local fit through Synolakis' (1987) 77 measured runs near H/d
+    (reference/solitary.lab_runup_near: 0.284 at H/d = 0.1, 0.432 at 0.2, 0.543 at 0.3, 0.687 at 0.45,
+    0.798 at 0.6; the runs scatter 1.4-5 % about it).  The lab ran depths of 6-38 cm; R/d is read as
+    depth-free (the runs at one H/d and different depths agree within their scatter)."""
+    if abs(cfg.beach_cot - BP4_LAB_COT) > 1e-6:
+        return math.nan, math.nan
+    near = lab_runup_near(cfg.H_over_d)
+    if near is None:
+        return math.nan, math.nan
+    return LAB_RUNUP.get(round(cfg.H_over_d, 4), near[0]), near[2]
+
+
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
     spec, t_lab0 = spec_of(cfg)
     d, T, H = cfg.depth, cfg.T, cfg.H
@@ -269,8 +287,9 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                "max_speed": float(h.max_speed.max()),
                "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12),
                "mass_drift": 0.0}
-    lab_r = LAB_RUNUP.get(round(cfg.H_over_d, 4))
-    metrics["runup_rel_error_lab"] = abs(runup - lab_r) / lab_r if lab_r else math.nan
+    lab_r, lab_scatter = lab_runup(cfg)
+    metrics["runup_lab_over_d"], metrics["runup_lab_scatter"] = lab_r, lab_scatter
+    metrics["runup_rel_error_lab"] = abs(runup - lab_r) / lab_r
     lab = bp4_profiles(cfg.H_over_d)
     metrics["profile_error_lab"] = metrics["profile_error_lab_over_d"] = math.nan
     if lab is not None:
@@ -304,27 +323,32 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
 
 def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) -> tuple[pd.DataFrame, dict]:
     """The same wave on the same beach in the nonlinear shallow-water equations (reference/nswe.py, the
-    model class NTHMP approves; cells nswe_dx d wide): its profiles at ``times`` (t/T, on the dry beach the
-    bed, as SPH's), and metrics ``nswe_runup_over_d`` and ``runup_rel_error_nswe`` (SPH against it) for
-    a non-breaking wave (H/d <= 0.045; NaN above: without friction a breaking wave's bore runs on up the
-    beach, R/d 0.43 / 0.63 / 0.88 at t/T = 30 / 35 / 45 for H/d = 0.3, against the lab's 0.55 maximum),
-    ``profile_error_nswe_over_d`` (mean |eta_sph - eta_nswe| / d over the still water, x/d in [0, 20], at
-    ``times``) and,
-    for a lab H/d, ``nswe_profile_error_lab_over_d`` (what the shallow-water model itself reaches against
-    the lab: the context for SPH's profile_error_lab_over_d).
+    model class NTHMP approves; cells nswe_dx d wide) with the SPH run's bed friction Cf: its profiles at
+    ``times`` (t/T, on the dry beach the bed, as SPH's), and metrics ``nswe_runup_over_d`` and
+    ``runup_rel_error_nswe`` (SPH against it), ``profile_error_nswe_over_d`` (mean |eta_sph - eta_nswe| / d
+    over the still water, x/d in [0, 20], at ``times``) and, for a lab H/d, ``nswe_profile_error_lab_over_d``
+    (what the shallow-water model itself reaches against the lab: the context for SPH's
+    profile_error_lab_over_d).  The run-up is NaN for a breaking wave (H/d > 0.045) over a frictionless bed:
+    its bore runs on up the beach (R/d 0.43 / 0.63 / 0.88 at t/T = 30 / 35 / 45 for H/d = 0.3).
 
     Why: for a user's own H/d and slope there is no lab record, and Synolakis' law holds only for
-    non-breaking waves; the NSWE solution is the tsunami modeller's reference for either.  Its own
-    accuracy: run-up within 4.6 % of the law at H/d = 0.0185 (dx -> 0; tests/test_reference.py), BP4 profiles
-    0.021 d from the lab at H/d = 0.3, converged in dx.  It has no dispersion: a breaking wave is a bore
-    that steepens earlier than the lab's (its crest at t/T = 15 is at x/d = 6.0, SPH's 7.4, the lab's 8.4)."""
+    non-breaking waves; the NSWE solution with the same friction is the tsunami modeller's reference for
+    either.  Its own accuracy: run-up within 4.6 % of the law at H/d = 0.0185 (dx -> 0, no friction;
+    tests/test_reference.py), BP4 profiles 0.021 d from the lab at H/d = 0.3, converged in dx.  With
+    Cf = 0.005 on the lab's beach (2026-12-21 session 13, nswe_dx = 0.01, to t/T = 45) it reads R/d 0.159 /
+    0.267 / 0.388 / 0.473 / 0.575 / 0.664 at H/d = 0.05 / 0.1 / 0.2 / 0.3 / 0.45 / 0.6, 6-18 % under the
+    lab's runs there (reference/solitary.lab_runup_near: 0.195 / 0.284 / 0.432 / 0.543 / 0.687 / 0.798;
+    0.079 at H/d = 0.0185 to t/T = 70, lab 0.073): a hydrostatic bore loses more to the same friction than
+    the lab's wave.  It has no dispersion: a breaking wave is a bore that
+    steepens earlier than the lab's (its crest at t/T = 15 is at x/d = 6.0, SPH's 7.4, the lab's 8.4)."""
     from reference.nswe import plane_beach_bed, plane_beach_solitary
 
     wanted = sorted(set(float(t) for t in times) | (set(float(t) for t in lab.t_over_T) if lab is not None
                                                    else set()))
     wanted = [t for t in wanted if 0.0 <= t <= t_lab[-1] + 1e-9]
     nprof, _, r_nswe = plane_beach_solitary(cfg.H_over_d, cfg.beach_cot, wanted, dx=cfg.nswe_dx,
-                                            long_wave_velocity=cfg.initial_velocity == "long-wave")
+                                            long_wave_velocity=cfg.initial_velocity == "long-wave",
+                                            friction=cfg.bed_friction)
 
     def at(t):   # the NSWE surface on the SPH grid (dry: the bed)
         x, eta = nprof[t]
@@ -337,7 +361,7 @@ def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) 
         sph = np.array([np.interp(t, t_lab, prof[:, k]) for k in range(prof.shape[1])])
         keep = x_grid >= 0.0
         errs.append(np.abs(sph[keep] - e[keep]))
-    if cfg.H_over_d > LAW_MAX_H_OVER_D:
+    if cfg.H_over_d > LAW_MAX_H_OVER_D and cfg.bed_friction == 0:
         r_nswe = math.nan   # a breaking wave's frictionless bore runs on up the beach: no reference run-up
     out = {"nswe_runup_over_d": r_nswe, "runup_rel_error_nswe": abs(runup - r_nswe) / r_nswe,
            "profile_error_nswe_over_d": float(np.mean(np.concatenate(errs))) if errs else math.nan,
@@ -381,8 +405,11 @@ def plot(result: CaseResult):
     ax = axes[-1]
     hd = np.geomspace(0.005, 0.5, 50)
     ax.loglog(hd, synolakis_runup(hd, p["beach_cot"]), "k-", lw=1, label="Synolakis (1987) law")
-    for h_d, r in LAB_RUNUP.items():
-        ax.loglog([h_d], [r], "ks", mfc="none", label="lab (issue 14)")
+    if abs(p["beach_cot"] - BP4_LAB_COT) < 1e-6:
+        runs = bp4_lab_runup()
+        ax.loglog(runs.H_over_d, runs.R_over_d, "k.", ms=3, label="lab runs (Synolakis 1987)")
+        for h_d, r in LAB_RUNUP.items():
+            ax.loglog([h_d], [r], "ks", mfc="none", label="lab target (issue 14)")
     ax.loglog([p["H_over_d"]], [result.metrics["runup_over_d"]], "ro", label="SPH")
     if math.isfinite(result.metrics.get("nswe_runup_over_d", math.nan)):
         ax.loglog([p["H_over_d"]], [result.metrics["nswe_runup_over_d"]], "g^", mfc="none", label="shallow water")

@@ -6,9 +6,17 @@ the run-up cases (issue 14), the role that GeoClaw, MOST and FUNWAVE play in the
 Finite volumes: HLL fluxes (Toro 2009, sec. 10.3; the dry-side wave speeds u -+ 2 sqrt(g h)) on the
 hydrostatic reconstruction of Audusse et al. (2004, SIAM J. Sci. Comput. 25, 2050), which keeps still
 water still over any bed and the depth non-negative at the front; first order in space, Heun's method
-in time at CFL 0.45.  No dispersion and no friction: a breaking wave is a bore, and run-up is what the
-long-wave theory of Synolakis (1987) solves exactly for non-breaking waves (tests/test_reference.py
-checks the law R/d = 2.831 sqrt(cot beta) (H/d)^(5/4)).
+in time at CFL 0.45.  No dispersion: a breaking wave is a bore, and run-up is what the long-wave theory
+of Synolakis (1987) solves exactly for non-breaking waves (tests/test_reference.py checks the law
+R/d = 2.831 sqrt(cot beta) (H/d)^(5/4)).
+
+Bed friction (``friction`` = Cf, default 0): the quadratic bed stress tau = rho Cf |u| u of the SPH bed
+shear (sph/terms/bed_friction.py), (h u)_t = ... - Cf |u| u, split from the rest and applied after each
+Heun step as hu <- hu / (1 + dt Cf |u| / h): the exact solution of u_t = -Cf u |u| / h over the step, so
+it only slows a cell, however thin (the implicit treatment GeoClaw and SWALS give Manning's friction).  Cf is dimensionless, so d = g = 1 runs take it as it is.  With it a
+breaking wave's bore stops on the beach: the run-up of the model class NTHMP approves, with the same
+friction as the SPH run (without it the bore runs on, R/d 0.43 / 0.63 / 0.88 at t/T = 30 / 35 / 45 for
+BP4's H/d = 0.3).
 
 Units are the caller's; :func:`plane_beach_solitary` works in d = g = 1 (x/d, t/T with T = sqrt(d/g)),
 BP4's frame: x from the initial shoreline, positive offshore, the beach z = -x / cot(beta) for
@@ -96,6 +104,7 @@ class Solver:
     t_in: np.ndarray = field(default_factory=lambda: np.zeros(0))
     eta_in: np.ndarray = field(default_factory=lambda: np.zeros(0))
     depth_in: float = 0.0
+    friction: float = 0.0   # Cf of the bed stress rho Cf |u| u
 
     @property
     def dx(self) -> float:
@@ -112,7 +121,8 @@ class Solver:
         shoreline on the way (:func:`_shoreline_z`: the landward end of the wet run that starts at x >= x_lo)."""
         self.h, self.hu, self.t, zmax = _advance(self.h, self.hu, self.z, self.x, self.dx, self.g, self.t,
                                                  t_out, cfl, x_lo, wet, np.asarray(self.t_in, dtype=float),
-                                                 np.asarray(self.eta_in, dtype=float), float(self.depth_in))
+                                                 np.asarray(self.eta_in, dtype=float), float(self.depth_in),
+                                                 float(self.friction))
         return zmax
 
 
@@ -137,7 +147,20 @@ def _inflow(t, t_in, eta_in, depth, g):
 
 
 @njit(cache=True)
-def _advance(h, hu, z, x, dx, g, t, t_out, cfl, x_lo, wet, t_in, eta_in, depth_in):
+def _friction(h, hu, dt, cf):
+    """The quadratic bed stress over a step dt: hu / (1 + dt Cf |u| / h), exact for u_t = -Cf u |u| / h at
+    fixed h (dry cells keep hu = 0)."""
+    if cf <= 0.0:
+        return hu
+    out = hu.copy()
+    for i in range(h.shape[0]):
+        if h[i] > DRY:
+            out[i] = hu[i] / (1.0 + dt * cf * abs(hu[i]) / (h[i] * h[i]))
+    return out
+
+
+@njit(cache=True)
+def _advance(h, hu, z, x, dx, g, t, t_out, cfl, x_lo, wet, t_in, eta_in, depth_in, cf):
     zmax = -np.inf
     while t < t_out - 1e-12:
         hg, ug = _inflow(t, t_in, eta_in, depth_in, g)
@@ -148,7 +171,7 @@ def _advance(h, hu, z, x, dx, g, t, t_out, cfl, x_lo, wet, t_in, eta_in, depth_i
         hg, ug = _inflow(t + dt, t_in, eta_in, depth_in, g)
         dh2, dq2, _ = _rate(h1, q1, z, dx, g, hg, ug)
         h = np.maximum(0.5 * (h + h1 + dt * dh2), 0.0)
-        hu = np.where(h > DRY, 0.5 * (hu + q1 + dt * dq2), 0.0)
+        hu = _friction(h, np.where(h > DRY, 0.5 * (hu + q1 + dt * dq2), 0.0), dt, cf)
         t += dt
         zmax = max(zmax, _shoreline_z(h, x, z, x_lo, wet))
     return h, hu, t, zmax
@@ -162,26 +185,37 @@ def plane_beach_bed(x, cot_beta: float):
 
 def plane_beach_solitary(H_over_d: float, cot_beta: float, times, dx: float = 0.01,
                          x_far: float | None = None, x_land: float | None = None, wet: float | None = None,
-                         long_wave_velocity: bool = True):
+                         long_wave_velocity: bool = True, friction: float = 0.0):
     """BP4 (Synolakis 1987) in d = g = 1: the initial solitary wave eta = H sech^2(gamma (x - x_s)),
     gamma = sqrt(3H/4), crest at x_s = cot + acosh(sqrt 20) / gamma, moving shoreward with
-    u = -eta (long-wave) or -c eta / (1 + eta) (``long_wave_velocity`` False).
+    u = -eta (long-wave) or -c eta / (1 + eta) (``long_wave_velocity`` False); bed stress Cf = ``friction``.
 
     Returns (profiles: dict t -> (x, eta; NaN where dry) at the requested ``times`` (t/T), an array of
     (t, the highest shoreline z since the previous time), runup R/d = the highest shoreline z to the
-    last time)."""
-    H = H_over_d
+    last time).  The dry land (unless ``x_land`` is given) rises max(3 H, 0.3) d and is raised twice over
+    until the shoreline stops short of its top (R/d = NaN if it still reaches it at 4.8 d: a frictionless
+    bore)."""
+    land = -cot_beta * max(3.0 * H_over_d, 0.3) if x_land is None else x_land
+    while True:
+        out = _plane_beach_run(H_over_d, cot_beta, times, dx, x_far, land, wet, long_wave_velocity, friction)
+        if out[2] < -land / cot_beta - 2.0 * dx / cot_beta:
+            return out
+        if x_land is not None or -land / cot_beta > 2.4:
+            return out[0], out[1], math.nan
+        land *= 2.0
+
+
+def _plane_beach_run(H, cot_beta, times, dx, x_far, x_land, wet, long_wave_velocity, friction):
     gamma = math.sqrt(0.75 * H)
     x_s = cot_beta + math.acosh(math.sqrt(20.0)) / gamma
     x_far = x_far if x_far is not None else x_s + math.acosh(math.sqrt(500.0)) / gamma
-    x_land = x_land if x_land is not None else -cot_beta * max(3.0 * H, 0.3)
     x = np.arange(x_land + 0.5 * dx, x_far, dx)
     z = plane_beach_bed(x, cot_beta)
     eta = H / np.cosh(gamma * (x - x_s)) ** 2
     h = np.maximum(eta - z, 0.0) * (x > 0)
     eta_w = np.where(h > 0, eta, 0.0)
     u = -eta_w if long_wave_velocity else -math.sqrt(1.0 + H) * eta_w / (1.0 + eta_w)
-    s = Solver(x=x, z=z, h=h, hu=h * u, g=1.0)
+    s = Solver(x=x, z=z, h=h, hu=h * u, g=1.0, friction=friction)
     wet = wet if wet is not None else 1e-3 * H
     times = sorted(float(t) for t in times)
     profiles, shore = {}, []
@@ -193,7 +227,8 @@ def plane_beach_solitary(H_over_d: float, cot_beta: float, times, dx: float = 0.
 
 
 def composite_beach_from_record(bed: np.ndarray, level: float, x_in: float, t_in, eta_in, t_out, gauges: dict,
-                                dx: float = 0.005, g: float = 9.81, cfl: float = 0.45) -> dict:
+                                dx: float = 0.005, g: float = 9.81, cfl: float = 0.45,
+                                friction: float = 0.0) -> dict:
     """BP5-type run: the measured surface record ``eta_in(t_in)`` (a gauge seaward of the slopes, at ``x_in``)
     drives a right-going simple wave into the flume from there to a vertical reflecting wall at the bed's last
     x (the way the NTHMP runs BP5 from its incident gauge), still water at ``level`` (bed polyline ``bed``,
@@ -205,7 +240,8 @@ def composite_beach_from_record(bed: np.ndarray, level: float, x_in: float, t_in
     z = np.interp(x, bed[:, 0], bed[:, 1])
     depth_in = level - float(np.interp(x_in, bed[:, 0], bed[:, 1]))
     s = Solver(x=x, z=z, h=np.maximum(level - z, 0.0), hu=np.zeros_like(x), g=g, t=float(t_in[0]),
-               t_in=np.asarray(t_in, dtype=float), eta_in=np.asarray(eta_in, dtype=float), depth_in=depth_in)
+               t_in=np.asarray(t_in, dtype=float), eta_in=np.asarray(eta_in, dtype=float), depth_in=depth_in,
+               friction=friction)
     out = {"t": [], "wall": [], **{k: [] for k in gauges}}
     wall_max = -np.inf
     for t in t_out:

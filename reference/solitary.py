@@ -146,6 +146,41 @@ def bp4_profiles(H_over_d: float) -> pd.DataFrame | None:
 
 
 BP4_LAB_H_OVER_D = (0.0185, 0.3)
+BP4_LAB_COT = 19.85   # the lab's beach
+
+
+def bp4_lab_runup() -> pd.DataFrame:
+    """Synolakis' (1987) measured run-up on the 1:19.85 beach: H_over_d, R_over_d, depth_cm (77 runs,
+    bp4_lab_runup.csv)."""
+    return load("bp4_lab_runup.csv")
+
+
+def lab_runup_near(H_over_d: float, span: float = 0.15, min_points: int = 4):
+    """The lab's R/d at ``H_over_d`` on its 1:19.85 beach, from the measured runs near it: a least-squares
+    line in log R against log H through the runs within a factor (1 + span) of H/d, the span widened by
+    half again until it holds ``min_points`` runs (up to a factor 2).  Returns (R/d, runs used, the rms
+    relative scatter of those runs about the line: what one lab run is worth), or None outside the
+    runs' H/d range.  Why a local line rather than one law: the runs bend from Synolakis' 5/4 power
+    (non-breaking, H/d < 0.045) to about 0.6 (breaking), and the local line follows either."""
+    lab = bp4_lab_runup()
+    h, r = lab.H_over_d.to_numpy(float), lab.R_over_d.to_numpy(float)
+    if not h.min() <= H_over_d <= h.max():
+        return None
+    while True:
+        near = np.abs(np.log(h / H_over_d)) <= math.log1p(span)
+        if near.sum() >= min_points or span >= 1.0:
+            break
+        span *= 1.5
+    if near.sum() < 2:
+        return None
+    lx, ly = np.log(h[near]), np.log(r[near])
+    if np.ptp(lx) > 0:
+        b, a = np.polyfit(lx, ly, 1)
+    else:
+        b, a = 0.0, float(np.mean(ly))
+    fit = float(np.exp(a + b * math.log(H_over_d)))
+    scatter = float(np.sqrt(np.mean((r[near] / np.exp(a + b * lx) - 1.0) ** 2)))
+    return fit, int(near.sum()), scatter
 
 
 def bp5_gauge_positions() -> dict:

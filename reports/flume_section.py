@@ -17,6 +17,9 @@ from pathlib import Path
 from reports.cells import fmt, html_table
 
 RESULTS = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "flume_convergence.csv"
+SWEEP = RESULTS.with_name("bp4_runup_sweep.csv")   # BP4 at other H/d, depths, slopes (flume_convergence bp4-h)
+SWEEP_CASE = "solitary-beach[other waves]"         # its bound in thresholds.toml
+LAB_COT = 19.85
 BP5, BP4 = "BP5 case B from G4", "BP4 H/d = 0.3"
 # drawn beside each default on its panels: BP4's (its bed shear, Cf = 0.005) over a frictionless bed, BP5's
 # (no bed shear) with Cf = 0.005
@@ -231,6 +234,80 @@ def render(out_dir: Path, fig_dir: Path, path: Path = RESULTS, bounds=None) -> s
     cols = [c for c in df.columns if c not in hidden]
     cols.insert(cols.index("wall_s") + 1, cols.pop(cols.index("particle_steps_per_s")))
     parts.append(f"<details><summary>every stored run</summary>{html_table(df.to_dict('records'), cols)}</details>")
+    parts.append(render_sweep(out_dir, fig_dir, bounds=bounds))
+    return "\n".join(parts)
+
+
+def sweep_chart(df, path: Path) -> Path:
+    """Run-up against H/d: on the lab's 1:19.85 beach the SPH runs over the lab's 77 runs, Synolakis' law and
+    the shallow-water model with the same friction; on other slopes SPH against that model and the law."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from reference.solitary import bp4_lab_runup, synolakis_runup
+
+    lab_slope = np.isclose(df.beach_cot, LAB_COT)
+    others = sorted(set(df.beach_cot[~lab_slope]))
+    fig, axes = plt.subplots(1, 1 + len(others), figsize=(5.6 * (1 + len(others)), 4.2), squeeze=False)
+    for ax, cot in zip(axes[0], [LAB_COT, *others]):
+        rows = df[np.isclose(df.beach_cot, cot)]
+        hd = np.geomspace(0.005, 0.7, 60)
+        ax.loglog(hd[hd <= 0.045], synolakis_runup(hd[hd <= 0.045], cot), "k-", lw=1,
+                  label="Synolakis (1987) law (non-breaking)")
+        ax.loglog(hd[hd > 0.045], synolakis_runup(hd[hd > 0.045], cot), "k:", lw=0.6)
+        if cot == LAB_COT:
+            lab = bp4_lab_runup()
+            ax.loglog(lab.H_over_d, lab.R_over_d, ".", color="0.4", ms=4, label="lab runs (Synolakis 1987)")
+        for k, ((depth, dx), g) in enumerate(rows.groupby(["depth", "dx"])):
+            g = g.sort_values("H_over_d")
+            ax.loglog(g.H_over_d, g.runup_over_d, "os^Dv"[k % 5], color=f"C{k}", mfc="none",
+                      label=f"SPH d = {100 * depth:g} cm, dx = {1000 * dx:g} mm (d/dx {depth / dx:.0f})")
+        g = rows.drop_duplicates("H_over_d").sort_values("H_over_d")
+        ax.loglog(g.H_over_d, g.nswe_runup_over_d, "x--", color="g", lw=0.8,
+                  label="shallow water, same Cf (reference/nswe)")
+        cf = ", ".join(f"{c:g}" for c in sorted(set(rows.bed_friction)))
+        ax.set(title=f"beach 1:{cot:g}, bed friction Cf = {cf}", xlabel="H/d", ylabel="R/d",
+               xlim=(0.004, 0.8), ylim=(0.01, 2.0))
+        ax.title.set_fontsize(9)
+        ax.grid(True, which="both", lw=0.3, alpha=0.5)
+        ax.legend(fontsize=6)
+    fig.suptitle("BP4 run-up against wave height (stored runs)", fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def render_sweep(out_dir: Path, fig_dir: Path, path: Path = SWEEP, bounds=None) -> str:
+    """The stored BP4 runs at other H/d, depths and slopes: chart, and each run against the lab's runs near
+    its H/d with the run-up bound of thresholds.toml."""
+    out_dir, fig_dir = Path(out_dir), Path(fig_dir)
+    parts = ['<h3 id="bp4-sweep">BP4 at other waves, depths and slopes (stored runs)</h3>'
+             "<p>The defaults were fixed on the lab's H/d = 0.3 at d = 15 cm; these runs keep them (bed friction "
+             "Cf = 0.005 included) for other waves and sites.  'lab': the local fit through Synolakis' measured "
+             "runs near the run's H/d (reference/solitary.lab_runup_near; 'scatter': the runs' rms spread about "
+             "it); on other slopes there is no lab record, and the shallow-water model with the same friction "
+             "is the reference.</p>"]
+    df = load(path)
+    if df is None or df.empty:
+        parts.append('<p class="warn">no stored runs (benchmarks/flume_convergence.py run bp4-h --dx 0.01 '
+                     "--set H_over_d=0.45)</p>")
+        return "\n".join(parts)
+    png = sweep_chart(df, fig_dir / "bp4_runup_sweep.png")
+    parts.append(f'<img src="{png.relative_to(out_dir).as_posix()}" alt="BP4 run-up against H/d">')
+    limit = target(SWEEP_CASE, "runup_rel_error_lab", bounds)
+    df = df.assign(meets=[("-" if not math.isfinite(e) or limit is None else ("yes" if e <= limit else "no"))
+                          for e in df.runup_rel_error_lab])
+    cols = ["H_over_d", "depth", "beach_cot", "bed_friction", "dx", "runup_over_d", "lab_over_d", "lab_scatter",
+            "runup_rel_error_lab", "meets", "nswe_runup_over_d", "runup_rel_error_nswe", "particles", "steps",
+            "wall_s", "threads", "commit", "command"]
+    parts.append(f"<p>Bound on the error against the lab: {fmt(limit)} (thresholds.toml, "
+                 f"<code>{SWEEP_CASE}</code>).</p>" + html_table(df.to_dict("records"), cols))
     return "\n".join(parts)
 
 

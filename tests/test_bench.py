@@ -144,6 +144,51 @@ def test_flume_section_largest_spacing_and_render(tmp_path):
     assert "no stored flume runs" in fs.render(out, out / "figures", path=tmp_path / "none.csv")
 
 
+def test_bp4_sweep_section_marks_each_run_against_the_bound(tmp_path):
+    """The report's BP4 run-up-against-H/d part (reports/flume_section.render_sweep): each stored run is
+    marked against thresholds.toml's bound on its error to the lab (none where there is no lab value: another
+    slope), and the chart is drawn from the CSV alone."""
+    import math
+
+    import pandas as pd
+
+    from reports import flume_section as fs
+    from reports.thresholds import Bound
+
+    def row(hd, cot, err):
+        return dict(H_over_d=hd, depth=0.15, beach_cot=cot, bed_friction=0.005, dx=0.01, runup_over_d=0.5,
+                    lab_over_d=0.5, lab_scatter=0.02, runup_rel_error_lab=err, nswe_runup_over_d=0.45,
+                    runup_rel_error_nswe=0.1, particles=7000, steps=25000, wall_s=150.0, threads=1,
+                    commit="abc", command="python -m sph run solitary-beach")
+
+    csv = tmp_path / "bp4_runup_sweep.csv"
+    pd.DataFrame([row(0.2, 19.85, 0.05), row(0.45, 19.85, 0.2), row(0.3, 10.0, math.nan)]).to_csv(csv, index=False)
+    bounds = [Bound(fs.SWEEP_CASE, "runup_rel_error_lab", "full", max=0.1, source="t")]
+    out = tmp_path / "report"
+    html = fs.render_sweep(out, out / "figures", path=csv, bounds=bounds)
+    assert (out / "figures" / "bp4_runup_sweep.png").exists()
+    cells = [r.split("</td><td>")[9] for r in html.split("<tr><td>")[1:]]   # the 'meets' column
+    assert cells == ["yes", "no", "-"]
+
+
+def test_stored_bp4_runs_at_other_waves_meet_the_lab_bound():
+    """Every stored BP4 run on the lab's beach at an H/d the lab ran, resolved as the case itself asks (d/dx at
+    least the default's 15, and a wave RESOLVED_H_OVER_DX spacings high or more: under it the case warns that
+    run-up is not resolved), is within thresholds.toml's bound of the lab's runs near its H/d
+    (benchmarks/results/bp4_runup_sweep.csv; the coarser rows are the convergence study's)."""
+    import pandas as pd
+
+    from cases._flume import RESOLVED_H_OVER_DX
+    from conftest import assert_bounds
+    from reports import flume_section as fs
+
+    df = pd.read_csv(fs.SWEEP)
+    keep = df[(df.beach_cot == fs.LAB_COT) & df.runup_rel_error_lab.notna() & (df.depth / df.dx >= 15 - 1e-9)
+              & (df.H_over_d * df.depth / df.dx >= RESOLVED_H_OVER_DX)]
+    assert len(keep) >= 5 and keep.H_over_d.nunique() >= 4
+    assert_bounds(fs.SWEEP_CASE, {"runup_rel_error_lab": float(keep.runup_rel_error_lab.max())}, mode="full")
+
+
 def test_flume_convergence_rows_read_a_run_by_todays_readers(tmp_path):
     """benchmarks/flume_convergence.py: a BP5 run whose gauges read the lab's own records gets peak and arrival
     errors 0, zeroed or not: a run written above the nominal level (before gauge_zero existed: its

@@ -264,6 +264,45 @@ def test_nswe_keeps_a_lake_at_rest_over_a_beach_and_dry_land():
                                      "lake_at_rest_depth_change": float(np.abs(s.h - h).max())})
 
 
+def test_nswe_bed_friction_slows_a_sliding_layer_as_the_quadratic_law():
+    """The shallow-water reference's bed stress tau = rho Cf |u| u on a uniform layer sliding over a flat
+    bed: u(t) = u0 / (1 + Cf u0 t / h), deep (h = 1) and thin (h = 1e-4, where the stress is stiff: the
+    split step is exact for it, so it neither overshoots nor stalls).  Read mid-flume, out of reach of the
+    walls' waves by t = 10 (bound: thresholds.toml)."""
+    from conftest import assert_bounds
+    from reference.nswe import Solver
+
+    x = np.arange(0.0, 100.0, 0.1) + 0.05
+    mid = np.abs(x - 50.0) < 5.0
+    worst = 0.0
+    for depth in (1.0, 1e-4):
+        u0, cf = 0.5, 0.05
+        s = Solver(x=x, z=np.full_like(x, -1.0), h=np.full_like(x, depth), hu=np.full_like(x, u0 * depth),
+                   friction=cf)
+        s.advance(10.0)
+        worst = max(worst, float(np.abs(s.velocity()[mid] / (u0 / (1.0 + cf * u0 * 10.0 / depth)) - 1.0).max()))
+    assert_bounds("solitary-beach/nswe[bed friction]", {"decay_rel_error": worst})
+
+
+def test_lab_runup_fit_reads_the_issue_value_and_refuses_outside_the_runs():
+    """Synolakis' 77 measured run-ups (bp4_lab_runup.csv): the local fit at H/d = 0.3 lands on the issue's
+    R/d = 0.55 within the runs' own scatter there; outside the runs' H/d range there is no lab value."""
+    from reference.solitary import bp4_lab_runup, lab_runup_near
+
+    runs = bp4_lab_runup()
+    assert len(runs) == 77 and runs.H_over_d.is_monotonic_increasing
+    fit, n, scatter = lab_runup_near(0.3)
+    assert n >= 4 and abs(fit - 0.55) / 0.55 <= max(scatter, 0.01)
+    assert lab_runup_near(0.7) is None and lab_runup_near(0.001) is None
+    # what solitary-beach compares a run with: the issue's value at 0.3, the fit elsewhere, none off the lab's slope
+    from cases import solitary_beach as sb
+
+    assert sb.lab_runup(sb.Config())[0] == 0.55
+    assert sb.lab_runup(sb.Config(H_over_d=0.2))[0] == pytest.approx(lab_runup_near(0.2)[0])
+    assert all(math.isnan(v) for v in (*sb.lab_runup(sb.Config(beach_cot=10.0)),
+                                       *sb.lab_runup(sb.Config(H_over_d=0.7))))
+
+
 def test_nswe_runup_follows_synolakis_law():
     """The non-breaking BP4 wave (H/d = 0.0185, 1:19.85) in the shallow-water reference runs up to
     Synolakis' (1987) law within the NTHMP's 5 % (bound: thresholds.toml)."""
