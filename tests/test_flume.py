@@ -622,16 +622,44 @@ def assert_still_water_zeroed(r, t_move):
 SB_SHORT_T_OVER_T = 15.0   # to the lab's first profile time
 
 
-def test_solitary_beach_quick_short():
+def bp4_short_run(**kw):
+    cfg = dataclasses.replace(sb.Config.quick(), **kw)
+    return sb.run(dataclasses.replace(cfg, t_end=SB_SHORT_T_OVER_T * cfg.T), progress=False)
+
+
+@pytest.fixture(scope="module")
+def bp4_short():
+    return bp4_short_run()
+
+
+def test_solitary_beach_quick_short(bp4_short):
     """The quick spacing to t/T = 15, the lab's first profile: that profile against the lab's, mass and
     the speed margin (bounds: thresholds.toml, solitary-beach[t_end=15T])."""
-    cfg = sb.Config.quick()
-    cfg = dataclasses.replace(cfg, t_end=SB_SHORT_T_OVER_T * cfg.T)
-    r = sb.run(cfg, progress=False)
+    r = bp4_short
     assert r.status == "ok", r.reason
     assert_bounds(f"{sb.NAME}[t_end=15T]", r.metrics)
     prof = r.series["profiles.csv"]
     assert set(prof.t_over_T) == {5.0, 10.0, 15.0}
+
+
+def test_solitary_beach_is_froude_similar(bp4_short):
+    """BP4's task (c), the code's scalability in d: the same flume at twice the depth and twice the spacing
+    (d/dx, H/d, slope, Cf, c0/sqrt(g d) all kept) is the same flow in d and T = sqrt(d/g): profiles and
+    shoreline in x/d, eta/d, t/T agree to rounding, and speeds scale as sqrt(d).  No dimensional constant
+    (a viscosity, a tolerance in metres) hides in the scene or its readers.  Measured 2026-12-21 session 13
+    at the default d/dx = 15 to t/T = 45: R/d 0.549958018 at both d = 0.15 and 0.3 m, max speed ratio
+    1.41421 (bound: thresholds.toml)."""
+    from conftest import assert_bounds
+
+    r = bp4_short_run(depth=0.3, dx=0.04)
+    assert r.status == "ok", r.reason
+    a, b = bp4_short.series, r.series
+    dev = max(float(np.abs(a["profiles.csv"].eta_over_d - b["profiles.csv"].eta_over_d).max()),
+              float(np.abs(a["shoreline.csv"].runup_over_d - b["shoreline.csv"].runup_over_d).max()))
+    speed = r.metrics["max_speed"] / bp4_short.metrics["max_speed"] / math.sqrt(2.0)
+    assert r.n_steps == bp4_short.n_steps
+    assert_bounds(f"{sb.NAME}[Froude similarity]", {"similarity_deviation_over_d": dev,
+                                                     "speed_scaling_error": abs(speed - 1.0)})
 
 
 STILL_T_OVER_T = 3.0   # the wave (crest 15 d offshore of the shoreline) is still far from the beach
