@@ -175,7 +175,8 @@ def row_bp4_h(run_dir) -> dict:
     names = {f.name for f in dataclasses.fields(sb.Config)}
     cfg = sb.Config(**{k: v for k, v in p.items() if k in names})
     lab, scatter = sb.lab_runup(cfg)
-    t_end = (cfg.t_end or 45.0 * cfg.T) / cfg.T
+    # the run's end on the lab clock: written since 2026-12-21 session 13; before, t_end or the old 45 T
+    t_end = float(p.get("t_end_run", cfg.t_end or 45.0 * cfg.T)) / cfg.T
     _, _, r_nswe = plane_beach_solitary(cfg.H_over_d, cfg.beach_cot, list(np.arange(1.0, t_end + 1e-9, 1.0)),
                                         dx=0.01, long_wave_velocity=cfg.initial_velocity == "long-wave",
                                         friction=cfg.bed_friction)
@@ -205,6 +206,10 @@ def changed_params(benchmark: str, params: dict) -> list[str]:
     from cases import solitary_beach as sb
 
     default = {"bp5": cb.Config, "bp4": sb.Config, "bp4-h": sb.Config}[benchmark]()
+    params = dict(params)
+    if benchmark != "bp5" and "t_end_run" not in params and not params.get("t_end"):
+        # made before 2026-12-21 session 13, when t_end = 0 meant 45 T for every wave (now Config.run_time)
+        params["t_end"] = round(45.0 * math.sqrt(float(params["depth"]) / float(params.get("g", 9.81))), 4)
     out = []
     for f in dataclasses.fields(default):
         v = params.get(f.name, PARAMS_BEFORE.get(f.name))

@@ -165,7 +165,8 @@ class Config(fl.FlumeNumerics):
                                         "pressure holds the tongue, the repulsion's bumps brake it)")
     nswe_dx: float = param(0.01, nonnegative=True, max=0.1,
                            help="cell size / d of the shallow-water reference (reference/nswe.py; 0 = off)")
-    t_end: float = param(0.0, nonnegative=True, help="end time on the lab clock [s] (0 = 45 sqrt(d/g))")
+    t_end: float = param(0.0, nonnegative=True,
+                         help="end time on the lab clock [s] (0 = past the maximum run-up: Config.run_time)")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = sqrt(d/g)/2)")
 
     def check(self):
@@ -189,6 +190,21 @@ class Config(fl.FlumeNumerics):
     @property
     def H(self) -> float:
         return self.H_over_d * self.depth
+
+    def run_time(self) -> float:
+        """The default end on the lab clock [s]: the crest's arrival at the shoreline at its flat-bed speed,
+        x_s / sqrt(g d (1 + H/d)), then (1.2 cot(beta) + 15 H/d + 5) T for the run-up, and at least the lab's
+        last profile time.  Fitted, with 9-14 T to spare, to when the shallow-water model with Cf = 0.005
+        reaches its maximum run-up (reference/nswe, 2026-12-21 session 13): t/T = 56.5 / 49 / 46 / 45.5 at
+        H/d = 0.0185 / 0.1 / 0.3 / 0.6 on 1:19.85 (this gives 70 / 57 / 55 / 56), 35 / 26.5 at H/d = 0.0185
+        / 0.6 on 1:10 (46 / 37), 97.5 / 82.5 on 1:40 (111 / 96); SPH peaks earlier still (t/T = 38.5-43 at
+        H/d = 0.2-0.6 on 1:19.85, 23.5 at 0.3 on 1:10).  Until 2026-12-21 it was 45 T for every wave,
+        which ends before the run-up's maximum for smaller waves and gentler beaches (H/d = 0.1, dx =
+        7.5 mm: still rising at 45 T)."""
+        gamma = math.sqrt(0.75 * self.H_over_d)
+        x_s = self.beach_cot + math.acosh(math.sqrt(20.0)) / gamma          # / d
+        t = x_s / math.sqrt(1.0 + self.H_over_d) + 1.2 * self.beach_cot + 15.0 * self.H_over_d + 5.0
+        return max(t, *LAB_TIMES.get(round(self.H_over_d, 4), (0.0,))) * self.T
 
     def law(self) -> float:
         return float(synolakis_runup(self.H_over_d, self.beach_cot))
@@ -254,7 +270,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     if line := fl.unresolved_wave(H, cfg.dx):
         print(f"{NAME}: warning: {line}", file=sys.stderr)
     ge = cfg.geometry()
-    t_end_lab = cfg.t_end or 45.0 * T
+    t_end_lab = cfg.t_end or cfg.run_time()
     x_grid = np.round(np.arange(-DRY_BEACH * cfg.beach_cot, 20.0 + 1e-9, 0.1), 6)  # x/d, lab frame
     x_flume = ge["x_shore"] - x_grid * d
     x_flume = x_flume[(x_flume > 0.5 * cfg.dx)]
@@ -280,6 +296,9 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                           "runup_tip_over_d": h.runup_tip / d})
     after = t_lab >= 0
     runup = float(np.nanmax(h.runup[after])) / d if after.any() else math.nan
+    if runup > 0.9 * DRY_BEACH:
+        print(f"{NAME}: warning: the run-up (R/d = {runup:.3f}) reached the top of the dry beach "
+              f"({DRY_BEACH:g} d above still water): the maximum may be cut there", file=sys.stderr)
     runup_tip = float(np.nanmax(h.runup_tip[after])) / d if after.any() else math.nan
     metrics = {"runup_over_d": runup, "runup_tip_over_d": runup_tip, "runup_law_over_d": cfg.law(),
                "runup_rel_error_law": (abs(runup - cfg.law()) / cfg.law() if cfg.H_over_d <= LAW_MAX_H_OVER_D
@@ -311,7 +330,8 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     m0 = float(np.sum(res.sim.pa.m[res.sim.pa.fluid]))
     metrics["mass_drift"] = abs(res.sim.fluid_mass() - m0) / m0
     result = CaseResult(NAME, res.outcome.status, config_params(cfg, h=cfg.h, c0=cfg.c_factor * spec.speed,
-                                                                t_lab0=t_lab0, T=T, H=H), res.sim.pa.n,
+                                                                t_end_run=t_end_lab, t_lab0=t_lab0, T=T, H=H),
+                        res.sim.pa.n,
                         res.outcome.n_steps, res.outcome.wall_time_s, metrics,
                         series, res.outcome.reason,
                         extra={"max_runup_state": res.best, "profile_history": (t_lab, x_grid, prof)},

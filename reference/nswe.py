@@ -13,10 +13,10 @@ R/d = 2.831 sqrt(cot beta) (H/d)^(5/4)).
 Bed friction (``friction`` = Cf, default 0): the quadratic bed stress tau = rho Cf |u| u of the SPH bed
 shear (sph/terms/bed_friction.py), (h u)_t = ... - Cf |u| u, split from the rest and applied after each
 Heun step as hu <- hu / (1 + dt Cf |u| / h): the exact solution of u_t = -Cf u |u| / h over the step, so
-it only slows a cell, however thin (the implicit treatment GeoClaw and SWALS give Manning's friction).  Cf is dimensionless, so d = g = 1 runs take it as it is.  With it a
-breaking wave's bore stops on the beach: the run-up of the model class NTHMP approves, with the same
-friction as the SPH run (without it the bore runs on, R/d 0.43 / 0.63 / 0.88 at t/T = 30 / 35 / 45 for
-BP4's H/d = 0.3).
+it only slows a cell, however thin (the implicit treatment GeoClaw and SWALS give Manning's friction).
+Cf is dimensionless, so d = g = 1 runs take it as it is.  With it a breaking wave's bore stops on the
+beach: the run-up of the model class NTHMP approves, with the same friction as the SPH run (without it
+the bore runs on, R/d 0.43 / 0.63 / 0.88 at t/T = 30 / 35 / 45 for BP4's H/d = 0.3).
 
 Units are the caller's; :func:`plane_beach_solitary` works in d = g = 1 (x/d, t/T with T = sqrt(d/g)),
 BP4's frame: x from the initial shoreline, positive offshore, the beach z = -x / cot(beta) for

@@ -303,6 +303,23 @@ def test_lab_runup_fit_reads_the_issue_value_and_refuses_outside_the_runs():
                                        *sb.lab_runup(sb.Config(H_over_d=0.7))))
 
 
+@pytest.mark.parametrize("H_over_d, cot", [(0.1, 19.85), (0.6, 10.0)])
+def test_solitary_beach_default_end_is_past_the_maximum_runup(H_over_d, cot):
+    """solitary-beach's default end (Config.run_time) comes after the maximum run-up of the shallow-water
+    model with the case's friction for a wave and a slope the old fixed 45 T was not set for (SPH's
+    maximum comes earlier than the model's in every stored run; bound: thresholds.toml)."""
+    from cases import solitary_beach as sb
+    from conftest import assert_bounds
+    from reference.nswe import plane_beach_solitary
+
+    cfg = sb.Config(H_over_d=H_over_d, beach_cot=cot)
+    t_end = cfg.run_time() / cfg.T
+    times = list(np.arange(1.0, t_end + 20.0, 1.0))
+    _, shore, runup = plane_beach_solitary(H_over_d, cot, times, dx=0.02, friction=cfg.bed_friction)
+    t_max = float(shore[np.argmax(shore[:, 1] >= runup - 1e-12), 0])
+    assert_bounds("solitary-beach[default end]", {"end_after_max_runup_over_T": t_end - t_max})
+
+
 def test_nswe_runup_follows_synolakis_law():
     """The non-breaking BP4 wave (H/d = 0.0185, 1:19.85) in the shallow-water reference runs up to
     Synolakis' (1987) law within the NTHMP's 5 % (bound: thresholds.toml)."""
