@@ -99,8 +99,10 @@ frictionless theory that the lab matched: quadratic in the speed, the shear ther
 
 Metrics: ``runup_over_d`` (highest contact line / d), ``runup_tip_over_d``, ``runup_rel_error_law`` (against Synolakis'
 R/d = 2.831 sqrt(cot beta) (H/d)^(5/4), for non-breaking H/d <= 0.045, else NaN), ``runup_rel_error_lab``
-(H/d = 0.3: against the issue's lab R/d = 0.55), ``profile_error_lab`` (mean |eta_sph - eta_lab| / H over
-the lab points, for a lab H/d) and ``profile_error_lab_over_d`` (the same / d).
+against ``runup_lab_over_d`` (on the lab's 1:19.85 beach: the issue's R/d = 0.55 at H/d = 0.3, at any other
+H/d from 0.005 to 0.633 the local fit through Synolakis' 77 measured runs, :func:`lab_runup`; NaN on another
+slope), ``runup_lab_scatter`` (those runs' rms spread about the fit), ``profile_error_lab`` (mean
+|eta_sph - eta_lab| / H over the lab points, for a lab H/d) and ``profile_error_lab_over_d`` (the same / d).
 c0 = c_factor sqrt(g d) (1 + H/d) (the crest's particle speed is about sqrt(g d) H/d).  The tongue can run
 faster than sqrt(g d) (1 + H/d): at the default dx = 0.01 a particle reaches 1.78 m/s at t/T = 22.5, c0
 only 8.9 x it, and the case warns after the run (cases/_flume.fast_flow).  With c_factor = 13 (10.6 x;

@@ -128,9 +128,7 @@ def chart(df, path: Path, bounds=None) -> Path:
             )
         ax.set(title=title, xlabel="particles x steps", ylim=(0, None))
         _plain_log_ticks(ax.xaxis)
-        ax.title.set_fontsize(9)
-        ax.grid(True, which="both", lw=0.3, alpha=0.5)
-        ax.legend(fontsize=6)
+        _finish_panel(ax)
     ax = axes[len(PANELS)]  # cost: particle-steps against particles, both benchmarks
     for k, (bench, g) in enumerate(df[df.benchmark.isin((BP5, BP4))].groupby("benchmark")):
         g = g[(g.c_factor == 10) & (g.t_start == g.t_start.mode().iloc[0])].sort_values("particles")
@@ -144,10 +142,20 @@ def chart(df, path: Path, bounds=None) -> Path:
         )
     ax.set(title="cost against size (c0 = 10 x)", xlabel="particles", ylabel="particles x steps")
     _plain_log_ticks(ax.xaxis)
+    _finish_panel(ax)
+    return _save(fig, "NTHMP benchmarks at fine spacings (stored runs; labels: dx in mm)", path)
+
+
+def _finish_panel(ax):
     ax.title.set_fontsize(9)
     ax.grid(True, which="both", lw=0.3, alpha=0.5)
     ax.legend(fontsize=6)
-    fig.suptitle("NTHMP benchmarks at fine spacings (stored runs; labels: dx in mm)", fontsize=10)
+
+
+def _save(fig, title: str, path) -> Path:
+    import matplotlib.pyplot as plt
+
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -271,16 +279,8 @@ def sweep_chart(df, path: Path) -> Path:
         cf = ", ".join(f"{c:g}" for c in sorted(set(rows.bed_friction)))
         ax.set(title=f"beach 1:{cot:g}, bed friction Cf = {cf}", xlabel="H/d", ylabel="R/d",
                xlim=(0.004, 0.8), ylim=(0.01, 2.0))
-        ax.title.set_fontsize(9)
-        ax.grid(True, which="both", lw=0.3, alpha=0.5)
-        ax.legend(fontsize=6)
-    fig.suptitle("BP4 run-up against wave height (stored runs)", fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+        _finish_panel(ax)
+    return _save(fig, "BP4 run-up against wave height (stored runs)", path)
 
 
 def render_sweep(out_dir: Path, fig_dir: Path, path: Path = SWEEP, bounds=None) -> str:
