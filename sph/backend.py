@@ -54,14 +54,22 @@ from numba import njit, prange
 
 from {module} import {row} as ROW
 
-CFG = {cfg!r}
-
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def loop(idx, {args}):
     for r in prange(idx.shape[0]):
-        ROW(idx[r], CFG, {args})
+        ROW(idx[r], {cfg!r}, {args})
 '''
+
+
+# The selection tuple is written into the call as a literal, not read from a module global.  With the
+# global (until 2026-12-21 session 13), a cache filled by the test suite held a no-slip force loop that,
+# loaded by a process that had imported cases._flume first, ran without its wall viscosity
+# (tests/test_flume.py's sliding layer: 0 against -1.108 m/s^2, alpha without effect), deterministically,
+# on the same inputs as a process that got it right; every variant written with the literal gave the
+# right answer in both.  How Numba's parallel cache mixed the variants up was not pinned down (a fresh
+# cache did not reproduce it).  The literal is folded as the global was: unselected terms still compile
+# away.
 
 
 def generated_module(kind: str, source: str):

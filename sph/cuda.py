@@ -82,14 +82,13 @@ from sph.cuda import _dev
 from {module} import {row}
 
 ROW = _dev({row})  # the simulator runs the row's Python source
-CFG = {cfg!r}
 
 
 @cuda.jit(cache={cache})
 def kernel(idx, {args}):
     r = cuda.grid(1)
     if r < idx.shape[0]:
-        ROW(idx[r], CFG, {args})
+        ROW(idx[r], {cfg!r}, {args})  # a literal, not a module global (sph.backend._LOOP_SOURCE)
 '''
 
 

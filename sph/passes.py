@@ -351,7 +351,7 @@ def force_row(i, cfg, x, v, vv, rho, p, m, kind, Tc, k, start, nbr, box_len, L, 
             dr += density_rate_pair(DELTA, vx, f, m[j], rho[i], rho[j], kind[j] == 0, g0 * x0 + g1 * x1 + g2 * x2,
                                     h, rho0, c0, gamma, delta)
         # free-slip walls (Adami et al. 2012, sec. 2.3): no viscous interaction with wall particles
-        viscous_pair = not (SLIP and kind[j] != 0)
+        viscous_pair = SLIP == 0 or kind[j] == 0
         if AV and viscous_pair:
             ca = monaghan_coef(m[j], vx, r2, h, c0, 0.5 * (rho[i] + rho[j]), alpha, eta2)
             a0 += ca * gw0

@@ -40,3 +40,26 @@ def test_one_and_two_threads_agree_bit_for_bit(tmp_path):
         np.testing.assert_array_equal(a.points, b.points)
         for k in ("velocity", "density", "pressure"):
             np.testing.assert_array_equal(a.point_data[k], b.point_data[k], err_msg=k)
+
+
+def test_a_cached_loop_runs_the_same_in_another_process(tmp_path):
+    """The compiled loops are cached on disk (sph/__init__.py) and loaded by every later process: one
+    compiled in a bare process must give, in a process that imported other modules first, the
+    accelerations it gave where it was compiled (a no-slip bed under a sliding layer: the wall's
+    artificial viscosity brakes the first row, -1.108 m/s^2).  On 2026-12-21 a cache filled by the test
+    suite held a loop that such a process ran without the wall viscosity (sph.backend, the comment over
+    generated_module); this fresh cache did not reproduce that with the old loop shell, so the test
+    guards the contract, not that failure; bound: thresholds.toml."""
+    from conftest import assert_bounds
+
+    probe = os.path.join(os.path.dirname(__file__), "cached_loop_probe.py")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), NUMBA_NUM_THREADS="1",
+               PYTHONPATH=os.pathsep.join([os.path.dirname(os.path.dirname(probe)), os.environ.get("PYTHONPATH", "")]))
+    runs = []
+    for extra in ([], ["--import-first"], []):   # compile, load elsewhere, load where compiled
+        r = subprocess.run([sys.executable, probe, *extra], env=env, capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, r.stderr
+        runs.append(np.array(json.loads(r.stdout.strip().splitlines()[-1])))
+    assert runs[0][:, 0].min() < -1.0   # the bed brakes the layer where the loop was compiled
+    assert_bounds("tsunami-bowl[no-slip loop from the cache]", {
+        "acc_difference": float(max(np.abs(runs[1] - runs[0]).max(), np.abs(runs[2] - runs[0]).max()))})
