@@ -97,6 +97,18 @@ refinement, towards the phase lead's floor, not towards 0.02 d.  The non-breakin
 frictionless theory that the lab matched: quadratic in the speed, the shear there is (0.0185 / 0.3)^2, about
 1/260, of the breaking case's, and its runs keep the same default.
 
+Other waves, depths and slopes (2026-12-21 session 13; the defaults, bed friction included, unchanged;
+benchmarks/results/bp4_runup_sweep.csv, the report's BP4 run-up chart; 1 thread beside another run).  Against
+the lab's runs near each H/d (:func:`lab_runup`), d = 15 cm, dx = 10 / 7.5 mm: H/d = 0.2: R/d 0.439 / 0.418
+(lab 0.432); 0.45: 0.681 / 0.730 (0.687); 0.6: 0.832 / 0.842 (0.798): within 6.3 % at both spacings, as
+H/d = 0.3's 0.550 / 0.563.  H/d = 0.1 runs up too far: 0.329 / 0.332 / 0.314 at 10 / 7.5 / 5 mm (lab 0.284;
++16 / +17 / +10.5 %), falling with the spacing as the wave (1.5 / 2 / 3 spacings high) and the thin tongue,
+whose bed shear is spread over at least a kernel's depth, are resolved.  The flume is Froude-similar: at
+d = 30 cm and dx = 2 cm (the same d/dx) R/d reads the 15 cm runs' to 7 digits (0.4391 at H/d = 0.2, 0.5500
+at 0.3; tests/test_flume.py).  On a 1:10 beach (no lab record) R/d 0.780 / 0.813 at 10 / 7.5 mm against
+the shallow-water model's 0.727 with the same friction.  The default end follows the wave and the slope
+(:meth:`Config.run_time`).
+
 Metrics: ``runup_over_d`` (highest contact line / d), ``runup_tip_over_d``, ``runup_rel_error_law`` (against Synolakis'
 R/d = 2.831 sqrt(cot beta) (H/d)^(5/4), for non-breaking H/d <= 0.045, else NaN), ``runup_rel_error_lab``
 against ``runup_lab_over_d`` (on the lab's 1:19.85 beach: the issue's R/d = 0.55 at H/d = 0.3, at any other
