@@ -622,7 +622,8 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
 def nswe_comparison(cfg: Config, t_stop: float) -> tuple[dict, pd.DataFrame | None]:
     """The lab case run by the shallow-water reference (reference.nswe.composite_beach_from_record) from the
     lab's incident gauge G4 (its record drives the flume there, as the NTHMP runs BP5) to the wall, at cell
-    size ``cfg.nswe_dx``, to ``t_stop`` on the lab clock; its gauges against the lab's with the metrics of
+    size ``cfg.nswe_dx`` and with the SPH run's bed friction ``cfg.bed_friction`` (0 by default), to
+    ``t_stop`` on the lab clock; its gauges against the lab's with the metrics of
     :func:`lab_comparison` (prefixed ``nswe_``), and its records (t, G5..G10, wall).  The record is cut to
     still water once the incident wave has passed G4 (its crest plus the long-wave travel time to the wall):
     later it holds the wall's reflection, which the inflow would send in again.  A run that ends before the
