@@ -103,7 +103,8 @@ the lab's runs near each H/d (:func:`lab_runup`), d = 15 cm, dx = 10 / 7.5 mm: H
 (lab 0.432); 0.45: 0.681 / 0.730 (0.687); 0.6: 0.832 / 0.842 (0.798): within 6.3 % at both spacings, as
 H/d = 0.3's 0.550 / 0.563.  H/d = 0.1 runs up too far: 0.329 / 0.332 / 0.314 at 10 / 7.5 / 5 mm (lab 0.284;
 +16 / +17 / +10.5 %), falling with the spacing as the wave (1.5 / 2 / 3 spacings high) and the thin tongue,
-whose bed shear is spread over at least a kernel's depth, are resolved.  The flume is Froude-similar: at
+whose bed shear is spread over at least a kernel's depth, are resolved; H/d = 0.05 at 5 mm (1.5 spacings
+high) 0.2145 (lab 0.195, +10 %).  The flume is Froude-similar: at
 d = 30 cm and dx = 2 cm (the same d/dx) R/d reads the 15 cm runs' to 7 digits (0.4391 at H/d = 0.2, 0.5500
 at 0.3; tests/test_flume.py).  On a 1:10 beach (no lab record) R/d 0.780 / 0.813 at 10 / 7.5 mm against
 the shallow-water model's 0.727 with the same friction.  The default end follows the wave and the slope

@@ -176,7 +176,12 @@ SWEEP_MISS = ("H/d = 0.1 runs up too far: R/d 0.329 / 0.332 / 0.314 at dx = 10 /
               "(benchmarks/results/bp4_runup_sweep.csv)")
 
 
-@pytest.mark.parametrize("H_over_d", [pytest.param(0.1, marks=pytest.mark.xfail(strict=True, reason=SWEEP_MISS)),
+SWEEP_MISS_005 = ("H/d = 0.05 runs up too far: R/d 0.2145 at dx = 5 mm (H/dx 1.5, under the case's 2: unresolved) "
+                  "against the lab's 0.195, error 0.101")
+
+
+@pytest.mark.parametrize("H_over_d", [pytest.param(0.05, marks=pytest.mark.xfail(strict=True, reason=SWEEP_MISS_005)),
+                                      pytest.param(0.1, marks=pytest.mark.xfail(strict=True, reason=SWEEP_MISS)),
                                       0.2, 0.3, 0.45, 0.6])
 def test_stored_bp4_runs_at_other_waves_meet_the_lab_bound(H_over_d):
     """The finest stored BP4 run at each H/d on the lab's beach (d = 15 cm; benchmarks/results/
