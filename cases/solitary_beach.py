@@ -439,7 +439,9 @@ def plot(result: CaseResult):
     axes[0].legend(fontsize=7)
     ax = axes[-1]
     hd = np.geomspace(0.005, 0.5, 50)
-    ax.loglog(hd, synolakis_runup(hd, p["beach_cot"]), "k-", lw=1, label="Synolakis (1987) law")
+    law = hd <= LAW_MAX_H_OVER_D
+    ax.loglog(hd[law], synolakis_runup(hd[law], p["beach_cot"]), "k-", lw=1, label="Synolakis (1987) law")
+    ax.loglog(hd[~law], synolakis_runup(hd[~law], p["beach_cot"]), "k:", lw=0.6)   # breaking: no longer holds
     if abs(p["beach_cot"] - BP4_LAB_COT) < 1e-6:
         runs = bp4_lab_runup()
         ax.loglog(runs.H_over_d, runs.R_over_d, "k.", ms=3, label="lab runs (Synolakis 1987)")
