@@ -100,8 +100,9 @@ frictionless theory that the lab matched: quadratic in the speed, the shear ther
 Other waves, depths and slopes (2026-12-21 session 13; the defaults, bed friction included, unchanged;
 benchmarks/results/bp4_runup_sweep.csv, the report's BP4 run-up chart; 1 thread beside another run).  Against
 the lab's runs near each H/d (:func:`lab_runup`), d = 15 cm, dx = 10 / 7.5 mm: H/d = 0.2: R/d 0.439 / 0.418
-(lab 0.432; 0.459 at 5 mm); 0.45: 0.681 / 0.730 (0.687; 0.718 at 5 mm); 0.6: 0.832 / 0.842 (0.798): within
-6.3 % at every spacing, as H/d = 0.3's 0.550 / 0.563 / 0.566.  H/d = 0.1 runs up too far: 0.329 / 0.332 / 0.314
+(lab 0.432; 0.459 at 5 mm); 0.45: 0.681 / 0.730 (0.687; 0.718 at 5 mm); 0.6: 0.832 / 0.842 / 0.877 at 10 / 7.5 / 5 mm
+(0.798: +4.3 / +5.5 / +9.85 %, rising, not converged): within 10 % at every spacing, as H/d = 0.3's 0.550 /
+0.563 / 0.566.  H/d = 0.1 runs up too far: 0.329 / 0.332 / 0.314
 / 0.312 at 10 / 7.5 / 5 / 3.75 mm (lab 0.284; +16 / +17 / +10.5 / +9.96 %), settling about 10 % high as the wave
 (1.5 / 2 / 3 / 4 spacings high) is resolved: the thin tongue's bed shear is spread over at least a kernel's
 depth (the likely cause, not measured); H/d = 0.05 at 5 mm (1.5 spacings
