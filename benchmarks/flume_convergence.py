@@ -46,7 +46,7 @@ RESULTS = ROOT / "benchmarks" / "results" / "flume_convergence.csv"
 BENCHMARKS = {"bp5": "BP5 case B from G4", "bp4": "BP4 H/d = 0.3"}
 # parameters added after runs were stored: the value a run made before then had (its params lack the key)
 PARAMS_BEFORE = {"bed_friction": 0.0}
-CASES = {"bp5": "composite-beach", "bp4": "solitary-beach"}
+CASES = {"bp5": "composite-beach", "bp4": "solitary-beach", "bp4-h": "solitary-beach"}
 COLUMNS = ("benchmark", "dx", "h_factor", "c_factor", "t_start", "particles", "steps", "particle_steps",
            "wall_s", "threads", "runup", "runup_unit", "runup_reader", "runup_rel_error", "peak_error",
            "peak_error_unclipped", "arrival_error_s", "arrival_shift_s", "profile_error_over_d",
@@ -92,11 +92,8 @@ def _common(m: dict, benchmark: str) -> dict:
 
 def _friction(benchmark: str, params: dict) -> str:
     """The label's suffix for a run's bed shear: none at its case's default Cf, else the Cf it had."""
-    from cases import composite_beach as cb
-    from cases import solitary_beach as sb
-
     cf = float(params.get("bed_friction", PARAMS_BEFORE["bed_friction"]))
-    if cf == {"bp5": cb.Config, "bp4": sb.Config}[benchmark]().bed_friction:
+    if cf == case_config(benchmark)().bed_friction:
         return ""
     return ", no bed friction" if cf == 0 else f", Cf = {cf:g}"
 
@@ -164,7 +161,7 @@ def row_bp4(run_dir) -> dict:
 
 def row_bp4_h(run_dir) -> dict:
     """The row of a solitary-beach run at any H/d, depth or slope: its run-up against the lab's runs near its
-    H/d and against the shallow-water model with its friction (run now)."""
+    H/d and against the shallow-water model with its friction (the run's own, or run now for older runs)."""
     import dataclasses
 
     from cases import solitary_beach as sb
@@ -175,11 +172,14 @@ def row_bp4_h(run_dir) -> dict:
     names = {f.name for f in dataclasses.fields(sb.Config)}
     cfg = sb.Config(**{k: v for k, v in p.items() if k in names})
     lab, scatter = sb.lab_runup(cfg)
-    # the run's end on the lab clock: written since 2026-12-21 session 13; before, t_end or the old 45 T
-    t_end = float(p.get("t_end_run", cfg.t_end or 45.0 * cfg.T)) / cfg.T
-    _, _, r_nswe = plane_beach_solitary(cfg.H_over_d, cfg.beach_cot, list(np.arange(1.0, t_end + 1e-9, 1.0)),
-                                        dx=0.01, long_wave_velocity=cfg.initial_velocity == "long-wave",
-                                        friction=cfg.bed_friction)
+    r_nswe = float(m.get("nswe_runup_over_d", math.nan))
+    if "t_end_run" not in p or not math.isfinite(r_nswe):
+        # made before 2026-12-21 session 13 (the case's reference had no friction then, and the run ended at
+        # t_end or the old 45 T) or without the reference: run it now, to the run's end
+        t_end = float(p.get("t_end_run", cfg.t_end or 45.0 * cfg.T)) / cfg.T
+        _, _, r_nswe = plane_beach_solitary(cfg.H_over_d, cfg.beach_cot, list(np.arange(1.0, t_end + 1e-9, 1.0)),
+                                            dx=0.01, long_wave_velocity=cfg.initial_velocity == "long-wave",
+                                            friction=cfg.bed_friction)
     runup = float(m["runup_over_d"])
     return dict(
         H_over_d=cfg.H_over_d, depth=cfg.depth, beach_cot=cfg.beach_cot, bed_friction=cfg.bed_friction,
@@ -194,7 +194,14 @@ def row_bp4_h(run_dir) -> dict:
 
 
 ROWS = {"bp5": row_bp5, "bp4": row_bp4, "bp4-h": row_bp4_h}
-CASES["bp4-h"] = "solitary-beach"
+
+
+def case_config(benchmark: str):
+    """The Config class of a benchmark's case."""
+    from cases import composite_beach as cb
+    from cases import solitary_beach as sb
+
+    return cb.Config if CASES[benchmark] == cb.NAME else sb.Config
 
 
 def changed_params(benchmark: str, params: dict) -> list[str]:
@@ -202,10 +209,7 @@ def changed_params(benchmark: str, params: dict) -> list[str]:
     that makes it again."""
     import dataclasses
 
-    from cases import composite_beach as cb
-    from cases import solitary_beach as sb
-
-    default = {"bp5": cb.Config, "bp4": sb.Config, "bp4-h": sb.Config}[benchmark]()
+    default = case_config(benchmark)()
     params = dict(params)
     if benchmark != "bp5" and "t_end_run" not in params and not params.get("t_end"):
         # made before 2026-12-21 session 13, when t_end = 0 meant 45 T for every wave (now Config.run_time)

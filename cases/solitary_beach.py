@@ -218,8 +218,7 @@ class Config(fl.FlumeNumerics):
         H/d = 0.2-0.6 on 1:19.85, 23.5 at 0.3 on 1:10).  Until 2026-12-21 it was 45 T for every wave,
         which ends before the run-up's maximum for smaller waves and gentler beaches (H/d = 0.1, dx =
         7.5 mm: still rising at 45 T)."""
-        gamma = math.sqrt(0.75 * self.H_over_d)
-        x_s = self.beach_cot + math.acosh(math.sqrt(20.0)) / gamma          # / d
+        x_s = self.geometry()["x_s"] / self.depth
         t = x_s / math.sqrt(1.0 + self.H_over_d) + 1.2 * self.beach_cot + 15.0 * self.H_over_d + 5.0
         return max(t, *LAB_TIMES.get(round(self.H_over_d, 4), (0.0,))) * self.T
 
