@@ -69,10 +69,16 @@ velocity lifts it to 1.085 H: profiles 0.0258 d (t/T = 15..30: 0.035 / 0.038 / 0
 wave is made (2026-12-21 session 11, 1 thread beside two other runs: ``generation=piston``, Goring's paddle
 and its own theoretical clock, t = 0 when the theory's crest passes x_s: 8006 particles, 33250 steps, 303 s;
 its wave reaches the toe 17 % low, crest 0.25 d at t/T = 5 and 10, yet stands at t/T = 15 at x/d = 7.5
-against the initial wave's 7.4 and the lab's 8.4: profiles 0.0276 d, R/d 0.501).  Left open: the lab's
-time origin (its header's convention, t = 0 with the crest at x_s, is what the case uses) or a shoaling
-speed that the SPH crest does not lose; BP4's long-wave velocity stays the default, as the benchmark
-prescribes.
+against the initial wave's 7.4 and the lab's 8.4: profiles 0.0276 d, R/d 0.501).  Left open until session
+14: the lab's time origin (its header's convention, t = 0 with the crest at x_s, is what the case uses) or
+a shoaling speed that the SPH crest does not lose.  The dispersive reference (:func:`sgn_comparison`,
+2026-12-21 session 14) rules out the second: up to its breaking point (t/T = 13.8) SPH's crest climbs the
+slope at the Serre-Green-Naghdi crest's speed, 0.3-0.4 d ahead of it from t/T = 4 on at dx = 1 cm (set on
+the flat bed as each model settles BP4's initial wave), and that model, run on unbroken, leads the lab's
+t/T = 15 crest by 0.5-0.75 d itself; on the non-breaking H/d = 0.0185 it fits the lab's t/T = 30 profile best
+with its clock 0.25 T early.  So of SPH's 1.2 T about half is what a dispersive model also shows against this lab
+record, and the rest is the flat-bed settling of an initial wave that is not an exact solitary wave.  BP4's
+long-wave velocity stays the default, as the benchmark prescribes.
 
 Bed friction (``bed_friction``, default Cf = 0.005 since 2026-12-21 session 12; sph/terms/bed_friction.py, the
 quadratic bed shear tau = rho Cf |u| u of the depth-averaged codes, spread over the water within the kernel's
@@ -182,6 +188,9 @@ class Config(fl.FlumeNumerics):
                                         "pressure holds the tongue, the repulsion's bumps brake it)")
     nswe_dx: float = param(0.01, nonnegative=True, max=0.1,
                            help="cell size / d of the shallow-water reference (reference/nswe.py; 0 = off)")
+    sgn_dx: float = param(0.025, nonnegative=True, max=0.1,
+                          help="grid spacing / d of the dispersive Serre-Green-Naghdi reference, up to breaking "
+                               "(reference/sgn.py; 0 = off)")
     t_end: float = param(0.0, nonnegative=True,
                          help="end time on the lab clock [s] (0 = past the maximum run-up: Config.run_time)")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = sqrt(d/g)/2)")
@@ -343,6 +352,10 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                                     t_lab, x_grid, prof, lab, runup)
         series["nswe_profiles.csv"] = ref
         metrics.update(more)
+    if cfg.sgn_dx > 0 and t_lab[-1] > 0:
+        ref, crests, more = sgn_comparison(cfg, t_lab, x_grid, prof, lab)
+        series["sgn_profiles.csv"], series["crests.csv"] = ref, crests
+        metrics.update(more)
     m0 = float(np.sum(res.sim.pa.m[res.sim.pa.fluid]))
     metrics["mass_drift"] = abs(res.sim.fluid_mass() - m0) / m0
     result = CaseResult(NAME, res.outcome.status, config_params(cfg, h=cfg.h, c0=cfg.c_factor * spec.speed,
@@ -399,6 +412,8 @@ def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) 
         errs.append(np.abs(sph[keep] - e[keep]))
     if cfg.H_over_d > LAW_MAX_H_OVER_D and cfg.bed_friction == 0:
         r_nswe = math.nan   # a breaking wave's frictionless bore runs on up the beach: no reference run-up
+    if not r_nswe > 0.0:
+        r_nswe = math.nan   # the run ended before the model's wave climbed the beach (a short t_end)
     out = {"nswe_runup_over_d": r_nswe, "runup_rel_error_nswe": abs(runup - r_nswe) / r_nswe,
            "profile_error_nswe_over_d": float(np.mean(np.concatenate(errs))) if errs else math.nan,
            "nswe_profile_error_lab_over_d": math.nan}
@@ -410,6 +425,102 @@ def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) 
     return pd.concat(rows, ignore_index=True), out
 
 
+SGN_WALL = 1.0   # x/d of the dispersive reference's shallow end wall (1/cot d of still water there)
+
+
+CREST_TOP = 0.9   # the crest's x: the centroid of the surface above this fraction of its highest point
+
+
+def crest_x(x, eta, x_min: float) -> float:
+    """x of the crest at x >= x_min on its way in: the centroid of eta - CREST_TOP eta_max over the run of
+    samples around the highest one that stay above CREST_TOP eta_max (an SPH crest is flat within its
+    particle noise over a few depths, where the highest sample jumps about); NaN where the highest sample is
+    the profile's offshore end (the crest still beyond it: solitary-beach's profiles stop at x/d = 20)."""
+    x, eta = np.asarray(x, dtype=float), np.asarray(eta, dtype=float)
+    ok = (x >= x_min) & np.isfinite(eta)
+    x, eta = x[ok], eta[ok]
+    if not x.size:
+        return math.nan
+    k = int(np.argmax(eta))
+    if k == x.size - 1:
+        return math.nan
+    top = CREST_TOP * eta[k]
+    i, j = k, k
+    while i > 0 and eta[i - 1] >= top:
+        i -= 1
+    while j < x.size - 1 and eta[j + 1] >= top:
+        j += 1
+    w = eta[i:j + 1] - top
+    return float(np.sum(x[i:j + 1] * w) / np.sum(w)) if np.sum(w) > 0 else float(x[k])
+
+
+def sgn_comparison(cfg: Config, t_lab, x_grid, prof, lab) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """The same wave on the same beach in the Serre-Green-Naghdi equations (reference/sgn.py: dispersive,
+    fully nonlinear, no breaking, no wet/dry; the grid ends at a wall at x/d = SGN_WALL), every whole T
+    until its crest passes McCowan's limit (``sgn_t_break_over_T``, where: ``sgn_x_break_over_d``) or the
+    wave reaches that wall: its profiles (sgn_profiles.csv) and both models' crests every whole T (crests.csv:
+    t_over_T, x_sph_over_d, eta_sph_over_d, x_sgn_over_d, eta_sgn_over_d; SGN's NaN past its window, x/d >=
+    SGN_WALL).  Its initial wave is the SPH run's (BP4's long-wave velocity, or
+    ``initial_velocity=solitary``); generation=piston has no counterpart and takes the long-wave one.
+
+    Metrics: ``crest_lead_sgn_over_d`` (x_sgn - x_sph of the crest at the last whole T before the window
+    ends, positive when SPH's crest is nearer the shore: the lead the SPH wave builds up on its way in against
+    a dispersive model of the same wave), ``profile_error_sgn_over_d`` (mean |eta_sph - eta_sgn| / d over
+    SGN_WALL <= x/d <= 20 at those times) and, for a lab H/d, ``sgn_profile_error_lab_over_d`` at the lab
+    times inside the window (NaN at H/d = 0.3: McCowan's limit comes at t/T = 13.8, x/d = 9.1, before the
+    lab's first profile at 15).
+
+    Why: the shallow-water reference steepens a solitary wave into a bore from the start (at H/d = 0.3 its
+    crest is 1.3 d ahead of SPH's after 5 T on the flat bed), so it cannot say whether SPH's wave shoals at
+    the right speed; a dispersive model can, for a user's own wave and beach too, up to breaking.  What it
+    said at BP4's H/d = 0.3 (2026-12-21 session 14, benchmarks/bp4_dispersive.py, dx = 0.025 d, SPH at
+    dx = 1 cm): crests at t/T = 5 / 10 at x/d = 18.98 / 13.28 (SGN) and 18.68 / 12.78 (SPH): SPH 0.3 / 0.5 d
+    ahead (highest samples; crest centroids, as crests.csv: 0.33 / 0.37 d, and 0.28 d at t/T = 13, the
+    metric); run on unbroken past its limit, SGN's crest centroid stands at t/T = 15 at 7.88 (SGN's own
+    soliton: 7.63), SPH's at 7.49, the shallow-water model's at 6.41 and the lab's at 8.37, and each is
+    0.023 / 0.037 / 0.033 d from the lab's profile there (SGN / SPH / shallow water): a dispersive model
+    leads the lab too, by more than half of SPH's lead.  On the non-breaking H/d = 0.0185 SGN matches the
+    lab's t/T = 30 profile best with its clock 0.25 T early (0.0020 d; at t/T = 40, after its wave met its
+    wall at x/d = 0.5, 0.75 T): the lab's time origin agrees with the case's to a fraction of a T."""
+    from reference import sgn
+
+    t_whole = [float(t) for t in np.arange(1.0, float(t_lab[-1]) + 1e-9, 1.0)]
+    lab_t = sorted(float(t) for t in set(lab.t_over_T)) if lab is not None else []
+    wanted = sorted(set(t_whole) | {t for t in lab_t if t <= t_lab[-1]})
+    run = sgn.plane_beach_solitary(cfg.H_over_d, cfg.beach_cot, wanted, dx=cfg.sgn_dx, x_wall=SGN_WALL,
+                                   initial="solitary" if cfg.initial_velocity == "solitary" else "long-wave")
+    keep = (x_grid >= SGN_WALL) & (x_grid <= 20.0)
+    rows, errs, lead, crests = [], [], math.nan, []
+    for t in t_whole:   # both crests every whole T (the SGN one while its run holds)
+        sph = np.array([np.interp(t, t_lab, prof[:, k]) for k in range(prof.shape[1])])
+        xs = crest_x(x_grid, sph, SGN_WALL)
+        es = float(np.interp(xs, x_grid, sph)) if math.isfinite(xs) else math.nan
+        xg = eg = math.nan
+        if t in run.profiles:
+            x, eta = run.profiles[t]
+            xg = crest_x(x, eta, SGN_WALL)
+            eg = float(np.interp(xg, x, eta))
+            errs.append(np.abs(sph[keep] - np.interp(x_grid[keep], x, eta)))
+            lead = xg - xs if math.isfinite(xs) else lead
+        crests.append({"t_over_T": t, "x_sph_over_d": xs, "eta_sph_over_d": es,
+                       "x_sgn_over_d": xg, "eta_sgn_over_d": eg})
+    for t, (x, eta) in run.profiles.items():
+        rows.append(pd.DataFrame({"t_over_T": t, "x_over_d": x_grid[keep],
+                                  "eta_over_d": np.interp(x_grid[keep], x, eta)}))
+    out = {"sgn_t_break_over_T": run.t_break, "sgn_x_break_over_d": run.x_break,
+           "crest_lead_sgn_over_d": lead,
+           "profile_error_sgn_over_d": float(np.mean(np.concatenate(errs))) if errs else math.nan,
+           "sgn_profile_error_lab_over_d": math.nan}
+    if lab is not None:
+        le = [np.abs(np.interp(g.x_over_d, *run.profiles[float(t)]) - g.eta_over_d)
+              for t, g in lab[lab.x_over_d >= SGN_WALL].groupby("t_over_T") if float(t) in run.profiles]
+        if le:
+            out["sgn_profile_error_lab_over_d"] = float(np.mean(np.concatenate(le)))
+    ref = (pd.concat(rows, ignore_index=True) if rows
+           else pd.DataFrame(columns=["t_over_T", "x_over_d", "eta_over_d"]))
+    return ref, pd.DataFrame(crests), out
+
+
 # ---------------------------------------------------------------------------- report
 def plot(result: CaseResult):
     """Profiles over the lab points at the lab times; shoreline run-up in time; run-up vs H/d with the law."""
@@ -419,7 +530,9 @@ def plot(result: CaseResult):
     prof = result.series["profiles.csv"]
     lab = bp4_profiles(p["H_over_d"])
     times = sorted(set(lab.t_over_T)) if lab is not None else sorted(set(prof.t_over_T))[:4]
-    fig, axes = plt.subplots(1, len(times) + 1, figsize=(3.2 * (len(times) + 1), 3.2))
+    crests = result.series.get("crests.csv")
+    extra = 2 if crests is not None and len(crests) else 1
+    fig, axes = plt.subplots(1, len(times) + extra, figsize=(3.2 * (len(times) + extra), 3.2))
     for ax, tt in zip(axes, times):
         s = prof[np.isclose(prof.t_over_T, tt)]
         ax.plot(s.x_over_d, s.eta_over_d, "b-", lw=1, label="SPH")
@@ -427,6 +540,10 @@ def plot(result: CaseResult):
         if ref is not None and np.isclose(ref.t_over_T, tt).any():
             r = ref[np.isclose(ref.t_over_T, tt)]
             ax.plot(r.x_over_d, r.eta_over_d, "g--", lw=0.8, label="shallow water (reference/nswe)")
+        ref = result.series.get("sgn_profiles.csv")
+        if ref is not None and np.isclose(ref.t_over_T, tt).any():
+            r = ref[np.isclose(ref.t_over_T, tt)]
+            ax.plot(r.x_over_d, r.eta_over_d, "m-.", lw=0.8, label="Serre-Green-Naghdi (reference/sgn)")
         if lab is not None:
             g = lab[lab.t_over_T == tt]
             ax.plot(g.x_over_d, g.eta_over_d, "k.", ms=3, label="lab (Synolakis 1987)")
@@ -438,6 +555,19 @@ def plot(result: CaseResult):
         ax.set_xlabel("x/d (from the shoreline)")
     axes[0].set_ylabel("eta/d")
     axes[0].legend(fontsize=7)
+    if extra == 2:   # the crest on its way in: SPH, the dispersive reference up to breaking, the lab
+        ax = axes[-2]
+        ax.plot(crests.t_over_T, crests.x_sph_over_d, "b-", lw=1, label="SPH")
+        ax.plot(crests.t_over_T, crests.x_sgn_over_d, "m-.", lw=1, label="Serre-Green-Naghdi (to breaking)")
+        if lab is not None:   # the lab's crest while it is still on its way in (not yet in the swash)
+            lc = [(tt, crest_x(g.x_over_d, g.eta_over_d, SGN_WALL)) for tt, g in lab.groupby("t_over_T")]
+            lc = [(tt, xc) for tt, xc in lc if math.isfinite(xc) and xc > 2.0 * SGN_WALL]
+            if lc:
+                ax.plot(*zip(*lc), "ks", mfc="none", label="lab crest")
+        ax.set_ylim(0.0, None)
+        ax.set_xlabel("t/T")
+        ax.set_ylabel("crest x/d (offshore of the shoreline)")
+        ax.legend(fontsize=7, loc="upper right")
     ax = axes[-1]
     hd = np.geomspace(0.005, 0.5, 50)
     law = hd <= LAW_MAX_H_OVER_D

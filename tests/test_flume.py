@@ -640,6 +640,10 @@ def test_solitary_beach_quick_short(bp4_short):
     assert_bounds(f"{sb.NAME}[t_end=15T]", r.metrics)
     prof = r.series["profiles.csv"]
     assert set(prof.t_over_T) == {5.0, 10.0, 15.0}
+    # the dispersive reference up to breaking (its t_break is bounded in thresholds.toml): a crest every whole T
+    crests = r.series["crests.csv"]
+    assert list(crests.columns) == ["t_over_T", "x_sph_over_d", "eta_sph_over_d", "x_sgn_over_d", "eta_sgn_over_d"]
+    assert crests.x_sgn_over_d.notna().sum() == math.floor(r.metrics["sgn_t_break_over_T"])
 
 
 def test_solitary_beach_is_froude_similar(bp4_short):

@@ -353,3 +353,38 @@ def test_nswe_record_inflow_travels_and_doubles_at_a_wall():
         "arrival_rel_error": abs((r["t"][k] - t0) / (5.0 / c) - 1.0),
         "wall_doubling_error": abs(r["wall_max"] / (2.0 * r["g5"][k]) - 1.0),
         "still_record_level": float(np.abs(still["g5"]).max())})
+
+
+def test_sgn_carries_its_soliton_at_second_order():
+    """The dispersive reference (reference/sgn.py) on its exact solitary wave, H/d = 0.3 over a flat bed,
+    20 T of travel (23 d): shape error max |h - h_exact| / H at two spacings, their observed order, and the
+    water's volume (bounds: thresholds.toml, solitary-beach/sgn[soliton])."""
+    from conftest import assert_bounds
+    from reference import sgn
+
+    A, errs, mass = 0.3, [], 0.0
+    for dx in (0.05, 0.025):
+        x = np.arange(0.0, 60.0 + 1e-9, dx)
+        h, v = sgn.soliton(x, 15.0, A)
+        s = sgn.Solver(x=x, b=-np.ones_like(x), h=h, v=v)
+        assert s.advance(20.0)
+        exact, _ = sgn.soliton(x, 15.0, A, t=s.t)
+        errs.append(float(np.abs(s.h - exact).max()) / A)
+        mass = max(mass, abs(float(np.sum(s.h - h))) * dx)
+    assert_bounds("solitary-beach/sgn[soliton]", {"shape_error": errs[0], "volume_change": mass,
+                                                  "observed_order": math.log2(errs[0] / errs[1])})
+
+
+def test_sgn_keeps_still_water_still_over_a_beach():
+    """Still water over BP4's beach, from a wall in 0.05 d of water: nothing moves (the pressure term is
+    g h (h + b)_x, zero on a level surface; bound: thresholds.toml, solitary-beach/sgn[lake at rest])."""
+    from conftest import assert_bounds
+    from reference import sgn
+
+    x = np.arange(1.0, 30.0 + 1e-9, 0.05)
+    b = sgn.plane_beach_bed(x, 19.85)
+    s = sgn.Solver(x=x, b=b, h=-b, v=np.zeros_like(x))
+    assert s.advance(10.0)
+    assert_bounds("solitary-beach/sgn[lake at rest]",
+                  {"lake_at_rest_max_speed": float(np.abs(s.v).max()),
+                   "lake_at_rest_depth_change": float(np.abs(s.h + b).max())})
