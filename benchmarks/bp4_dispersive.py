@@ -15,6 +15,7 @@ past that): its mean distance from the lab's t/T = 30 and 40 profiles (x/d >= 2)
 -1 .. +1 T; a best shift near 0 says the lab's time origin is the one the case uses.
 """
 import argparse
+import json
 import math
 import os
 
@@ -72,12 +73,14 @@ def main():
         add("NSWE (Cf 0.005)", t, *crest(x, e), err)
     if a.sph:
         p = pd.read_csv(os.path.join(a.sph, "profiles.csv"))
+        with open(os.path.join(a.sph, "metrics.json")) as fh:
+            dx = json.load(fh)["params"]["dx"]
         for t in TIMES:
             g = p[np.isclose(p.t_over_T, t)]
             if len(g):
                 err = lab_error(g.x_over_d, g.eta_over_d, lab[lab.t_over_T == t]) if t in set(lab.t_over_T) \
                     else math.nan
-                add(f"SPH ({a.sph})", t, *crest(g.x_over_d, g.eta_over_d), err)
+                add(f"SPH (dx = {dx:g} m)", t, *crest(g.x_over_d, g.eta_over_d), err)
     table = pd.DataFrame(rows)
     with pd.option_context("display.width", 200, "display.max_colwidth", 60):
         print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
