@@ -51,6 +51,17 @@ Measurements, at every output (``output_every``):
     where the column is dry.  wave_height_gauge_N is its maximum up to the moment of maximum run-up
     (the incident wave, before the reflection from the wall returns); ``wave_height_rel_error_theory``
     compares gauge 1 with long-wave piston theory, eta = U h / sqrt(g h) (reference/solitary.py);
+    ``plateau_gauge_1`` is the level behind the front at gauge 1 while the piston holds its speed
+    (:func:`piston_plateau`; NaN where no steady plateau forms: at the defaults the 0.5 m stroke ends
+    before it does, the wave a 3-depth hump), which is what that theory gives: ``plateau_rel_error_theory``
+    against it, ``plateau_theory_bore`` the bore relations' height for the same piston (1.09 x the linear
+    one at U / sqrt(g h) = 0.35) and ``plateau_rel_error_bore`` against that.  Measured 2026-12-21 session
+    14 (stroke 0.5 m, flat seabed at gauge 1; plateau against linear / bore theory): dx = 0.02, depth 0.3 m,
+    U = 0.5 m/s (topography=slope, slope_rise 0.7, barrier 0.3 m): first crest 0.125 m, plateau 0.0873 m
+    against 0.0874 / 0.0931 m; dx = 0.025 (quick), flat: depth 0.3 m, U = 0.5: 0.0904 m (+3.4 / -2.9 %),
+    U = 0.3: 0.0572 m (+9.0 / +4.8 %, an undular front), depth 0.4 m, U = 0.5: 0.1047 m (+3.7 / -1.9 %);
+    no plateau (NaN) at the defaults (U = 0.7) and at depth 0.25 m, U = 0.4, stroke 0.6 m (the face stops
+    0.6 depths from the gauge).  The level set reads 0.003-0.004 m low on still water (-0.15 to -0.25 dx);
   * overtopped_volume [m^2, 2D]: the volume of the fluid particles that have passed the barrier's
     seaward crest edge (been at x > x_face), counted once each, so it never decreases in time;
     landed_volume: the fluid behind the barrier (x > x_back) at the output; overtopping_discharge
@@ -70,7 +81,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from reference.solitary import long_wave_piston_height
+from reference.solitary import bore_piston_height, long_wave_piston_height
 from sph.boundary import wall_layers
 from sph.case import CaseResult, config_params
 from sph.config import ConfigError, check_memory, param
@@ -148,6 +159,40 @@ class Config(fl.FlumeNumerics):
     @property
     def gauges(self) -> tuple:
         return tuple(f * self.basin_length for f in GAUGE_FRACTIONS)
+
+
+PLATEAU_TREND = 0.15   # a steady plateau: its window's least-squares trend moves less than this fraction of its mean
+
+
+def piston_plateau(t, eta, x_gauge: float, cfg: Config) -> float:
+    """The level behind the front of the piston's wave at a gauge (above the nominal still water): the mean
+    of the readings over the middle half of the time from the highest reading (after the front has risen
+    past half of it) to the arrival of the piston's stop, t_stop + (x_gauge - stroke) / sqrt(g h).  NaN
+    where that window holds fewer than 4 readings, or their least-squares line moves by more than
+    PLATEAU_TREND of their mean across it: no steady plateau (the piston stopped before the front settled).
+    The mean, as the theory's level is the mean behind an undular bore's crests.
+
+    Why not the highest reading: a piston's front is a dispersive (undular or breaking) bore whose leading
+    crest stands above the level behind it that long-wave and bore theory give (measured at depth 0.3 m,
+    U = 0.5 m/s: first crest 0.125 m, plateau 0.087 m, linear theory 0.0874 m)."""
+    t, eta = np.asarray(t, dtype=float), np.asarray(eta, dtype=float)
+    ok = np.isfinite(eta)
+    t, eta = t[ok], eta[ok]
+    piston = fl.RampPiston(cfg.piston_speed, cfg.piston_stroke, cfg.piston_ramp)
+    t_stop = piston.t_stop + (x_gauge - cfg.piston_stroke) / math.sqrt(cfg.g * cfg.depth)
+    before = t <= t_stop
+    if before.sum() < 4 or not np.any(eta[before] > 0):
+        return math.nan
+    top = float(eta[before].max())
+    risen = np.flatnonzero(before & (eta >= 0.5 * top))
+    k = risen[0] + int(np.argmax(eta[risen[0]:][t[risen[0]:] <= t_stop]))
+    t0, t1 = t[k] + 0.25 * (t_stop - t[k]), t[k] + 0.75 * (t_stop - t[k])
+    inside = (t >= t0) & (t <= t1)
+    if inside.sum() < 4:
+        return math.nan
+    level = float(eta[inside].mean())
+    trend = float(np.polyfit(t[inside], eta[inside], 1)[0]) * (t1 - t0)
+    return level if level > 0 and abs(trend) <= PLATEAU_TREND * level else math.nan
 
 
 # ---------------------------------------------------------------------------- piston motion
@@ -288,6 +333,11 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     theory = long_wave_piston_height(cfg.piston_speed, cfg.depth, cfg.g)
     metrics["wave_height_theory"] = theory
     metrics["wave_height_rel_error_theory"] = abs(metrics["wave_height_gauge_1"] - theory) / theory
+    plateau = piston_plateau(g.t, g[cols[0]], cfg.gauges[0], cfg)
+    metrics["plateau_gauge_1"] = plateau
+    metrics["plateau_rel_error_theory"] = abs(plateau - theory) / theory
+    metrics["plateau_theory_bore"] = bore = bore_piston_height(cfg.piston_speed, cfg.depth, cfg.g)
+    metrics["plateau_rel_error_bore"] = abs(plateau - bore) / bore
     gauges_df = g[["t", *cols, "overtopped_volume"]]
     result = CaseResult(NAME, res.outcome.status, config_params(cfg, h=cfg.h, c0=cfg.c0, gauges_x=list(cfg.gauges)),
                         pa.n, res.outcome.n_steps, res.outcome.wall_time_s, metrics,

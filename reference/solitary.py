@@ -68,6 +68,23 @@ def long_wave_piston_height(U: float, h: float, g: float = 9.81) -> float:
     return U * h / math.sqrt(g * h)
 
 
+def bore_piston_height(U: float, h: float, g: float = 9.81) -> float:
+    """The height eta of the bore a piston pushing at speed U drives into still water h deep (mass and
+    momentum across the front: it moves at C = sqrt(g (h + eta) (2 h + eta) / (2 h)) and leaves the water
+    behind it moving at C eta / (h + eta) = U); U h / sqrt(g h) for U << sqrt(g h), above it for a faster
+    piston (1.09 x at U / sqrt(g h) = 0.35)."""
+    def u_behind(eta):
+        return math.sqrt(g * (h + eta) * (2.0 * h + eta) / (2.0 * h)) * eta / (h + eta)
+
+    lo, hi = 0.0, h
+    while u_behind(hi) < U:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if u_behind(mid) < U else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
 class GoringPiston:
     """Goring's (1978) solitary-wave piston for a wave of height H in depth d.
 

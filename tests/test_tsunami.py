@@ -152,6 +152,19 @@ def test_wave_height_against_piston_theory(quick_runs):
                                                      r.metrics["wave_height_rel_error_theory"]})
 
 
+def test_piston_plateau_against_theory():
+    """A piston that holds its speed long enough for a plateau (0.5 m/s for 1 s in 0.3 m of water, flat
+    seabed, quick spacing, to the stop's arrival at gauge 1): the level behind the front there against
+    long-wave piston theory, eta = U h / sqrt(g h), and the bore relations; the first crest stands above
+    both (bounds: thresholds.toml, tsunami-bowl[piston plateau])."""
+    cfg = dataclasses.replace(tb.Config.quick(), depth=0.3, piston_speed=0.5, t_end=2.0)
+    r = tb.run(cfg, progress=False)
+    assert r.status == "ok", r.reason
+    m = r.metrics
+    assert m["wave_height_gauge_1"] > m["plateau_theory_bore"] > m["wave_height_theory"]
+    assert_bounds(f"{tb.NAME}[piston plateau]", m)
+
+
 def test_polyline_bed_against_lattice_staircase():
     """The sloping seabed as rows along the outline (default) and as a lattice staircase
     (bed_particles=lattice) hold the same water: both start a spacing clear of the fluid."""
