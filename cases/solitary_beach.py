@@ -476,7 +476,11 @@ def sgn_comparison(cfg: Config, t_lab, x_grid, prof, lab) -> tuple[pd.DataFrame,
     said at BP4's H/d = 0.3 (2026-12-21 session 14, benchmarks/bp4_dispersive.py, dx = 0.025 d, SPH at
     dx = 1 cm): crests at t/T = 5 / 10 at x/d = 18.98 / 13.28 (SGN) and 18.68 / 12.78 (SPH): SPH 0.3 / 0.5 d
     ahead (highest samples; crest centroids, as crests.csv: 0.33 / 0.37 d, and 0.28 d at t/T = 13, the
-    metric); run on unbroken past its limit, SGN's crest centroid stands at t/T = 15 at 7.88 (SGN's own
+    metric; 1.22 / 0.28 / 0.23 / 0.24 d at dx = 2 / 1 / 0.75 / 0.5 cm, profile_error_sgn_over_d 0.032 /
+    0.018 / 0.014 / 0.010 d: SPH converges on this model's wave, to a lead of about 0.24 d set on the flat
+    bed, as the two models settle BP4's long-wave initial state, which is not an exact solitary wave of
+    either: 2026-12-21 session 14, 1 thread beside another run, 7664 / 12465 / 25445 particles, the last
+    two to t/T = 15: 10732 / 16095 steps, 121 / 315 s); run on unbroken past its limit, SGN's crest centroid stands at t/T = 15 at 7.88 (SGN's own
     soliton: 7.63), SPH's at 7.49, the shallow-water model's at 6.41 and the lab's at 8.37, and each is
     0.023 / 0.037 / 0.033 d from the lab's profile there (SGN / SPH / shallow water): a dispersive model
     leads the lab too, by more than half of SPH's lead.  On the non-breaking H/d = 0.0185 SGN matches the
