@@ -274,6 +274,9 @@ class Config(fl.FlumeNumerics):
     nswe_dx: float = param(0.005, nonnegative=True,
                            help="cell size [m] of the shallow-water reference run from the lab's incident gauge "
                                 "(cases A and B on the lab's beach; 0 = off)")
+    sgn_dx: float = param(0.01, nonnegative=True,
+                          help="grid spacing [m] of the dispersive Serre-Green-Naghdi reference run from the lab's "
+                               "incident gauge, up to breaking (cases A and B on the lab's beach; 0 = off)")
     wave_maker: str = param("paddle", choices=("paddle", "record"),
                             help="paddle: the paddle file's trajectory; record: a piston at record_x sending a "
                                  "free-surface record (the lab's incident gauge G4 for A and B, as the NTHMP "
@@ -637,6 +640,45 @@ def nswe_comparison(cfg: Config, t_stop: float) -> tuple[dict, pd.DataFrame | No
     (lab 0.027 m)."""
     from reference.nswe import composite_beach_from_record
 
+    def model(bed, x_in, t, eta, t_out, gauges):
+        return composite_beach_from_record(bed, cfg.water_level, x_in, t, eta, t_out, gauges, dx=cfg.nswe_dx,
+                                           g=cfg.g, friction=cfg.bed_friction)
+
+    m, df = _reference_comparison(cfg, t_stop, model)
+    return {f"nswe_{k}": v for k, v in m.items() if k != "t_break"}, df
+
+
+def sgn_comparison(cfg: Config, t_stop: float) -> tuple[dict, pd.DataFrame | None]:
+    """The lab case in the dispersive Serre-Green-Naghdi reference (reference.sgn.composite_beach_from_record:
+    no breaking, no bed friction, no wet/dry front), driven from the lab's G4 as :func:`nswe_comparison`
+    drives the shallow-water one, at grid spacing ``cfg.sgn_dx``: metrics ``sgn_*`` (those of
+    :func:`lab_comparison`) and ``sgn_t_break`` (s, the lab clock: when its crest first stands over McCowan's
+    limit of the local still depth; its readings stop there, NaN if it does not), and its records.
+
+    Why: what the shallow-water model lacks on BP5's slopes is dispersion, and this model has it (measured
+    2026-12-21 session 14, sgn_dx = 0.01 / 0.005 m, the same to 0.0005 m; crests G5..G10, lab in
+    brackets).  Case B: 0.0588 (0.0530), 0.0597 (0.0582), 0.0657 (0.0704), 0.0728 (0.0765), 0.0805 (0.0799)
+    m at G5..G9, the lab's shoaling that the shallow-water model (G7..G9 0.047-0.050 m) and SPH at the CPU
+    spacings miss (mean error 0.052 over G5..G9, crest times within 0.1 s), then McCowan's limit at t = 275.5 s
+    near G9 (the lab's crest there at 275.5 s, at G10 at 275.9 s): G10 and the jet at the wall are beyond it.  Case A (H/d = 0.039, no breaking): G5..G10 0.0093 / 0.0098 / 0.0106 / 0.0108 / 0.0109
+    / 0.0147 m (lab 0.0088 / 0.0088 / 0.0091 / 0.0098 / 0.0110 / 0.0171), wall run-up 0.0232 m (lab 0.0274,
+    the shallow-water model 0.021; mean crest error 0.080, the shallow-water model's 0.111): the reference for
+    SPH's case A, which needs a GPU's spacing.  About 20 s (case A) and 7 s (B) at sgn_dx = 0.01 m."""
+    from reference.sgn import composite_beach_from_record
+
+    def model(bed, x_in, t, eta, t_out, gauges):
+        return composite_beach_from_record(bed, cfg.water_level, x_in, t, eta, t_out, gauges, dx=cfg.sgn_dx,
+                                           g=cfg.g, cfl=0.5)
+
+    m, df = _reference_comparison(cfg, t_stop, model)
+    return {f"sgn_{k}": v for k, v in m.items()}, df
+
+
+def _reference_comparison(cfg: Config, t_stop: float, model) -> tuple[dict, pd.DataFrame | None]:
+    """A grid reference ``model(bed, x_in, t, eta, t_out, gauges)`` (the solvers' composite_beach_from_record)
+    run from the lab's G4 record, cut to still water once its wave has passed (:func:`record_cut`), and read
+    against the lab as SPH is (:func:`lab_comparison`); NaN metrics and no records when the run ends before
+    the lab's records begin."""
     lab = load(f"bp5_gauges_{cfg.case}.csv")
     bed = load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
     pos = bp5_gauge_positions()
@@ -649,15 +691,21 @@ def nswe_comparison(cfg: Config, t_stop: float) -> tuple[dict, pd.DataFrame | No
     keys = ("wall_runup_max", "runup_rel_error", "gauge_peak_rel_error_mean", "gauge_arrival_error_max",
             "gauge_arrival_shift_mean")
     if keep.sum() < 2:  # the run ends before the lab's records begin: nothing to compare
-        return {f"nswe_{k}": math.nan for k in keys}, None
-    r = composite_beach_from_record(bed, cfg.water_level, x_in, t, eta, t[keep], gauges, dx=cfg.nswe_dx, g=cfg.g,
-                                    friction=cfg.bed_friction)
+        return {**{k: math.nan for k in keys}, "t_break": math.nan}, None
+    r = model(bed, x_in, t, eta, t[keep], gauges)
     df = pd.DataFrame({"t_clock": r["t"], **{k: r[k] for k in gauges}, "wall": r["wall"]})
-    m, _ = lab_comparison(cfg.case, df)
+    t_break = float(r.get("t_break", math.nan))
+    # a model that breaks is read to its breaking time only: the gauges whose lab crest comes later, and the
+    # wall, are not compared (NaN), as for an SPH run that ends there
+    m, _ = lab_comparison(cfg.case, df[df.t_clock < t_break] if math.isfinite(t_break) else df)
     if math.isfinite(m["runup_rel_error"]):  # NaN: the run ends before the lab's wave reaches the wall
         m["runup_rel_error"] = abs(r["wall_max"] - m["wall_runup_lab"]) / m["wall_runup_lab"]
     m["wall_runup_max"] = r["wall_max"]
-    return {f"nswe_{k}": float(m[k]) for k in keys}, df.rename(columns={"t_clock": "t"})
+    out = {k: float(m[k]) for k in keys}
+    out["t_break"] = t_break
+    if math.isfinite(t_break):   # broken before the wall: its wall reading is not the water's
+        out["wall_runup_max"] = out["runup_rel_error"] = math.nan
+    return out, df.rename(columns={"t_clock": "t"})
 
 
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
@@ -696,7 +744,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                        overtopping_discharge_max=float(over.discharge.max()),
                        crest_runup_max=float(np.nanmax(h.crest_top)) if h.crest_top.notna().any() else math.nan,
                        crest_x=spec.crest[0], crest_z=float(np.interp(spec.crest[0], spec.bed[:, 0], spec.bed[:, 1])))
-    lab = nswe = None
+    lab = nswe = sgn = None
     if st.lab and cfg.lab_wave():
         more, lab = lab_comparison(cfg.case, h)
         metrics.update(more)
@@ -705,6 +753,11 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
             metrics.update(more)
             if nswe is not None:
                 series["nswe_gauges.csv"] = nswe
+        if cfg.sgn_dx > 0 and not cfg.bathymetry:
+            more, sgn = sgn_comparison(cfg, spec.t_clock + st.t_end)
+            metrics.update(more)
+            if sgn is not None:
+                series["sgn_gauges.csv"] = sgn
     m = res.sim.pa.m[res.sim.pa.fluid]
     metrics["mass_drift"] = abs(res.sim.fluid_mass() - float(np.sum(m))) / float(np.sum(m))
     result = CaseResult(NAME, res.outcome.status,
@@ -712,7 +765,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                                       t_stop=spec.t_clock + st.t_end, gauges_x=dict(spec.gauges)),
                         res.sim.pa.n, res.outcome.n_steps, res.outcome.wall_time_s, metrics,
                         series, res.outcome.reason,
-                        extra={"max_runup_state": res.best, "lab": lab, "nswe": nswe}, compile_s=res.outcome.compile_s)
+                        extra={"max_runup_state": res.best, "lab": lab, "nswe": nswe, "sgn": sgn}, compile_s=res.outcome.compile_s)
     if out_dir is not None:
         result.write(out_dir)
     return result
@@ -726,6 +779,9 @@ def plot(result: CaseResult):
     g = result.series["gauges.csv"]
     lab = result.extra.get("lab")
     nswe = result.extra.get("nswe")
+    sgn = result.extra.get("sgn")
+    if sgn is None and "sgn_gauges.csv" in result.series:
+        sgn = result.series["sgn_gauges.csv"]
     cols = [c for c in g.columns if c not in ("t", "G4A", "G4B", "G4C")]
     over = result.series.get("overtopping.csv")
     n = len(cols) + (over is not None)
@@ -747,6 +803,8 @@ def plot(result: CaseResult):
                             xycoords="axes fraction", fontsize=7, color="r")
         if nswe is not None and c in nswe:
             ax.plot(nswe.t, nswe[c], "g--", lw=0.8, label="shallow water (from the lab's G4)")
+        if sgn is not None and c in sgn:
+            ax.plot(sgn.t, sgn[c], "m-.", lw=0.8, label="Serre-Green-Naghdi (from G4, to breaking)")
         if c == "wall" and "wall_runup_lab" in result.metrics:
             ax.axhline(result.metrics["wall_runup_lab"], color="k", ls=":", lw=0.8, label="lab max run-up")
         ax.set_ylabel(f"{c} [m]", fontsize=8)

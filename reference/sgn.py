@@ -56,13 +56,32 @@ class Solver:
     v: np.ndarray
     g: float = 1.0
     t: float = 0.0
+    # an inflow record at the x[0] end: surface elevation eta_in at times t_in (empty: a wall there); the
+    # node follows it with the right-going simple wave's velocity 2 (sqrt(g (h0 + eta)) - sqrt(g h0))
+    t_in: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    eta_in: np.ndarray = field(default_factory=lambda: np.zeros(0))
     bx: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self):
         self.x, self.b = np.asarray(self.x, dtype=float), np.asarray(self.b, dtype=float)
         self.h, self.v = np.array(self.h, dtype=float), np.array(self.v, dtype=float)
-        self.v[0] = self.v[-1] = 0.0
         self.bx = _ddx(self.b, self.dx)
+        self.t_in, self.eta_in = np.asarray(self.t_in, dtype=float), np.asarray(self.eta_in, dtype=float)
+        if self.t_in.size:
+            self.h0_in = float(-self.b[0])
+            self.deta_in = np.gradient(self.eta_in, self.t_in)
+            self.h[0], self.v[0] = self._inflow(self.t)[:2]
+        else:
+            self.v[0] = 0.0
+        self.v[-1] = 0.0
+
+    def _inflow(self, t: float) -> tuple[float, float, float, float]:
+        """(h, v, h_t, v_t) at the inflow node at time t (still water outside the record's times)."""
+        inside = self.t_in[0] <= t <= self.t_in[-1]
+        eta = float(np.interp(t, self.t_in, self.eta_in)) if inside else 0.0
+        deta = float(np.interp(t, self.t_in, self.deta_in)) if inside else 0.0
+        h, g = self.h0_in + eta, self.g
+        return h, 2.0 * (math.sqrt(g * h) - math.sqrt(g * self.h0_in)), deta, math.sqrt(g / h) * deta
 
     @property
     def dx(self) -> float:
@@ -73,8 +92,8 @@ class Solver:
         """The free surface h + b."""
         return self.h + self.b
 
-    def rate(self, h: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(h_t, v_t)."""
+    def rate(self, h: np.ndarray, v: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(h_t, v_t) at time t (which only an inflow record reads)."""
         dx, g, bx = self.dx, self.g, self.bx
         vx = _ddx(v, dx)
         p = h**3 * (vx * vx - v * _d2x(v, dx)) / 3.0 + 0.5 * h * h * v * _ddx(bx * v, dx)
@@ -90,20 +109,28 @@ class Solver:
         ab[1, i] = h[i] + (h3f[i] + h3f[i - 1]) / (3.0 * dx * dx) + 0.75 * h[i] * bx[i] ** 2
         ab[0, i + 1] = -h3f[i] / (3.0 * dx * dx) + (q[i + 1] - q[i]) / (4.0 * dx)
         ab[2, i - 1] = -h3f[i - 1] / (3.0 * dx * dx) - (q[i - 1] - q[i]) / (4.0 * dx)
-        ab[1, 0] = ab[1, -1] = 1.0                 # the walls: v_t = 0
+        ab[1, 0] = ab[1, -1] = 1.0                 # the walls: v_t = 0, or the inflow's v_t
         f[0] = f[-1] = 0.0
+        inflow = self._inflow(t) if self.t_in.size else None
+        if inflow is not None:
+            f[0] = inflow[3]
         vt = solve_banded((1, 1), ab, f)
-        return -_ddx(h * v, dx), vt               # at the walls (v = 0) one-sided: no flux through them
+        ht = -_ddx(h * v, dx)                      # at a wall (v = 0) one-sided: no flux through it
+        if inflow is not None:
+            ht[0] = inflow[2]
+        return ht, vt
 
     def step(self, dt: float) -> None:
-        h, v = self.h, self.v
-        k1 = self.rate(h, v)
-        k2 = self.rate(h + 0.5 * dt * k1[0], v + 0.5 * dt * k1[1])
-        k3 = self.rate(h + 0.5 * dt * k2[0], v + 0.5 * dt * k2[1])
-        k4 = self.rate(h + dt * k3[0], v + dt * k3[1])
+        h, v, t = self.h, self.v, self.t
+        k1 = self.rate(h, v, t)
+        k2 = self.rate(h + 0.5 * dt * k1[0], v + 0.5 * dt * k1[1], t + 0.5 * dt)
+        k3 = self.rate(h + 0.5 * dt * k2[0], v + 0.5 * dt * k2[1], t + 0.5 * dt)
+        k4 = self.rate(h + dt * k3[0], v + dt * k3[1], t + dt)
         self.h = h + dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
         self.v = v + dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
         self.t += dt
+        if self.t_in.size:   # the inflow node on the record itself (no drift from integrating its rate)
+            self.h[0], self.v[0] = self._inflow(self.t)[:2]
 
     def time_step(self, cfl: float) -> float:
         return cfl * self.dx / float(np.max(np.abs(self.v) + np.sqrt(self.g * np.maximum(self.h, 0.0))))
@@ -206,3 +233,42 @@ def plane_beach_solitary(H_over_d: float, cot_beta: float, times, dx: float = 0.
         run.profiles[t_out] = (s.x.copy(), s.eta.copy())
         run.crests[t_out] = s.crest()[:2]
     return run
+
+
+def composite_beach_from_record(bed: np.ndarray, level: float, x_in: float, t_in, eta_in, t_out, gauges: dict,
+                                dx: float = 0.01, g: float = 9.81, cfl: float = 0.25) -> dict:
+    """A BP5-type run in these equations, as reference/nswe.composite_beach_from_record runs it: the
+    measured surface record ``eta_in(t_in)`` at ``x_in`` drives the flume from there (the node follows the
+    record with the simple wave's velocity) to the vertical wall at the bed polyline's last x, still water
+    at ``level`` from t_in[0]; SI units.  The bed must stay under water to the wall (no wet/dry front).
+
+    Returns {"t": output times, gauge name: elevation above still water at each, "wall": the level at the
+    wall node, "wall_max": its highest, read every 5 ms, "t_break": the first time a crest stands over
+    McCowan's limit of the local still depth (NaN if none)}; from t_break on the readings are NaN (the
+    unbroken crest is no longer the water's), and wall_max is the highest before it."""
+    bed = np.asarray(bed, dtype=float)
+    x_wall = float(bed[-1, 0])
+    n = int(round((x_wall - x_in) / dx)) + 1
+    x = np.linspace(x_in, x_wall, n)
+    b = np.interp(x, bed[:, 0], bed[:, 1]) - level
+    if b.max() >= 0.0:
+        raise ValueError(f"the bed rises to the still-water level at x = {x[np.argmax(b >= 0)]:g} m: the "
+                         "Serre-Green-Naghdi reference needs water all the way to the end wall")
+    s = Solver(x=x, b=b, h=-b, v=np.zeros_like(x), g=g, t=float(t_in[0]), t_in=t_in, eta_in=eta_in)
+    out = {"t": [], "wall": [], **{k: [] for k in gauges}}
+    wall_max, t_break = -np.inf, math.nan
+    for t in t_out:
+        while math.isnan(t_break) and s.t < t - 1e-12:
+            ok = s.advance(min(t, s.t + 0.005), cfl, until=lambda sv: sv.crest()[2] > MCCOWAN)
+            if not ok:
+                t_break = s.t
+                break
+            wall_max = max(wall_max, float(s.eta[-1]))
+        out["t"].append(float(t))
+        live = math.isnan(t_break)
+        out["wall"].append(float(s.eta[-1]) if live else math.nan)
+        for k, xg in gauges.items():
+            out[k].append(float(np.interp(xg, x, s.eta)) if live else math.nan)
+    res = {k: np.array(v) for k, v in out.items()}
+    res["wall_max"], res["t_break"] = (wall_max if np.isfinite(wall_max) else math.nan), t_break
+    return res

@@ -388,3 +388,39 @@ def test_sgn_keeps_still_water_still_over_a_beach():
     assert_bounds("solitary-beach/sgn[lake at rest]",
                   {"lake_at_rest_max_speed": float(np.abs(s.v).max()),
                    "lake_at_rest_depth_change": float(np.abs(s.h + b).max())})
+
+
+def test_sgn_inflow_sends_a_solitary_record_downstream():
+    """The dispersive reference driven by a surface record (reference/sgn.composite_beach_from_record): the
+    record of its own soliton, A/d = 0.1 over d = 0.2 m, sent in at x = 0 reaches a gauge 4 m on with the
+    soliton's height and at its speed sqrt(g (d + A)) (bounds: thresholds.toml, composite-beach/sgn[inflow])."""
+    from conftest import assert_bounds
+    from reference import sgn
+
+    d, A, g = 0.2, 0.02, 9.81
+    c, k = math.sqrt(g * (d + A)), math.sqrt(3 * A / (4 * d * d * (d + A)))
+    t = np.arange(0.0, 8.0, 0.02)
+    eta = A / np.cosh(k * c * (t - 2.0)) ** 2
+    t_out = np.arange(0.02, 5.5, 0.005)
+    r = sgn.composite_beach_from_record(np.array([[0.0, 0.0], [10.0, 0.0]]), d, 0.0, t, eta, t_out, {"g": 4.0},
+                                        dx=0.02, cfl=0.5)
+    i = int(np.nanargmax(r["g"]))
+    y0, y1, y2 = r["g"][i - 1:i + 2]
+    off = 0.5 * (y0 - y2) / (y0 - 2.0 * y1 + y2)   # the parabola through the three highest samples
+    peak, t_peak = y1 - 0.25 * (y0 - y2) * off, t_out[i] + off * 0.005
+    assert math.isnan(r["t_break"])
+    assert_bounds("composite-beach/sgn[inflow]", {"peak_rel_error": abs(peak / A - 1.0),
+                                                  "arrival_error_s": abs(t_peak - (2.0 + 4.0 / c))})
+
+
+@pytest.mark.parametrize("case", ["A", "B"])
+def test_sgn_reproduces_the_lab_shoaling_of_bp5(case):
+    """BP5 in the dispersive reference from the lab's G4 (cases.composite_beach.sgn_comparison, sgn_dx =
+    0.01 m): its crests at G5..G10 against the lab's, and for case A (no breaking) its wall run-up; case B
+    passes McCowan's limit after G9 (bounds: thresholds.toml, composite-beach/sgn[case A|B])."""
+    from conftest import assert_bounds
+    from cases import composite_beach as cb
+
+    m, df = cb.sgn_comparison(cb.Config(case=case), 290.0)
+    assert list(df.columns) == ["t", "G5", "G6", "G7", "G8", "G9", "G10", "wall"]
+    assert_bounds(f"composite-beach/sgn[case {case}]", m)
