@@ -111,7 +111,12 @@ the lab's runs near each H/d (:func:`lab_runup`), d = 15 cm, dx = 10 / 7.5 mm: H
 0.563 / 0.566.  H/d = 0.1 runs up too far: 0.329 / 0.332 / 0.314
 / 0.312 at 10 / 7.5 / 5 / 3.75 mm (lab 0.284; +16 / +17 / +10.5 / +9.96 %), settling about 10 % high as the wave
 (1.5 / 2 / 3 / 4 spacings high) is resolved: the thin tongue's bed shear is spread over at least a kernel's
-depth (the likely cause, not measured); H/d = 0.05 at 5 mm (1.5 spacings
+depth (the likely cause, not measured).  Not the wave it brings: against the dispersive reference up to its
+breaking point (:func:`sgn_comparison`, McCowan's limit at t/T = 25.6, x/d = 3.35; 2026-12-21 session 14, to
+t/T = 27) SPH's crest is 0.41 / 0.30 / 0.31 d ahead on the way in (mean over t/T = 9-17, set on the flat) and
+0.89 / 0.38 / 0.32 d at t/T = 25 at dx = 10 / 7.5 / 5 mm, its height 0.90 / 0.92 / 0.96 of the model's, the
+profiles 0.015 / 0.011 / 0.008 d apart (10155 / 16710 / 34580 particles, 137 / 280 / 663 s): at 5 mm the
+wave reaches the break point as the model's, a little lower, so the excess forms after breaking; H/d = 0.05 at 5 mm (1.5 spacings
 high) 0.2145 (lab 0.195, +10 %).  The flume is Froude-similar: at
 d = 30 cm and dx = 2 cm (the same d/dx) R/d reads the 15 cm runs' to 7 digits (0.4391 at H/d = 0.2, 0.5500
 at 0.3; tests/test_flume.py).  On a 1:10 beach (no lab record) R/d 0.780 / 0.813 at 10 / 7.5 mm against
