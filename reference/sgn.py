@@ -11,15 +11,17 @@ which has no dispersion and turns BP4's wave into a bore early.
 (h the depth, v the depth-averaged velocity, b the bed; the fully nonlinear, weakly dispersive equations
 of Green & Naghdi 1976 in the mild-slope form, the b_xx terms dropped: exact on a plane beach away from its
 toe; as DispersiveShallowWater.jl documents them).  Second-order central differences on a uniform grid,
-a vertical wall (v = 0) at each end, v_t from one tridiagonal solve per stage, classical Runge-Kutta 4 at
-``cfl`` dx / max(|v| + sqrt(g h)).
+a vertical wall (v = 0) at each end or a measured surface record driving the first node
+(:func:`composite_beach_from_record`, BP5 from its incident gauge), v_t from one tridiagonal solve per
+stage, classical Runge-Kutta 4 at ``cfl`` dx / max(|v| + sqrt(g h)).
 
 What it leaves out, and so where it holds: no wet/dry front (the grid ends at a wall in water ``x_wall``
 deep before the shoreline) and no breaking: past McCowan's limit, the crest eta over the local still depth
 above 0.78, the unbroken crest grows without bound (BP4's H/d = 0.3 reaches it at t/T = 13.8, x/d = 9.1),
 so :func:`plane_beach_solitary` reports ``t_break`` and its profiles are a reference before it.
 Checked in tests/test_reference.py on the exact soliton h = d + A sech^2(k (x - c t)),
-k = sqrt(3 A / (4 d^2 (d + A))), c = sqrt(g (d + A)) (bounds in reports/thresholds.toml).
+k = sqrt(3 A / (4 d^2 (d + A))), c = sqrt(g (d + A)), second order, on a lake at rest, on that soliton sent
+in as a record, and against BP5's lab gauges (bounds in reports/thresholds.toml).  About 10 s a run.
 """
 from __future__ import annotations
 
