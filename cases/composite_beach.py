@@ -3,7 +3,8 @@ of cases/_flume.py, or a user's own site and wave.
 
 Geometry: the lab's bed (reference/data/nthmp/bp5_geometry.csv: flat, then 1:53, 1:150, 1:13 to the wall at
 x = 23.23 m, still water z = 0.218 m) unless ``bathymetry`` (CSV x,z [m]; last x = the end wall) and
-``water_level`` are given.  Wave: the paddle trajectory of the lab's case A (H/d = 0.039) or B (0.264), or
+``water_level`` are given.  The end wall stands ``wall_height`` above the still water (default the larger of 3
+depths at the wave maker and WALL_WAVES = 12 wave heights: BP5 B's jet climbs 8 of them).  Wave: the paddle trajectory of the lab's case A (H/d = 0.039) or B (0.264), or
 the user's ``paddle`` file (CSV t,x: the face's absolute position on the file's clock) for ``case=custom``.
 The run starts at the file's first row (or sooner, the paddle at rest at its first x, where it moves within
 STILL_TIME = 1 s of that row: the gauges are zeroed on the still water before it moves, below) and ends at
@@ -232,6 +233,9 @@ BACK_GAUGE = "G5"
 # 0.5 s after G10's crest, 0.43 m before the wall.  Until 2026-12-20 it was 2.5 s after the paddle's first move
 # plus the travel time: case A's slow paddle (peak speed 3.5 s after its first move, B's 2.15 s) then ended
 # at 279.1 s, before the lab's crest reached G10 (280.2 s), and its run-up was not compared
+WALL_WAVES = 12.0   # default end-wall height over the wave's height: BP5 B's jet climbs 8.1 H (0.457 m from
+#                     G4's 0.056 m crest); 3 depths alone left the wall 0.35 m high in a run driven from the lab's
+#                     G9 (0.116 m deep), under the lab's jet: at dx = 3.5 and 2.5 mm it went over (2026-12-21)
 WALL_RUNUP_TIME = 1.5
 # SPH's still water settles in its first 0.5 s: the lattice packs down and the surface sinks 0.15-0.25 dx
 # (2026-12-20 session 9: -0.17 / -0.16 / -0.18 / -0.19 dx over G6..G10 at dx = 0.03 / 0.02 / 0.01 / 0.0075, case B
@@ -292,6 +296,9 @@ class Config(fl.FlumeNumerics):
     stop: str = param("reflection", choices=("reflection", "wall"),
                       help="with t_end = 0: stop after the reflection passes back the first gauge, or "
                            "2.5 s after the long-wave arrival at the wall (the run-up)")
+    wall_height: float = param(0.0, nonnegative=True,
+                               help="end wall's top above the still water [m] (0 = the larger of 3 x the depth "
+                                    "at the wave maker and WALL_WAVES x the wave's height)")
 
     def check(self):
         setup(self)
@@ -507,7 +514,8 @@ def setup(cfg: Config) -> Setup:
         beach = (beach[0], crest[0])   # the run-up on the wall's seaward face, up to its crest
     spec = fl.FlumeSpec(bed=bed, level=level, x_paddle=x_paddle, wave=wave, gauges=gauges, wall_x=x_wall,
                         beach=beach, crest=crest, speed=math.sqrt(cfg.g * depth) * (1.0 + H_over_d),
-                        t_clock=float(t[0]))
+                        t_clock=float(t[0]),
+                        wall_height=cfg.wall_height or max(3.0 * depth, WALL_WAVES * H_over_d * depth))
     L = x_wall - x_paddle
     check_memory(L * depth * 2.0 / cfg.dx**2, 2)
     return Setup(spec, t_end, lab_geom and not cfg.gauges, H_over_d, depth, t_move, tuple(warnings))
@@ -716,6 +724,9 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         print(f"{NAME}: warning: {line}", file=sys.stderr)
     res = fl.run_flume(spec, cfg, st.t_end, cfg.output_every or 0.05, out_dir, vtk, progress, desc=NAME,
                        runup_key="wall")
+    if res.outcome.status != "ok" and "left the domain" in (res.outcome.reason or ""):
+        print(f"{NAME}: a particle left the flume: if it went over the end wall (its top {spec.wall_height:.3g} m "
+              f"above the still water), --set wall_height=... raises it", file=sys.stderr)
     h = res.history
     names = list(spec.gauges)
     rest = zero_gauges(h, names + ["wall", "wall_top"], st.t_move, subtract=cfg.gauge_zero == "still")
