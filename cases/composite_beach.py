@@ -196,6 +196,14 @@ lower bound (below):
     at 1.5 cm) and the shallow-water model (0.087 m) stay far under it.  A jet's height varies from run to run
     at one spacing: dx = 0.01 reads 0.258 m from 1.3 s of still water and 0.296 m from 4.35 s, dx = 0.0075
     0.304 m and 0.370 m;
+  * driven from the lab's own G9 record instead (a 0.9 m flume, 2026-12-21 session 14: --set case=custom
+    --set wave_maker=record --set record=<the lab's case-B G9 column as t,eta> --set record_x=22.33 --set
+    stop=wall --set c_factor=15 --set gauges=22.8; 4266 / 9274 / 16263 particles, 43592 / 62448 / 87752
+    steps, 430 / 1269 / 2472 s at dx = 5 / 3.5 / 2.5 mm): wall run-up 0.284 / 0.362 / 0.358 m, the highest
+    fluid at the face 0.342 / 0.421 / 0.515 m, against 0.519 m at 5 mm from G4.  The sheet levels off 22 %
+    under the lab's 0.457 m, but this does not isolate the jet: the piston sends the record by Goring's
+    long-wave relation, and at G9 the wave is 0.69 of the depth, so it is not the lab's wave.  The first two
+    finer runs went over the end wall, then 3 depths (0.35 m) above the still water, hence ``wall_height``;
   * the speed of sound does not set it at 1 cm and 7.5 mm: c_factor = 13 against 10 (session 10, 1 thread,
     the same code) reads 0.2565 / 0.2584 m at dx = 0.01 (53974 / 41854 steps, 1224 / 1127 s) and 0.301 /
     0.304 m at 0.0075 (72006 / 55911 steps, 3020 / 2299 s), the peaks 0.067 / 0.068 and 0.053 / 0.062;
