@@ -561,6 +561,24 @@ def test_solitary_velocity_carries_the_wave_mass_flux():
     assert long_wave_velocity(H, d, g) / u[-1] == pytest.approx(math.sqrt(1.0 + H / d), rel=1e-12)
 
 
+def test_crest_reader_on_a_noisy_crest():
+    """solitary_beach.crest_x, the crest of crests.csv and crest_lead_sgn_over_d: on BP4's H/d = 0.3 wave
+    sampled every 0.1 d, as the case's profiles are, with particle-like noise (sigma 0.005 d, 50 seeded
+    draws) the centroid of the top finds the crest where the highest sample strays (bound: thresholds.toml,
+    solitary-beach/crest reader)."""
+    rng = np.random.default_rng(1)
+    x = np.round(np.arange(0.0, 20.0, 0.1), 6)
+    worst = worst_argmax = 0.0
+    for _ in range(50):
+        xc = rng.uniform(3.0, 15.0)
+        eta = 0.3 / np.cosh(math.sqrt(0.75 * 0.3) * (x - xc)) ** 2 + rng.normal(0.0, 0.005, x.size)
+        worst = max(worst, abs(sb.crest_x(x, eta, 1.0) - xc))
+        worst_argmax = max(worst_argmax, abs(float(x[np.argmax(eta)]) - xc))
+    assert worst < worst_argmax
+    assert math.isnan(sb.crest_x(x, np.exp(x / 5.0), 1.0))   # highest at the profile's end: still beyond it
+    assert_bounds("solitary-beach/crest reader", {"crest_error_over_d": worst})
+
+
 def test_scene_preview_without_running():
     for mod in (sb, cb, tb):
         pv = mod.scene_preview(mod.Config())
