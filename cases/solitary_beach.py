@@ -294,6 +294,19 @@ def lab_runup(cfg: Config) -> tuple[float, float]:
     return LAB_RUNUP.get(round(cfg.H_over_d, 4), near[0]), near[2]
 
 
+def profile_at(t: float, t_lab: np.ndarray, prof: np.ndarray) -> np.ndarray:
+    """The surface along the profile grid at time ``t`` (t/T) from the run's outputs ``prof`` (one row per
+    output time ``t_lab``, one column per grid x): linear between outputs, held beyond them (np.interp's
+    rule, every column at once)."""
+    if len(t_lab) < 2 or t <= t_lab[0]:
+        return prof[0].copy()
+    if t >= t_lab[-1]:
+        return prof[-1].copy()
+    k = int(np.searchsorted(t_lab, t, side="right")) - 1
+    w = (t - t_lab[k]) / (t_lab[k + 1] - t_lab[k])
+    return (1.0 - w) * prof[k] + w * prof[k + 1]
+
+
 def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> CaseResult:
     spec, t_lab0 = spec_of(cfg)
     d, T, H = cfg.depth, cfg.T, cfg.H
@@ -317,7 +330,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     rows = []
     for tt in times:
         if t_lab[0] <= tt <= t_lab[-1]:
-            eta = np.array([np.interp(tt, t_lab, prof[:, k]) for k in range(prof.shape[1])])
+            eta = profile_at(tt, t_lab, prof)
             rows.append(pd.DataFrame({"t_over_T": tt, "x_over_d": x_grid, "eta_over_d": eta}))
     profiles = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=["t_over_T", "x_over_d",
                                                                                         "eta_over_d"])
@@ -345,7 +358,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         errs = []
         for tt, g in lab.groupby("t_over_T"):
             if t_lab[0] <= tt <= t_lab[-1]:
-                eta = np.array([np.interp(tt, t_lab, prof[:, k]) for k in range(prof.shape[1])])
+                eta = profile_at(tt, t_lab, prof)
                 errs.append(np.abs(np.interp(g.x_over_d, x_grid, eta) - g.eta_over_d))
         if errs:
             e = float(np.mean(np.concatenate(errs)))
@@ -412,7 +425,7 @@ def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) 
     for t in wanted:
         e = at(t)
         rows.append(pd.DataFrame({"t_over_T": t, "x_over_d": x_grid, "eta_over_d": e}))
-        sph = np.array([np.interp(t, t_lab, prof[:, k]) for k in range(prof.shape[1])])
+        sph = profile_at(t, t_lab, prof)
         keep = x_grid >= 0.0
         errs.append(np.abs(sph[keep] - e[keep]))
     if cfg.H_over_d > LAW_MAX_H_OVER_D and cfg.bed_friction == 0:
@@ -501,7 +514,7 @@ def sgn_comparison(cfg: Config, t_lab, x_grid, prof, lab) -> tuple[pd.DataFrame,
     keep = (x_grid >= SGN_WALL) & (x_grid <= 20.0)
     rows, errs, lead, crests = [], [], math.nan, []
     for t in t_whole:   # both crests every whole T (the SGN one while its run holds)
-        sph = np.array([np.interp(t, t_lab, prof[:, k]) for k in range(prof.shape[1])])
+        sph = profile_at(t, t_lab, prof)
         xs = crest_x(x_grid, sph, SGN_WALL)
         es = float(np.interp(xs, x_grid, sph)) if math.isfinite(xs) else math.nan
         xg = eg = math.nan

@@ -31,6 +31,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solve_banded
 
+from reference.nswe import plane_beach_bed   # BP4's bed, the one frame both references run BP4 in
+
 MCCOWAN = 0.78   # crest height over still depth at which a solitary wave breaks (McCowan 1894)
 
 
@@ -68,6 +70,9 @@ class Solver:
         self.x, self.b = np.asarray(self.x, dtype=float), np.asarray(self.b, dtype=float)
         self.h, self.v = np.array(self.h, dtype=float), np.array(self.v, dtype=float)
         self.bx = _ddx(self.b, self.dx)
+        n = self.x.size
+        self._inner = np.arange(1, n - 1)
+        self._ab = np.zeros((3, n))   # the tridiagonal operator's bands, refilled each stage (ends: identity)
         self.t_in, self.eta_in = np.asarray(self.t_in, dtype=float), np.asarray(self.eta_in, dtype=float)
         if self.t_in.size:
             self.h0_in = float(-self.b[0])
@@ -98,16 +103,14 @@ class Solver:
         """(h_t, v_t) at time t (which only an inflow record reads)."""
         dx, g, bx = self.dx, self.g, self.bx
         vx = _ddx(v, dx)
-        p = h**3 * (vx * vx - v * _d2x(v, dx)) / 3.0 + 0.5 * h * h * v * _ddx(bx * v, dx)
+        h3 = h**3
+        p = h3 * (vx * vx - v * _d2x(v, dx)) / 3.0 + 0.5 * h * h * v * _ddx(bx * v, dx)
         f = -(g * h * _ddx(h + self.b, dx) + 0.5 * h * _ddx(v * v, dx) + _ddx(p, dx) + 1.5 * p * bx / h)
         # the operator on v_t, row i, q = h^2 bx:
         #   h w - 1/3 (h^3 w_x)_x + 1/2 (q w)_x - 1/2 q w_x + 3/4 h bx^2 w
-        h3 = h**3
         h3f = 0.5 * (h3[1:] + h3[:-1])            # at the faces i + 1/2
         q = h * h * bx
-        n = h.size
-        ab = np.zeros((3, n))                      # solve_banded's layout: upper, diagonal, lower
-        i = np.arange(1, n - 1)
+        ab, i = self._ab, self._inner              # solve_banded's layout: upper, diagonal, lower
         ab[1, i] = h[i] + (h3f[i] + h3f[i - 1]) / (3.0 * dx * dx) + 0.75 * h[i] * bx[i] ** 2
         ab[0, i + 1] = -h3f[i] / (3.0 * dx * dx) + (q[i + 1] - q[i]) / (4.0 * dx)
         ab[2, i - 1] = -h3f[i - 1] / (3.0 * dx * dx) - (q[i - 1] - q[i]) / (4.0 * dx)
@@ -163,11 +166,6 @@ def soliton(x, x0: float, A: float, depth: float = 1.0, g: float = 1.0, t: float
     k = math.sqrt(3.0 * A / (4.0 * depth**2 * (depth + A)))
     h = depth + A / np.cosh(k * (np.asarray(x, dtype=float) - x0 - direction * c * t)) ** 2
     return h, direction * c * (1.0 - depth / h)
-
-
-def plane_beach_bed(x, cot_beta: float):
-    """BP4's bed in d = 1, x from the initial shoreline, positive offshore (as reference/nswe.py)."""
-    return np.where(x < cot_beta, -x / cot_beta, -1.0)
 
 
 @dataclass

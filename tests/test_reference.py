@@ -380,9 +380,10 @@ def test_sgn_keeps_still_water_still_over_a_beach():
     g h (h + b)_x, zero on a level surface; bound: thresholds.toml, solitary-beach/sgn[lake at rest])."""
     from conftest import assert_bounds
     from reference import sgn
+    from reference.nswe import plane_beach_bed
 
     x = np.arange(1.0, 30.0 + 1e-9, 0.05)
-    b = sgn.plane_beach_bed(x, 19.85)
+    b = plane_beach_bed(x, 19.85)
     s = sgn.Solver(x=x, b=b, h=-b, v=np.zeros_like(x))
     assert s.advance(10.0)
     assert_bounds("solitary-beach/sgn[lake at rest]",
