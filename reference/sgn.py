@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solve_banded
 
-from reference.nswe import plane_beach_bed   # BP4's bed, the one frame both references run BP4 in
+from reference.nswe import plane_beach_bed  # BP4's bed, the one frame both references run BP4 in
 
 MCCOWAN = 0.78   # crest height over still depth at which a solitary wave breaks (McCowan 1894)
 
