@@ -283,10 +283,12 @@ class Config(fl.FlumeNumerics):
     gauge_zero: str = param("still", choices=("still", "nominal"),
                             help="still: gauges and wall zeroed on their settled still water before the wave "
                                  "maker moves, as a lab's are; nominal: above the nominal still-water level")
-    nswe_dx: float = param(0.005, nonnegative=True,
+    # both references: at most 5 cm (a quarter of the lab's depth); at 0.5 m the dispersive one read case B's
+    # crests 48 % off instead of 5 % (2026-12-21 session 14), a coarse grid gives a wrong reference silently
+    nswe_dx: float = param(0.005, nonnegative=True, max=0.05,
                            help="cell size [m] of the shallow-water reference run from the lab's incident gauge "
                                 "(cases A and B on the lab's beach; 0 = off)")
-    sgn_dx: float = param(0.01, nonnegative=True,
+    sgn_dx: float = param(0.01, nonnegative=True, max=0.05,
                           help="grid spacing [m] of the dispersive Serre-Green-Naghdi reference run from the lab's "
                                "incident gauge, up to breaking (cases A and B on the lab's beach; 0 = off)")
     wave_maker: str = param("paddle", choices=("paddle", "record"),
