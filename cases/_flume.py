@@ -134,9 +134,10 @@ class FlumeNumerics(StepConfig):
 
 
 # ---------------------------------------------------------------------------- input files
-def _data_rows(path: str, param_name: str, columns: tuple) -> tuple[np.ndarray, list]:
-    """(values (n, len(columns)), file line number of each row) of a CSV with a header row of
-    names (comment lines '#' skipped); a bad file is refused naming the parameter and the line."""
+def _data_rows(path: str, param_name: str, columns: tuple, optional: tuple = ()) -> tuple[np.ndarray, list]:
+    """(values (n, len(columns) + k), file line number of each row) of a CSV with a header row of
+    names (comment lines '#' skipped): the ``columns``, then the k of the ``optional`` columns the header
+    names, in that order; a bad file is refused naming the parameter and the line."""
     try:
         with open(path) as fh:
             lines = fh.readlines()
@@ -157,13 +158,14 @@ def _data_rows(path: str, param_name: str, columns: tuple) -> tuple[np.ndarray, 
             if missing:
                 raise ConfigError(f"parameter '{param_name}': {path} line {k}: header {s!r} lacks column(s) "
                                   f"{', '.join(missing)} (needs {','.join(columns)})")
-            idx = [header.index(c) for c in columns]
+            idx = [header.index(c) for c in columns] + [header.index(c) for c in optional if c in header]
             continue
         try:
             row = [float(cells[i]) for i in idx]
         except (ValueError, IndexError):
-            raise ConfigError(f"parameter '{param_name}': {path} line {k}: {s!r} is not {len(columns)} "
-                              f"numbers ({','.join(columns)})") from None
+            names = [header[i] for i in idx]
+            raise ConfigError(f"parameter '{param_name}': {path} line {k}: {s!r} is not {len(names)} "
+                              f"numbers ({','.join(names)})") from None
         if not all(math.isfinite(v) for v in row):
             raise ConfigError(f"parameter '{param_name}': {path} line {k}: {s!r} has NaN or infinity")
         vals.append(row)
@@ -195,11 +197,12 @@ def read_paddle(path: str) -> tuple[np.ndarray, np.ndarray, list]:
     return tx[:, 0], tx[:, 1], where
 
 
-def read_record(path: str, depth: float, param_name: str = "record") -> tuple[np.ndarray, np.ndarray, list]:
-    """(t [s], eta [m], file lines) of a free-surface record CSV with columns t, eta (elevation above still
-    water), t strictly increasing, for a piston in water ``depth`` deep: every eta above -depth, the highest
-    crest H with 0 < H/depth <= 0.8 (the range of solitary-beach's H/d)."""
-    te, where = _data_rows(path, param_name, ("t", "eta"))
+def read_record(path: str, depth: float, param_name: str = "record", g: float = 9.81):
+    """(t [s], eta [m], file lines, u [m/s] or None) of a free-surface record CSV with columns t, eta
+    (elevation above still water) and, optionally, u (the depth-averaged velocity there, as an offshore
+    model writes it), t strictly increasing, for a piston in water ``depth`` deep: every eta above -depth,
+    the highest crest H with 0 < H/depth <= 0.8 (the range of solitary-beach's H/d)."""
+    te, where = _data_rows(path, param_name, ("t", "eta"), optional=("u",))
     _increasing(te[:, 0], where, param_name, path, "t")
     eta = te[:, 1]
     k = int(np.argmin(eta))
@@ -210,7 +213,15 @@ def read_record(path: str, depth: float, param_name: str = "record") -> tuple[np
     if not 0.0 < eta[k] <= 0.8 * depth:
         raise ConfigError(f"parameter '{param_name}': {path} line {where[k]}: the highest crest, eta = {eta[k]:g} m, "
                           f"makes H/d = {eta[k] / depth:g} (still water {depth:g} m deep); H/d must lie in (0, 0.8]")
-    return te[:, 0], eta, where
+    u = te[:, 2] if te.shape[1] > 2 else None
+    if u is not None:
+        c = math.sqrt(g * (depth + eta[k]))
+        k = int(np.argmax(np.abs(u)))
+        if abs(u[k]) >= c:
+            raise ConfigError(f"parameter '{param_name}': {path} line {where[k]}: u = {u[k]:g} m/s is not below "
+                              f"the long-wave speed there ({c:.3g} m/s): not a depth-averaged velocity of this "
+                              "water")
+    return te[:, 0], eta, where, u
 
 
 RECORD_LEAD = 1.0   # [s] of still water a record's run keeps before its wave (the lab paddle files' 1.1 s)
@@ -330,16 +341,25 @@ class RecordPiston(TrajectoryPaddle):
     After ``t_cut`` (None: the record's end) the record reads still water: a record measured in a flume
     holds, later, the reflection from the far end, which the piston would send in again.
 
-    Integrated by RK4 at a quarter of the record's finest spacing (eta linear between rows, zero before the
-    first row and after ``t_cut``); the positions then pass to :class:`TrajectoryPaddle`, whose spline
+    With a velocity record ``u`` (the depth-averaged velocity at the record's point, as a dispersive or
+    shallow-water model computes it: SPH nested in it), the face moves at dX/dt = u(tau) instead: the
+    model's mass flux, where the permanent-form relation misses a wave that is still steepening (BP5 B's at
+    G9 is 0.69 of the depth).
+
+    Integrated by RK4 at a quarter of the record's finest spacing (eta and u linear between rows, zero
+    before the first row and after ``t_cut``); the positions then pass to :class:`TrajectoryPaddle`, whose spline
     gives the face's velocity and acceleration.  Times from the record's first row, positions from the rest
     face, as TrajectoryPaddle's."""
 
-    def __init__(self, t: np.ndarray, eta: np.ndarray, x_rest: float, depth: float, g: float, t_cut=None):
+    def __init__(self, t: np.ndarray, eta: np.ndarray, x_rest: float, depth: float, g: float, t_cut=None,
+                 u=None):
         t = np.asarray(t, dtype=float)
         e = np.asarray(eta, dtype=float).copy()
+        w = None if u is None else np.asarray(u, dtype=float).copy()
         if t_cut is not None:
             e[t > t_cut] = 0.0
+            if w is not None:
+                w[t > t_cut] = 0.0
         self.H, self.depth = float(np.max(e)), depth
         self.c = math.sqrt(g * (depth + self.H))
         step = 0.25 * float(np.min(np.diff(t)))
@@ -349,6 +369,8 @@ class RecordPiston(TrajectoryPaddle):
         c, d = self.c, depth
 
         def rate(s, X):
+            if w is not None:
+                return float(np.interp(s - X / c, t, w, left=0.0, right=0.0))
             z = float(np.interp(s - X / c, t, e, left=0.0, right=0.0))
             return c * z / (d + z)
 

@@ -215,6 +215,7 @@ lower bound (below):
 """
 from __future__ import annotations
 
+import functools
 import math
 import sys
 from dataclasses import dataclass
@@ -296,7 +297,10 @@ class Config(fl.FlumeNumerics):
                                  "free-surface record (the lab's incident gauge G4 for A and B, as the NTHMP "
                                  "runs BP5)")
     record: str = param("", help="wave_maker=record: free-surface record CSV (columns t,eta: elevation above still "
-                                 "water [m] vs time [s]); empty = the lab's G4 record of case A or B")
+                                 "water [m] vs time [s]; optional u: depth-averaged velocity [m/s], which the "
+                                 "piston then follows); empty = the lab's G4 record of case A or B; sgn = the "
+                                 "dispersive reference's eta and u at record_x, run from the lab's G4 (SPH "
+                                 "nested in it)")
     record_x: str = param("", help="wave_maker=record: x [m] where the record was taken (the piston's rest face); "
                                    "empty = the lab's G4 of case A or B")
     record_until: float = param(0.0, nonnegative=True,
@@ -322,12 +326,14 @@ class Config(fl.FlumeNumerics):
         return cls(dx=0.04, h_factor=1.5, stop="wall")
 
     def lab_wave(self) -> bool:
-        """The lab's own wave (its paddle file, or its G4 record), which the lab's records measure."""
-        return self.case in ("A", "B") and not (self.record if self.wave_maker == "record" else self.paddle)
+        """The lab's own wave (its paddle file, its G4 record, or the dispersive reference carrying that
+        record), which the lab's records measure."""
+        own = self.record not in ("", "sgn") if self.wave_maker == "record" else self.paddle
+        return self.case in ("A", "B") and not own
 
     def record_source(self, depth_at) -> tuple:
-        """(t, eta, x_rest, label) of the record a wave_maker=record piston sends; ``depth_at(x)`` is the still
-        water's depth there."""
+        """(t, eta, x_rest, label, u or None) of the record a wave_maker=record piston sends; ``depth_at(x)``
+        is the still water's depth there."""
         if self.record_x:
             try:
                 x_rest = float(self.record_x)
@@ -340,14 +346,29 @@ class Config(fl.FlumeNumerics):
         else:
             raise ConfigError("parameter 'record_x' is required for case=custom with wave_maker=record (x [m] "
                               "where the record was taken)")
+        if self.record == "sgn":
+            if self.case not in ("A", "B") or self.bathymetry:
+                raise ConfigError("parameter 'record': sgn (the dispersive reference run from the lab's G4) needs "
+                                  "case A or B on the lab's beach")
+            if not self.record_x:
+                raise ConfigError("parameter 'record_x' is required with record=sgn (x [m] where SPH takes over "
+                                  "from the dispersive reference)")
+            depth_at(x_rest)
+            x4 = bp5_gauge_positions()[f"G4{self.case}"]
+            if not x4 < x_rest:
+                raise ConfigError(f"parameter 'record_x' ({x_rest:g} m) must lie past the lab's G4 ({x4:g} m), "
+                                  "where the dispersive reference starts")
+            t, eta, u = sgn_record(self, x_rest)
+            return t, eta, x_rest, f"the dispersive reference at x = {x_rest:g} m (from the lab's G4)", u
         if self.record:
-            t, eta, _ = fl.read_record(self.record, depth_at(x_rest))
-            return t, eta, x_rest, self.record
+            t, eta, _, u = fl.read_record(self.record, depth_at(x_rest), g=self.g)
+            return t, eta, x_rest, self.record, u
         if self.case == "custom":
             raise ConfigError("parameter 'record' is required for case=custom with wave_maker=record "
                               "(CSV with columns t,eta)")
         lab = load(f"bp5_gauges_{self.case}.csv")
-        return lab.t.to_numpy(dtype=float), lab.G4.to_numpy(dtype=float), x_rest, f"the lab's G4 ({self.case})"
+        return (lab.t.to_numpy(dtype=float), lab.G4.to_numpy(dtype=float), x_rest, f"the lab's G4 ({self.case})",
+                None)
 
     def paddle_file(self) -> str:
         if self.case == "custom":
@@ -355,6 +376,47 @@ class Config(fl.FlumeNumerics):
                 raise ConfigError("parameter 'paddle' is required for case=custom (CSV with columns t,x)")
             return self.paddle
         return self.paddle or _lab_file(f"bp5_paddle_{self.case}.csv")
+
+
+SGN_RECORD_DT = 0.01   # [s] between the rows of a record=sgn record (the lab's: 0.05)
+
+
+def sgn_record(cfg: Config, x_rest: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, eta, u) at ``x_rest`` in the dispersive reference (reference.sgn.composite_beach_from_record, at
+    cfg.sgn_dx, 0.01 m if 0) run from the lab's G4 record of case A or B, cut as :func:`_reference_comparison`
+    cuts it, every SGN_RECORD_DT on the lab's clock: the wave that SPH, nested, takes over at x_rest.
+
+    The reference runs on past its breaking point (``past_break``): at x_rest, offshore of it, the water
+    has not heard of the break until the disturbance comes back, after the wave has passed (case B:
+    McCowan's limit at 275.5 s near G9; the crest passes G8 at 274.35 s, and by 275.5 s G8 reads 0.005 m and
+    0.04 m/s).  The record reads still water after its first crest plus the long-wave travel time to the
+    wall (the unbroken reflection follows), and from where the unbroken solver fails."""
+    t, e, u = _sgn_record(cfg.case, cfg.water_level, cfg.g, cfg.sgn_dx or 0.01, x_rest)
+    return t.copy(), e.copy(), u.copy()
+
+
+@functools.lru_cache(maxsize=4)
+def _sgn_record(case: str, level: float, g: float, dx: float, x_rest: float):
+    """sgn_record's run, once per input (a run's setup is checked before it runs, and read again)."""
+    from reference.sgn import composite_beach_from_record
+
+    lab = load(f"bp5_gauges_{case}.csv")
+    bed = load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
+    x_in = bp5_gauge_positions()[f"G4{case}"]
+    t = lab.t.to_numpy(dtype=float)
+    eta = lab.G4.to_numpy(dtype=float).copy()
+    eta[t > record_cut(t, eta, bed, level, x_in, g)] = 0.0
+    t_out = np.arange(t[0], t[-1] + 1e-9, SGN_RECORD_DT)
+    r = composite_beach_from_record(bed, level, x_in, t, eta, t_out, {"x": x_rest}, dx=dx, g=g, cfl=0.5,
+                                    past_break=True)
+    e, u = r["x"], r["u"]["x"]
+    # still water once the incident wave has passed and before the end wall's reflection comes back (the
+    # unbroken model's reflected crest stands higher at G7..G9 than its incident one, so the record's
+    # highest crest, record_cut's, would keep it)
+    t_cut = fl.first_peak(t_out, e)[1] + travel_time(bed, level, x_rest, float(bed[-1, 0]), g)
+    bad = ~(np.isfinite(e) & np.isfinite(u)) | (t_out > t_cut)
+    e[bad], u[bad] = 0.0, 0.0
+    return t_out, e, u
 
 
 def piston_height(u: float, depth: float, g: float) -> float:
@@ -416,7 +478,7 @@ def setup(cfg: Config) -> Setup:
                                   f"{x_wall:g} m)")
             fl.check_water(bed, level, xr)
             return level - float(np.interp(xr, bed[:, 0], bed[:, 1]))
-        tr, eta, x_paddle, source = cfg.record_source(depth_at)
+        tr, eta, x_paddle, source, u_rec = cfg.record_source(depth_at)
         d_rec = depth_at(x_paddle)
         clip = fl.clipped_crest(tr, eta, fl.first_peak(tr, eta)[1])
         if clip:
@@ -433,13 +495,15 @@ def setup(cfg: Config) -> Setup:
             t_cut = record_cut(tr, eta, bed, level, x_paddle, cfg.g)
         k = fl.record_start(tr, eta)   # the still water before the wave is not computed
         tr, eta = tr[k:], eta[k:]
+        u_rec = None if u_rec is None else u_rec[k:]
         # STILL_TIME of still water before the wave's 5 % front (the piston's first move; a measured
         # record's still water may jitter it from its first row)
         t_front = float(tr[np.flatnonzero(np.abs(eta) >= 0.05 * np.max(np.abs(eta)))[0]])
         lag = STILL_TIME - (t_front - tr[0])
         if lag > 0:
             tr, eta = np.concatenate([[tr[0] - lag], tr]), np.concatenate([[0.0], eta])
-        wave = fl.RecordPiston(tr, eta, x_paddle, d_rec, cfg.g, t_cut)
+            u_rec = None if u_rec is None else np.concatenate([[0.0], u_rec])
+        wave = fl.RecordPiston(tr, eta, x_paddle, d_rec, cfg.g, t_cut, u=u_rec)
         t, x = wave.t_rows + wave.t0, wave.x_rows + wave.x0
     else:
         t, x, where = fl.read_paddle(cfg.paddle_file())
@@ -464,7 +528,7 @@ def setup(cfg: Config) -> Setup:
     elif lab_geom:
         # a record's piston stands at the lab's incident gauge, which it reproduces: the incident gauges go
         gauges = {k: v for k, v in bp5_gauge_positions().items()
-                  if cfg.wave_maker == "paddle" or not k.startswith("G4")}
+                  if cfg.wave_maker == "paddle" or (not k.startswith("G4") and v > x_paddle)}
     else:
         raise ConfigError("parameter 'gauges' is required with your own bathymetry (comma-separated x [m])")
     for name, xg in gauges.items():
@@ -602,7 +666,7 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
         # the incident crest of each record (fl.first_peak), not its maximum, which near the wall may be
         # the reflected crest in one record and the incident one in the other
         t_crest = fl.first_peak(lab.t, lab[name])[1]
-        if t0 <= t_crest <= t1:
+        if name in g.columns and t0 <= t_crest <= t1:   # a nested run has no gauges behind its piston
             p_lab, t_lab = fl.first_peak(ls.t, ls[name])
             p_sph, t_sph = fl.first_peak(ss.t_clock, ss[name])
             clip = fl.clipped_crest(ls.t, ls[name], t_lab)

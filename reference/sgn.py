@@ -236,16 +236,20 @@ def plane_beach_solitary(H_over_d: float, cot_beta: float, times, dx: float = 0.
 
 
 def composite_beach_from_record(bed: np.ndarray, level: float, x_in: float, t_in, eta_in, t_out, gauges: dict,
-                                dx: float = 0.01, g: float = 9.81, cfl: float = 0.25) -> dict:
+                                dx: float = 0.01, g: float = 9.81, cfl: float = 0.25,
+                                past_break: bool = False) -> dict:
     """A BP5-type run in these equations, as reference/nswe.composite_beach_from_record runs it: the
     measured surface record ``eta_in(t_in)`` at ``x_in`` drives the flume from there (the node follows the
     record with the simple wave's velocity) to the vertical wall at the bed polyline's last x, still water
     at ``level`` from t_in[0]; SI units.  The bed must stay under water to the wall (no wet/dry front).
 
-    Returns {"t": output times, gauge name: elevation above still water at each, "wall": the level at the
-    wall node, "wall_max": its highest, read every 5 ms, "t_break": the first time a crest stands over
-    McCowan's limit of the local still depth (NaN if none)}; from t_break on the readings are NaN (the
-    unbroken crest is no longer the water's), and wall_max is the highest before it."""
+    Returns {"t": output times, gauge name: elevation above still water at each, "u": {gauge name: the
+    depth-averaged velocity there}, "wall": the level at the wall node, "wall_max": its highest, read every
+    5 ms, "t_break": the first time a crest stands over McCowan's limit of the local still depth (NaN if
+    none)}; from t_break on the readings are NaN (the unbroken crest is no longer the water's), and wall_max
+    is the highest before it.  With ``past_break`` the run goes on unbroken after t_break until the solver
+    fails (readings NaN from then): offshore of the break the water has not yet heard of it (the
+    disturbance comes back at the long-wave speed), which a record taken there for a nested model needs."""
     bed = np.asarray(bed, dtype=float)
     x_wall = float(bed[-1, 0])
     n = int(round((x_wall - x_in) / dx)) + 1
@@ -256,19 +260,30 @@ def composite_beach_from_record(bed: np.ndarray, level: float, x_in: float, t_in
                          "Serre-Green-Naghdi reference needs water all the way to the end wall")
     s = Solver(x=x, b=b, h=-b, v=np.zeros_like(x), g=g, t=float(t_in[0]), t_in=t_in, eta_in=eta_in)
     out = {"t": [], "wall": [], **{k: [] for k in gauges}}
-    wall_max, t_break = -np.inf, math.nan
+    vel = {k: [] for k in gauges}
+    wall_max, t_break, failed = -np.inf, math.nan, False
+
+    def broken(sv: Solver) -> bool:
+        nonlocal t_break
+        if math.isnan(t_break) and sv.crest()[2] > MCCOWAN:
+            t_break = sv.t
+        return not past_break and not math.isnan(t_break)
+
     for t in t_out:
-        while math.isnan(t_break) and s.t < t - 1e-12:
-            ok = s.advance(min(t, s.t + 0.005), cfl, until=lambda sv: sv.crest()[2] > MCCOWAN)
-            if not ok:
-                t_break = s.t
-                break
-            wall_max = max(wall_max, float(s.eta[-1]))
+        while not failed and s.t < t - 1e-12:
+            failed = not s.advance(min(t, s.t + 0.005), cfl, until=broken)
+            if math.isnan(t_break):
+                if failed:       # a depth that stopped being positive and finite, before any break
+                    t_break = s.t
+                else:
+                    wall_max = max(wall_max, float(s.eta[-1]))
         out["t"].append(float(t))
-        live = math.isnan(t_break)
+        live = not failed if past_break else math.isnan(t_break)
         out["wall"].append(float(s.eta[-1]) if live else math.nan)
         for k, xg in gauges.items():
             out[k].append(float(np.interp(xg, x, s.eta)) if live else math.nan)
+            vel[k].append(float(np.interp(xg, x, s.v)) if live else math.nan)
     res = {k: np.array(v) for k, v in out.items()}
+    res["u"] = {k: np.array(v) for k, v in vel.items()}
     res["wall_max"], res["t_break"] = (wall_max if np.isfinite(wall_max) else math.nan), t_break
     return res

@@ -115,6 +115,20 @@ def test_bad_record_names_parameter_and_line(tmp_path, text, sets, match):
         validate(dataclasses.replace(cfg, **sets))
 
 
+@pytest.mark.parametrize("sets, match", [
+    ({"case": "custom", "record_x": "20.86"}, r"'record': sgn .* needs case A or B on the lab's beach"),
+    ({"record_x": ""}, r"'record_x' is required with record=sgn"),
+    ({"record_x": "10"}, r"'record_x' \(10 m\) must lie past the lab's G4 \(14.06 m\)"),
+    ({"record_x": "23.5"}, r"'record_x' \(23.5 m\) lies outside the bed"),
+])
+def test_bad_nested_record_is_refused(sets, match):
+    """record=sgn (SPH nested in the dispersive reference run from the lab's G4) is refused in one line before
+    any computing where that reference has no lab record to start from or record_x is not past it."""
+    cfg = cb.Config(case="B", wave_maker="record", record="sgn", record_x="20.86")
+    with pytest.raises(ConfigError, match=match):
+        validate(dataclasses.replace(cfg, **sets))
+
+
 def test_cli_refuses_bad_file_with_exit_2(tmp_path):
     bad = write(tmp_path, "b.csv", "x,z\n0,0\n10,0\n9,0.1\n")
     proc = subprocess.run([sys.executable, "-m", "sph", "run", "composite-beach", "--set", f"bathymetry={bad}",
@@ -182,6 +196,54 @@ def test_record_piston_sends_a_solitary_record_as_gorings_paddle():
     t_crest = p.t0 + 0.5 * p.stroke / c            # theta = 0: the crest at the face, half the stroke done
     assert p.position(t_crest) + p.x_start == pytest.approx(0.5 * p.stroke, rel=1e-6)
     assert 0.5 * p.stroke <= cut.position(t[-1] - t[0]) <= p.position(t_crest + 0.05) + p.x_start
+
+
+def test_record_piston_follows_a_velocity_record():
+    """Given the depth-averaged velocity u(t) at the record's point as well (record column u: an offshore
+    model's output, SPH nested in it), the face moves at u(t - X / c): for a solitary wave's own
+    u = c eta / (d + eta) it moves as the elevation-driven piston, and so as Goring's paddle (bounds
+    composite-beach/velocity-record-piston: the velocity record's own interpolation error at 20 Hz); for any
+    u its stroke is int u / (1 - u / c) dtau (the face meets the record's tau at the rate 1 - u / c); cut
+    after the crest, it stands still.  A file's u column is read, and a u at or above the long-wave speed
+    is refused naming its line."""
+    H, d, g, tc = 0.06, 0.2, 9.81, 106.0
+    p = GoringPiston(H, d, g)
+    k, c = wave_number(H, d), celerity(H, d, g)
+    t = np.arange(100.0, 112.0 + 1e-9, 0.05)
+    eta = H / np.cosh(k * c * (t - tc)) ** 2
+    by_eta, by_u = fl.RecordPiston(t, eta, 3.0, d, g), fl.RecordPiston(t, eta, 3.0, d, g, u=c * eta / (d + eta))
+    s = np.linspace(0.0, t[-1] - t[0], 1201)
+    X, Xe = np.array([by_u.position(v) for v in s]), np.array([by_eta.position(v) for v in s])
+    U, Ue = np.array([by_u.velocity(v) for v in s]), np.array([by_eta.velocity(v) for v in s])
+    assert_bounds("composite-beach/velocity-record-piston", {
+        "stroke_rel_error_goring": abs(by_u.position(t[-1] - t[0]) - p.stroke) / p.stroke,
+        "position_error_over_stroke": float(np.abs(X - Xe).max() / p.stroke),
+        "velocity_error_over_peak": float(np.abs(U - Ue).max() / Ue.max())}, "both")
+    # any velocity record: along the face, dtau = (1 - u / c) dt, so its stroke is int u / (1 - u / c) dtau
+    w = 2.0 * c * eta / (d + eta)
+    twice = fl.RecordPiston(t, eta, 3.0, d, g, u=w)
+    tf = np.linspace(t[0], t[-1], 40001)
+    wf = np.interp(tf, t, w)                  # the record as the piston reads it, linear between rows
+    assert twice.position(t[-1] - t[0]) == pytest.approx(np.trapezoid(wf / (1.0 - wf / c), tf), rel=1e-4)
+    cut = fl.RecordPiston(t, eta, 3.0, d, g, t_cut=tc, u=c * eta / (d + eta))
+    after = [cut.position(v) for v in np.linspace(tc - t[0] + 0.5, t[-1] - t[0], 50)]
+    assert max(after) - min(after) < 1e-6 * p.stroke
+
+
+def test_read_record_takes_an_optional_velocity_column(tmp_path):
+    f = tmp_path / "rec.csv"
+    f.write_text("# an offshore model's point\nt,eta,u\n0,0,0\n1,0.02,0.14\n2,0,0\n")
+    t, eta, where, u = fl.read_record(str(f), 0.2)
+    assert list(u) == [0.0, 0.14, 0.0] and list(eta) == [0.0, 0.02, 0.0] and where == [3, 4, 5]
+    plain = tmp_path / "plain.csv"
+    plain.write_text("t,eta\n0,0\n1,0.02\n")
+    assert fl.read_record(str(plain), 0.2)[3] is None
+    f.write_text("t,eta,u\n0,0,0\n1,0.02,1.5\n2,0,0\n")
+    with pytest.raises(ConfigError, match=r"rec.csv line 3: u = 1.5 m/s is not below the long-wave speed"):
+        fl.read_record(str(f), 0.2)
+    f.write_text("t,eta,u\n0,0,0\n1,0.02\n")
+    with pytest.raises(ConfigError, match=r"line 3: '1,0.02' is not 3 numbers \(t,eta,u\)"):
+        fl.read_record(str(f), 0.2)
 
 
 def test_record_run_starts_a_lead_before_the_wave_and_the_piston_moves_as_from_the_first_row():

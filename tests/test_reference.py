@@ -425,3 +425,41 @@ def test_sgn_reproduces_the_lab_shoaling_of_bp5(case):
     m, df = cb.sgn_comparison(cb.Config(case=case), 290.0)
     assert list(df.columns) == ["t", "G5", "G6", "G7", "G8", "G9", "G10", "wall"]
     assert_bounds(f"composite-beach/sgn[case {case}]", m)
+
+
+def test_sgn_record_for_a_nested_run_of_bp5():
+    """The record a nested SPH run takes over from the dispersive reference (cases.composite_beach.sgn_record,
+    record=sgn): run on past its breaking point (past_break), the reference reads at G8 exactly what it read
+    before the break; its depth-averaged velocity at the crest stands within a few per cent of the
+    permanent-form wave's c eta / (h + eta) (c = sqrt(g (h + H))), the relation the elevation-driven piston
+    uses, and below the shallow-water simple wave's 2 (sqrt(g (h + H)) - sqrt(g h)); the record is finite
+    and reads still water from its first crest plus the travel time to the wall (bounds: thresholds.toml,
+    composite-beach/sgn record)."""
+    from conftest import assert_bounds
+    from cases import composite_beach as cb
+    from reference.sgn import composite_beach_from_record
+
+    bed = cb.load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
+    lab = cb.load("bp5_gauges_B.csv")
+    t, eta = lab.t.to_numpy(dtype=float), lab.G4.to_numpy(dtype=float).copy()
+    x4, x8, h8 = cb.bp5_gauge_positions()["G4B"], 20.86, 0.126
+    eta[t > cb.record_cut(t, eta, bed, 0.218, x4, 9.81)] = 0.0
+    t_out = np.arange(t[0], 276.0, 0.01)
+    run = dict(dx=0.02, cfl=0.5)
+    on = composite_beach_from_record(bed, 0.218, x4, t, eta, t_out, {"G8": x8}, past_break=True, **run)
+    off = composite_beach_from_record(bed, 0.218, x4, t, eta, t_out, {"G8": x8}, **run)
+    assert on["t_break"] == off["t_break"] and 275.0 < off["t_break"] < 276.0
+    live = np.isfinite(off["G8"])
+    assert np.array_equal(on["G8"][live], off["G8"][live]) and np.array_equal(on["u"]["G8"][live], off["u"]["G8"][live])
+    assert np.isfinite(on["G8"]).all()                     # past the break it reads on
+    tr, er, ur = cb.sgn_record(cb.Config(case="B", sgn_dx=0.02), x8)
+    assert np.isfinite(er).all() and np.isfinite(ur).all()
+    k = int(np.argmax(er))
+    H, u = float(er[k]), float(ur[k])
+    c = math.sqrt(9.81 * (h8 + H))
+    assert u < 2.0 * (c - math.sqrt(9.81 * h8))
+    t_quiet = tr[k] + cb.travel_time(bed, 0.218, x8, float(bed[-1, 0]), 9.81)
+    assert np.all(er[tr > t_quiet + 1e-9] == 0.0) and np.all(ur[tr > t_quiet + 1e-9] == 0.0)
+    assert_bounds("composite-beach/sgn record", {
+        "crest_rel_error_lab_G8": abs(H - float(lab.G8.max())) / float(lab.G8.max()),
+        "crest_velocity_over_permanent_form": u / (c * H / (h8 + H)) - 1.0}, "both")
