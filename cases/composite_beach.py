@@ -16,7 +16,12 @@ Or (``wave_maker=record``) a piston sends a free-surface record: the lab's incid
 taken at ``record_x`` (a gauge, or an offshore model's output point: SPH nested in a regional model).  The
 piston's rest face stands at record_x and moves by Goring's relation with the record in place of the sech^2
 profile (cases/_flume.RecordPiston): for a solitary wave its stroke is Goring's within 3.4e-6 at the lab's
-20 Hz.  The record is cut to still water after ``record_until`` (0: its highest crest plus the long-wave
+20 Hz.  A record with a column u (the depth-averaged velocity there, as an offshore model writes it) moves
+the face at that velocity instead, and ``record=sgn`` takes eta and u at record_x from the dispersive
+reference (:func:`sgn_record`) run from the lab's G4 of case A or B: SPH nested in a Serre-Green-Naghdi
+model, which carries the wave over the 64 d of flat and the gentle slopes within 5 % of the lab's crests
+at a few seconds' cost, so that SPH computes only the last metres where the wave breaks and climbs the
+wall (lab gauges behind the piston are not written).  The record is cut to still water after ``record_until`` (0: its highest crest plus the long-wave
 travel time to the wall; later a measured record holds the wall's reflection); the run starts 1 s before the
 record first leaves still water (|eta| over 1 % of its largest; cases/_flume.record_start: the lab's G4
 reads 0 for 3-4 s, a quarter of a run) or at its first row, at least STILL_TIME before its 5 % front (a
@@ -411,9 +416,8 @@ def _sgn_record(case: str, level: float, g: float, dx: float, x_rest: float):
                                     past_break=True)
     e, u = r["x"], r["u"]["x"]
     # still water once the incident wave has passed and before the end wall's reflection comes back (the
-    # unbroken model's reflected crest stands higher at G7..G9 than its incident one, so the record's
-    # highest crest, record_cut's, would keep it)
-    t_cut = fl.first_peak(t_out, e)[1] + travel_time(bed, level, x_rest, float(bed[-1, 0]), g)
+    # unbroken model's reflected crest stands higher at G7..G9 than its incident one)
+    t_cut = record_cut(t_out, e, bed, level, x_rest, g)
     bad = ~(np.isfinite(e) & np.isfinite(u)) | (t_out > t_cut)
     e[bad], u[bad] = 0.0, 0.0
     return t_out, e, u
@@ -551,8 +555,8 @@ def setup(cfg: Config) -> Setup:
     t_move = t_front - float(t[0])
     if cfg.wave_maker == "record":
         H_over_d = wave.H / depth
-        # the crest leaves at the record's highest
-        t_crest = float(tr[np.argmax(eta)] - t[0])
+        # the crest leaves at the record's first (the incident wave's: record_cut)
+        t_crest = fl.first_peak(tr, eta)[1] - float(t[0])
     else:
         tt = np.linspace(0.0, wave.t_stop, 8 * len(t))
         u = np.abs([wave.velocity(s) for s in tt])
@@ -618,11 +622,15 @@ def overtopping(h: pd.DataFrame) -> pd.DataFrame:
 
 
 def record_cut(t: np.ndarray, eta: np.ndarray, bed: np.ndarray, level: float, x_in: float, g: float) -> float:
-    """The time after which a record taken at ``x_in`` is cut to still water: its highest crest plus the
-    long-wave travel time from x_in to the end wall (later it holds the wall's reflection, which a wave maker
-    there would send in again).  Shared by the SPH piston (wave_maker=record) and the shallow-water
-    reference's inflow (:func:`nswe_comparison`)."""
-    return float(t[np.argmax(eta)]) + travel_time(bed, level, x_in, float(bed[-1, 0]), g)
+    """The time after which a record taken at ``x_in`` is cut to still water: its first crest (the incident
+    wave's, cases/_flume.first_peak) plus the long-wave travel time from x_in to the end wall (later it holds
+    the wall's reflection, which a wave maker there would send in again).  Shared by the SPH piston
+    (wave_maker=record) and the references' inflow (:func:`nswe_comparison`, :func:`sgn_comparison`).
+
+    Until 2026-12-21 session 15 it took the record's highest crest, which near a wall can be the reflected
+    one: the lab's case-A G8 reads 0.0091 m at 277.6 s and, reflected, 0.0098 m at 282.1 s, so a piston
+    there sent both, and SPH's G9 read 0.023 m against the lab's 0.011 m.  At the lab's G4 the two agree."""
+    return fl.first_peak(t, eta)[1] + travel_time(bed, level, x_in, float(bed[-1, 0]), g)
 
 
 def shallow_gauges(spec: fl.FlumeSpec, dx: float) -> list[str]:
