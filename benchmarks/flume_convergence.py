@@ -109,7 +109,7 @@ def row_bp5(run_dir) -> dict:
     p = m["params"]
     if p.get("case", "B") != "B" or p.get("wave_maker") != "record" or p.get("bathymetry"):
         raise SystemExit(
-            f"{run_dir}: not case B driven from the lab's G4 (case={p.get('case')}, "
+            f"{run_dir}: not case B driven by a record (case={p.get('case')}, "
             f"wave_maker={p.get('wave_maker')})"
         )
     if p.get("gauge_zero") == "still":
@@ -123,8 +123,15 @@ def row_bp5(run_dir) -> dict:
         g = h.assign(t=h.t_clock)
     more, _ = cb.lab_comparison("B", g)
     runup = float(g.wall.max())
+    record = p.get("record", "")
+    if record == "sgn":       # SPH nested in the dispersive reference, from record_x to the wall
+        label = f"BP5 case B nested in SGN at x = {p['record_x']} m"
+    elif record:
+        label = f"BP5 case B from {Path(record).name} at x = {p['record_x']} m"
+    else:
+        label = BENCHMARKS["bp5"]
     return dict(
-        _common(m, BENCHMARKS["bp5"] + _friction("bp5", p)),
+        _common(m, label + _friction("bp5", p)),
         runup=runup,
         runup_unit="m",
         runup_reader="sheet" if "wall_top_max" in m else "top",

@@ -871,6 +871,19 @@ def test_composite_beach_from_the_lab_incident_gauge():
     assert_bounds(f"{cb.NAME}/stored-row", changes_from_stored(r.metrics, r.params))
 
 
+def test_composite_beach_nested_in_the_dispersive_reference():
+    """Case B with SPH nested in the dispersive reference (record=sgn): the reference carries the lab's G4
+    wave to the lab's G8 (record_x = 20.86 m), where a piston following its eta and u hands it to SPH, at
+    dx = 0.02 to the run-up: only the gauges past the piston are written, and G9, G10 and the wall are read
+    against the lab (bounds: thresholds.toml, composite-beach[record=sgn])."""
+    cfg = cb.Config(wave_maker="record", record="sgn", record_x="20.86", dx=0.02, c_factor=13.0, stop="wall")
+    r = cb.run(cfg, progress=False)
+    assert r.status == "ok", r.reason
+    assert list(r.series["gauges.csv"].columns) == ["t", "G9", "G10", "wall"]
+    assert math.isnan(r.metrics["gauge_peak_rel_error_G8"])
+    assert_bounds(f"{cb.NAME}[record=sgn]", r.metrics)
+
+
 # ---------------------------------------------------------------------------- default spacing (slow)
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue-14 profile target not met at the default dx = 0.01: "
