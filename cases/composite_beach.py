@@ -206,9 +206,22 @@ lower bound (below):
     stop=wall --set c_factor=15 --set gauges=22.8; 4266 / 9274 / 16263 particles, 43592 / 62448 / 87752
     steps, 430 / 1269 / 2472 s at dx = 5 / 3.5 / 2.5 mm): wall run-up 0.284 / 0.362 / 0.358 m, the highest
     fluid at the face 0.342 / 0.421 / 0.515 m, against 0.519 m at 5 mm from G4.  The sheet levels off 22 %
-    under the lab's 0.457 m, but this does not isolate the jet: the piston sends the record by Goring's
-    long-wave relation, and at G9 the wave is 0.69 of the depth, so it is not the lab's wave.  The first two
-    finer runs went over the end wall, then 3 depths (0.35 m) above the still water, hence ``wall_height``;
+    under the lab's 0.457 m.  (Session 14 doubted the piston, Goring's permanent-form relation at H/h =
+    0.69; the dispersive reference's own depth-averaged velocity at the crest stands within 1.5 % of that
+    relation at G9, +0.3 / +2.6 / +1.6 % at G6 / G7 / G8, where the shallow-water simple wave's relation reads
+    7-13 % over it: tests/test_reference.py::test_sgn_record_for_a_nested_run_of_bp5.)  The
+    first two finer runs went over the end wall, then 3 depths (0.35 m) above the still water, hence
+    ``wall_height``;
+  * nested in the dispersive reference at the lab's G8 (record=sgn, 2026-12-21 session 15: --set
+    wave_maker=record --set record=sgn --set record_x=20.86 --set stop=wall --set c_factor=13; the flume
+    2.37 m long; 1 thread): wall run-up (the sheet) 0.209 / 0.266 / 0.355 / 0.405 m at dx = 2 / 1 / 0.5 /
+    0.35 cm (1418 / 4227 / 13217 / 25133 particles, 12827 / 25752 / 51720 / 74151 steps, 30 / 119 / 872 /
+    2581 s), 11.4 % under the lab at 3.5 mm; the highest fluid at the face 0.489 / 0.598 m at 5 / 3.5 mm;
+    G9's first crest 16 / 11 / 1.1 / 3.6 % off the lab's, crest times within 0.19 / 0.09 / 0.14 / 0.14 s.
+    The lab's own G8 record (Goring's relation) at 5 mm: 0.371 m, the top 0.428 m, G9 within 0.8 %.  At 5
+    mm the nested run costs 872 s against the G4-driven run's 7236 s on 2 threads.  The sheet has not
+    converged (+0.05 m from 5 to 3.5 mm); between the sheet and the highest fluid lies the jet's tip,
+    which SPH at these spacings breaks into drops more than a kernel support apart;
   * the speed of sound does not set it at 1 cm and 7.5 mm: c_factor = 13 against 10 (session 10, 1 thread,
     the same code) reads 0.2565 / 0.2584 m at dx = 0.01 (53974 / 41854 steps, 1224 / 1127 s) and 0.301 /
     0.304 m at 0.0075 (72006 / 55911 steps, 3020 / 2299 s), the peaks 0.067 / 0.068 and 0.053 / 0.062;
