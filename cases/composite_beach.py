@@ -272,6 +272,7 @@ WALL_RUNUP_TIME = 1.5
 # starts that much sooner, the maker at rest (a paddle at its first x, a record at still water)
 STILL_TIME = 1.0
 ZERO_WINDOW = 0.5
+CUT_LEFT = 0.1   # a record that still reads this fraction of its first crest where it is cut gets a warning
 
 
 def _lab_file(name: str) -> str:
@@ -399,6 +400,18 @@ class Config(fl.FlumeNumerics):
 SGN_RECORD_DT = 0.01   # [s] between the rows of a record=sgn record (the lab's: 0.05)
 
 
+def lab_incident_record(case: str, level: float, g: float) -> tuple:
+    """(bed polyline, x of G4, t, eta) of the lab's case A or B: its incident gauge G4's record, cut to still
+    water once its wave has passed (:func:`record_cut`), which the grid references start from."""
+    lab = load(f"bp5_gauges_{case}.csv")
+    bed = load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
+    x_in = bp5_gauge_positions()[f"G4{case}"]
+    t = lab.t.to_numpy(dtype=float)
+    eta = lab.G4.to_numpy(dtype=float).copy()
+    eta[t > record_cut(t, eta, bed, level, x_in, g)] = 0.0
+    return bed, x_in, t, eta
+
+
 def sgn_record(cfg: Config, x_rest: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t, eta, u) at ``x_rest`` in the dispersive reference (reference.sgn.composite_beach_from_record, at
     cfg.sgn_dx, 0.01 m if 0) run from the lab's G4 record of case A or B, cut as :func:`_reference_comparison`
@@ -407,8 +420,9 @@ def sgn_record(cfg: Config, x_rest: float) -> tuple[np.ndarray, np.ndarray, np.n
     The reference runs on past its breaking point (``past_break``): at x_rest, offshore of it, the water
     has not heard of the break until the disturbance comes back, after the wave has passed (case B:
     McCowan's limit at 275.5 s near G9; the crest passes G8 at 274.35 s, and by 275.5 s G8 reads 0.005 m and
-    0.04 m/s).  The record reads still water after its first crest plus the long-wave travel time to the
-    wall (the unbroken reflection follows), and from where the unbroken solver fails."""
+    0.04 m/s).  The record reads still water from where the unbroken solver fails; the piston cuts it, as
+    any record, at its first crest plus the long-wave travel time to the wall (:func:`record_cut`: the
+    unbroken model's reflected crest, which follows, stands higher at G7..G9 than its incident one)."""
     t, e, u = _sgn_record(cfg.case, cfg.water_level, cfg.g, cfg.sgn_dx or 0.01, x_rest)
     return t.copy(), e.copy(), u.copy()
 
@@ -418,20 +432,12 @@ def _sgn_record(case: str, level: float, g: float, dx: float, x_rest: float):
     """sgn_record's run, once per input (a run's setup is checked before it runs, and read again)."""
     from reference.sgn import composite_beach_from_record
 
-    lab = load(f"bp5_gauges_{case}.csv")
-    bed = load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
-    x_in = bp5_gauge_positions()[f"G4{case}"]
-    t = lab.t.to_numpy(dtype=float)
-    eta = lab.G4.to_numpy(dtype=float).copy()
-    eta[t > record_cut(t, eta, bed, level, x_in, g)] = 0.0
+    bed, x_in, t, eta = lab_incident_record(case, level, g)
     t_out = np.arange(t[0], t[-1] + 1e-9, SGN_RECORD_DT)
     r = composite_beach_from_record(bed, level, x_in, t, eta, t_out, {"x": x_rest}, dx=dx, g=g, cfl=0.5,
                                     past_break=True)
     e, u = r["x"], r["u"]["x"]
-    # still water once the incident wave has passed and before the end wall's reflection comes back (the
-    # unbroken model's reflected crest stands higher at G7..G9 than its incident one)
-    t_cut = record_cut(t_out, e, bed, level, x_rest, g)
-    bad = ~(np.isfinite(e) & np.isfinite(u)) | (t_out > t_cut)
+    bad = ~(np.isfinite(e) & np.isfinite(u))
     e[bad], u[bad] = 0.0, 0.0
     return t_out, e, u
 
@@ -510,6 +516,14 @@ def setup(cfg: Config) -> Setup:
             t_cut = cfg.record_until
         else:
             t_cut = record_cut(tr, eta, bed, level, x_paddle, cfg.g)
+            left = float(np.interp(t_cut, tr, eta))
+            crest = fl.first_peak(tr, eta)[0]
+            if abs(left) > CUT_LEFT * crest:
+                warnings.append(f"{source}: it still reads {left:.3g} m ({abs(left) / crest:.0%} of its first "
+                                f"crest) where it is cut to still water, t = {t_cut:.4g} s (its first crest "
+                                f"plus the travel time to the end wall, when the wall's reflection comes "
+                                f"back): x = {x_paddle:g} m lies too near the wall for this wave, and the "
+                                f"piston sends it short; take the record farther out (or set record_until)")
         k = fl.record_start(tr, eta)   # the still water before the wave is not computed
         tr, eta = tr[k:], eta[k:]
         u_rec = None if u_rec is None else u_rec[k:]
@@ -782,13 +796,8 @@ def _reference_comparison(cfg: Config, t_stop: float, model) -> tuple[dict, pd.D
     run from the lab's G4 record, cut to still water once its wave has passed (:func:`record_cut`), and read
     against the lab as SPH is (:func:`lab_comparison`); NaN metrics and no records when the run ends before
     the lab's records begin."""
-    lab = load(f"bp5_gauges_{cfg.case}.csv")
-    bed = load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
+    bed, x_in, t, eta = lab_incident_record(cfg.case, cfg.water_level, cfg.g)
     pos = bp5_gauge_positions()
-    x_in = pos[f"G4{cfg.case}"]
-    t = lab.t.to_numpy(dtype=float)
-    eta = lab.G4.to_numpy(dtype=float).copy()
-    eta[t > record_cut(t, eta, bed, cfg.water_level, x_in, cfg.g)] = 0.0
     gauges = {k: pos[k] for k in LAB_GAUGES}
     keep = (t > t[0]) & (t <= t_stop + 1e-9)
     keys = ("wall_runup_max", "runup_rel_error", "gauge_peak_rel_error_mean", "gauge_arrival_error_max",

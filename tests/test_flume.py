@@ -129,6 +129,23 @@ def test_bad_nested_record_is_refused(sets, match):
         validate(dataclasses.replace(cfg, **sets))
 
 
+def test_a_record_taken_too_near_the_wall_is_warned_of(tmp_path):
+    """A record is cut to still water at its first crest plus the travel time to the end wall (cb.record_cut),
+    before the wall's reflection comes back.  Where the record point lies so near the wall that its wave has
+    not passed by then (the lab's case-A G9, 0.9 m from the wall: the incident crest at 279.1 s, the reflected
+    one 1.5 s later), setup says so; the lab's case-B G8 (a short wave, 2.4 m out) passes quietly."""
+    lab = cb.load("bp5_gauges_A.csv")
+    rec = tmp_path / "g9.csv"
+    lab[["t", "G9"]].rename(columns={"G9": "eta"}).to_csv(rec, index=False)
+    st = cb.setup(cb.Config(case="A", wave_maker="record", record=str(rec), record_x="22.33", stop="wall", dx=0.01))
+    assert any("too near the wall" in w and "22.33" in w for w in st.warnings), st.warnings
+    lab = cb.load("bp5_gauges_B.csv")
+    rec = tmp_path / "g8.csv"
+    lab[["t", "G8"]].rename(columns={"G8": "eta"}).to_csv(rec, index=False)
+    st = cb.setup(cb.Config(case="B", wave_maker="record", record=str(rec), record_x="20.86", stop="wall"))
+    assert not any("too near the wall" in w for w in st.warnings), st.warnings
+
+
 def test_cli_refuses_bad_file_with_exit_2(tmp_path):
     bad = write(tmp_path, "b.csv", "x,z\n0,0\n10,0\n9,0.1\n")
     proc = subprocess.run([sys.executable, "-m", "sph", "run", "composite-beach", "--set", f"bathymetry={bad}",

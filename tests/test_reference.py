@@ -432,18 +432,16 @@ def test_sgn_record_for_a_nested_run_of_bp5():
     record=sgn): run on past its breaking point (past_break), the reference reads at G8 exactly what it read
     before the break; its depth-averaged velocity at the crest stands within a few per cent of the
     permanent-form wave's c eta / (h + eta) (c = sqrt(g (h + H))), the relation the elevation-driven piston
-    uses, and below the shallow-water simple wave's 2 (sqrt(g (h + H)) - sqrt(g h)); the record is finite
-    and reads still water from its first crest plus the travel time to the wall (bounds: thresholds.toml,
-    composite-beach/sgn record)."""
+    uses, and below the shallow-water simple wave's 2 (sqrt(g (h + H)) - sqrt(g h)); the record is finite,
+    and where the piston cuts it (its first crest plus the travel time to the wall, cb.record_cut) it reads
+    still water, the unbroken reflection after it (bounds: thresholds.toml, composite-beach/sgn record)."""
     from conftest import assert_bounds
     from cases import composite_beach as cb
     from reference.sgn import composite_beach_from_record
 
-    bed = cb.load("bp5_geometry.csv")[["x", "z"]].to_numpy(dtype=float)
     lab = cb.load("bp5_gauges_B.csv")
-    t, eta = lab.t.to_numpy(dtype=float), lab.G4.to_numpy(dtype=float).copy()
-    x4, x8, h8 = cb.bp5_gauge_positions()["G4B"], 20.86, 0.126
-    eta[t > cb.record_cut(t, eta, bed, 0.218, x4, 9.81)] = 0.0
+    bed, x4, t, eta = cb.lab_incident_record("B", 0.218, 9.81)
+    x8, h8 = 20.86, 0.126
     t_out = np.arange(t[0], 276.0, 0.01)
     run = dict(dx=0.02, cfl=0.5)
     on = composite_beach_from_record(bed, 0.218, x4, t, eta, t_out, {"G8": x8}, past_break=True, **run)
@@ -454,12 +452,17 @@ def test_sgn_record_for_a_nested_run_of_bp5():
     assert np.isfinite(on["G8"]).all()                     # past the break it reads on
     tr, er, ur = cb.sgn_record(cb.Config(case="B", sgn_dx=0.02), x8)
     assert np.isfinite(er).all() and np.isfinite(ur).all()
-    k = int(np.argmax(er))
+    from cases import _flume as fl
+
+    k = int(np.argmin(np.abs(tr - fl.first_peak(tr, er)[1])))   # the incident crest
     H, u = float(er[k]), float(ur[k])
     c = math.sqrt(9.81 * (h8 + H))
     assert u < 2.0 * (c - math.sqrt(9.81 * h8))
-    t_quiet = tr[k] + cb.travel_time(bed, 0.218, x8, float(bed[-1, 0]), 9.81)
-    assert np.all(er[tr > t_quiet + 1e-9] == 0.0) and np.all(ur[tr > t_quiet + 1e-9] == 0.0)
+    # the piston cuts it at its first crest plus the travel time to the wall, before the unbroken model's
+    # reflection (higher than the incident crest here) comes back; it reads still water there
+    t_cut = cb.record_cut(tr, er, bed, 0.218, x8, 9.81)
+    assert t_cut == pytest.approx(tr[k] + cb.travel_time(bed, 0.218, x8, float(bed[-1, 0]), 9.81))
+    assert abs(np.interp(t_cut, tr, er)) < cb.CUT_LEFT * H and er[tr > t_cut + 0.5].max() > H
     assert_bounds("composite-beach/sgn record", {
         "crest_rel_error_lab_G8": abs(H - float(lab.G8.max())) / float(lab.G8.max()),
         "crest_velocity_over_permanent_form": u / (c * H / (h8 + H)) - 1.0}, "both")
