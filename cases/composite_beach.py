@@ -218,10 +218,13 @@ lower bound (below):
     0.35 cm (1418 / 4227 / 13217 / 25133 particles, 12827 / 25752 / 51720 / 74151 steps, 30 / 119 / 872 /
     2581 s), 11.4 % under the lab at 3.5 mm; the highest fluid at the face 0.489 / 0.598 m at 5 / 3.5 mm;
     G9's first crest 16 / 11 / 1.1 / 3.6 % off the lab's, crest times within 0.19 / 0.09 / 0.14 / 0.14 s.
-    The lab's own G8 record (Goring's relation) at 5 mm: 0.371 m, the top 0.428 m, G9 within 0.8 %.  At 5
-    mm the nested run costs 872 s against the G4-driven run's 7236 s on 2 threads.  The sheet has not
-    converged (+0.05 m from 5 to 3.5 mm); between the sheet and the highest fluid lies the jet's tip,
-    which SPH at these spacings breaks into drops more than a kernel support apart;
+    At 2.5 mm (46357 particles, 69621 steps to 276.4 s, after the run-up; 4878 s on 2 threads): the sheet
+    0.375 m, the highest fluid 0.872 m, G9 8.5 % over the lab, 0.14 s.  The lab's own G8 record (Goring's
+    relation) at 5 mm: 0.371 m, the top 0.428 m, G9 within 0.8 %.  At 5 mm the nested run costs 872 s
+    against the G4-driven run's 7236 s on 2 threads.  So with the wave delivered within a few per cent,
+    the sheet levels off at 0.36-0.41 m over 5 / 3.5 / 2.5 mm (11-22 % under the lab's 0.457 m, as the
+    G9-driven study found), while the highest fluid, the jet's tip that SPH breaks into drops more than a
+    kernel support apart, climbs past it with every refinement (0.49 / 0.60 / 0.87 m);
   * the speed of sound does not set it at 1 cm and 7.5 mm: c_factor = 13 against 10 (session 10, 1 thread,
     the same code) reads 0.2565 / 0.2584 m at dx = 0.01 (53974 / 41854 steps, 1224 / 1127 s) and 0.301 /
     0.304 m at 0.0075 (72006 / 55911 steps, 3020 / 2299 s), the peaks 0.067 / 0.068 and 0.053 / 0.062;
