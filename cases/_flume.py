@@ -343,8 +343,8 @@ class RecordPiston(TrajectoryPaddle):
 
     With a velocity record ``u`` (the depth-averaged velocity at the record's point, as a dispersive or
     shallow-water model computes it: SPH nested in it), the face moves at dX/dt = u(tau) instead: the
-    model's mass flux, where the permanent-form relation misses a wave that is still steepening (BP5 B's at
-    G9 is 0.69 of the depth).
+    model's own mass flux, for a wave that need not be of permanent form (for BP5 B's crests at G6..G9 the
+    dispersive reference's u stands within 2.6 % of c eta / (d + eta), tests/test_reference.py).
 
     Integrated by RK4 at a quarter of the record's finest spacing (eta and u linear between rows, zero
     before the first row and after ``t_cut``); the positions then pass to :class:`TrajectoryPaddle`, whose spline
