@@ -35,7 +35,7 @@ import numpy as np
 import pandas as pd
 
 from reference.experiments import koshizuka_oka_front, martin_moyce_front, martin_moyce_height
-from sph.boundary import box_walls, wall_layers
+from sph.boundary import box_normals, box_walls, wall_layers
 from sph.case import CaseResult, config_params
 from sph.config import ConfigError, StepConfig, check_memory, param
 from sph.diagnostics import pressure_noise
@@ -158,7 +158,8 @@ def build(cfg: DamBreakConfig, dim: int, tank_width: float = 0.0) -> Particles:
     rho = density_from_pressure(p, cfg.rho0, cfg.c0, 7.0)
     walls = box_walls(np.zeros(dim), tank, dx, cfg.wall_layers, open_faces=("top",))
     fl = Particles(x=fluid, v=np.zeros_like(fluid), m=rho * dx**dim, rho=rho, kind=FLUID, p=p)
-    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * dx**dim, rho=cfg.rho0, kind=WALL)
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=cfg.rho0 * dx**dim, rho=cfg.rho0, kind=WALL,
+                   wn=box_normals(walls, np.zeros(dim), tank))
     return Particles.concat(fl, wa)
 
 

@@ -84,6 +84,7 @@ from sph.boundary import (
     ground_profile,
     polyline_distance,
     polyline_layers,
+    polyline_normals,
     polyline_walls,
     solid_mask,
     still_water_masses,
@@ -125,6 +126,10 @@ class FlumeNumerics(StepConfig):
     # 0.0404 d; the still-water shoreline creep unchanged (0.0416 d after 6 T)
     wall_masses: str = param("rho0", choices=("still-water", "rho0"),
                              help="wall particle masses: rho0 dx^2, or the still water's rho(p) dx^2 at their depth")
+    wall_pressure: str = param("split", choices=("split", "adami"),
+                               help="walls' hydrostatic jump: the wall's acceleration across the wall, the "
+                                    "fluid's along it (sph.terms.wall_pressure), or Adami's wall acceleration "
+                                    "in every direction")
     wall_slip: str = param("no-slip", choices=("no-slip", "free-slip"),
                            help="walls: no-slip (artificial viscosity on fluid-wall pairs) "
                                 "or free-slip (fluid pairs only)")
@@ -584,7 +589,10 @@ def build(spec: FlumeSpec, cfg: FlumeNumerics) -> Scene:
     # rho0 dx^2 above the still-water level); the default rho0 dx^2 everywhere (see FlumeNumerics)
     m_wall = still_water_masses(cfg.rho0 * cfg.g * (spec.level - walls[:, -1]), cfg.rho0, c0, dx**2) \
         if cfg.wall_masses == "still-water" else cfg.rho0 * dx**2
-    wa = Particles(x=walls, v=np.zeros_like(walls), m=m_wall, rho=cfg.rho0, kind=WALL)
+    # the paddle's face is vertical; the ground's normals are the outline's (its end wall and sea walls too)
+    wn = np.concatenate([polyline_normals(ground, bed), np.tile([1.0, 0.0], (paddle.shape[0], 1))]) \
+        if cfg.wall_pressure == "split" else None
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=m_wall, rho=cfg.rho0, kind=WALL, wn=wn)
     pa = Particles.concat(fl, wa)
     mask = np.zeros(pa.n, dtype=bool)
     mask[pa.n - paddle.shape[0]:] = True
@@ -815,8 +823,8 @@ def wall_runup(x: np.ndarray, x_lo: float, x_hi: float, dz: float, reach: float 
     ``reach``: a drop that has left the sheet does not count, as a lab's run-up on a wall is the sheet's.  Why: in BP5 case B runs with
     c_factor = 13 (dx = 0.01 and 0.0075, 2026-12-20 session 10) one particle stayed on the face at the
     jet's top, 0.26 / 0.30 m, for the rest of the run while the sheet fell back to 0.05 m (the wall's
-    Adami pressure, extrapolated hydrostatically from the particle, holds it up); the highest fluid
-    read it as run-up to the end."""
+    Adami pressure, extrapolated hydrostatically from the particle, held it up, until
+    sph.terms.wall_pressure of session 16); the highest fluid read it as run-up to the end."""
     near = (x[:, 0] >= x_lo) & (x[:, 0] <= x_hi)
     if not near.any():
         return math.nan, math.nan

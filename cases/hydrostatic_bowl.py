@@ -85,7 +85,7 @@ import numpy as np
 import pandas as pd
 
 from reference.analytic import hydrostatic_pressure
-from sph.boundary import box_walls, still_water_masses, wall_layers
+from sph.boundary import box_normals, box_walls, still_water_masses, wall_layers
 from sph.case import CaseResult, config_params
 from sph.config import ConfigError, StepConfig, check_memory, param
 from sph.particles import FLUID, WALL, Particles, lattice
@@ -181,7 +181,8 @@ def build(cfg: Config) -> Particles:
     p_wall = (np.zeros(walls.shape[0]) if cfg.start == "rest"
               else exact_pressure(cfg, np.maximum(cfg.depth - walls[:, 1], 0.0)))
     m_wall = still_water_masses(p_wall, cfg.rho0, cfg.c0, cfg.dx**2, GAMMA)
-    wa = Particles(x=walls, v=np.zeros_like(walls), m=m_wall, rho=cfg.rho0, kind=WALL)
+    wa = Particles(x=walls, v=np.zeros_like(walls), m=m_wall, rho=cfg.rho0, kind=WALL,
+                   wn=box_normals(walls, (0.0, 0.0), (cfg.width, cfg.tank_height)))
     return Particles.concat(fl, wa)
 
 

@@ -16,7 +16,8 @@ as cos^2 over ``piston_ramp``, so that the integral of u dt = piston_speed (t_pl
 piston_ramp) equals ``piston_stroke``.  The wall velocity enters the continuity sum and the
 artificial viscosity; the acceleration a_w enters Adami's extrapolation
 p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf (Adami, Hu & Adams
-2012).  The grid box holds the piston's whole stroke.
+2012) across the wall (along it, the fluid's own acceleration: sph.terms.wall_pressure).  The grid
+box holds the piston's whole stroke.
 
 Scheme: continuity density with delta-SPH diffusion (Fourtakas et al. 2019), Tait EOS (eq. 5)
 with c0 = c_factor (sqrt(g depth) + piston_speed) (the bore's speed plus the piston's, Monaghan

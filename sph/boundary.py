@@ -56,6 +56,44 @@ def box_walls(lo, hi, dx: float, n_layers: int, open_faces=("top",)) -> np.ndarr
     return pts[~inside]
 
 
+def box_normals(points, lo, hi) -> np.ndarray:
+    """Unit normals (N, d) of the box [lo, hi]'s surface nearest each wall point outside it
+    (sph.terms.wall_pressure): the direction from the box's nearest point, diagonal beyond an edge
+    or a corner; 0 for a point inside."""
+    points = np.asarray(points, dtype=float)
+    off = points - np.clip(points, np.asarray(lo, dtype=float), np.asarray(hi, dtype=float))
+    return _unit(off)
+
+
+def polyline_normals(points: np.ndarray, poly) -> np.ndarray:
+    """Unit normals (N, 2) of a polyline (vertices (M, 2)) at its point nearest each 2D point
+    (sph.terms.wall_pressure): the segment's normal beside a segment, the direction from the vertex
+    beyond a convex corner; 0 for a point on the line."""
+    poly = np.asarray(poly, dtype=float)
+    points = np.asarray(points, dtype=float)
+    best = np.full(points.shape[0], np.inf)
+    off = np.zeros_like(points)
+    for a, b in zip(poly[:-1], poly[1:]):
+        ab = b - a
+        if ab @ ab <= 0.0:
+            continue
+        t = np.clip(((points - a) @ ab) / (ab @ ab), 0.0, 1.0)
+        r = points - (a + t[:, None] * ab)
+        d = np.linalg.norm(r, axis=1)
+        closer = d < best - 1e-12
+        best[closer] = d[closer]
+        off[closer] = r[closer]
+    return _unit(off)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = np.linalg.norm(v, axis=1)
+    out = np.zeros_like(v)
+    ok = n > 0.0
+    out[ok] = v[ok] / n[ok, None]
+    return out
+
+
 def polyline_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """Unsigned distance from each 2D point to a polyline (vertices (M, 2))."""
     d = np.full(points.shape[0], np.inf)

@@ -34,6 +34,7 @@ class Particles:
     cp: np.ndarray = None         # (N,) specific heat [J/(kg K)]
     vv: np.ndarray = None         # (N, d) velocity seen by viscous terms (walls: no-slip ghost velocity)
     aw: np.ndarray = None         # (N, d) prescribed wall acceleration (Adami's g - a_w)
+    wn: np.ndarray = None         # (N, d) unit normal of the wall surface nearest a wall particle (0: none given)
     extra: dict = field(default_factory=dict)
 
     def __getattribute__(self, name):
@@ -64,6 +65,7 @@ class Particles:
             setattr(self, name, _owned(0.0 if a is None else a, n, np.float64))
         self.vv = self.v.copy() if self.vv is None else np.ascontiguousarray(self.vv, dtype=np.float64)
         self.aw = np.zeros((n, d)) if self.aw is None else np.ascontiguousarray(self.aw, dtype=np.float64)
+        self.wn = np.zeros((n, d)) if self.wn is None else np.ascontiguousarray(self.wn, dtype=np.float64).reshape(n, d)
 
     @property
     def n(self) -> int:

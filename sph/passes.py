@@ -38,6 +38,7 @@ from .terms.gravity import gravity
 from .terms.pressure import pressure_coef
 from .terms.viscosity import laplacian_coef, morris_coef
 from .terms.wall_contact import tension_cut
+from .terms.wall_pressure import hydrostatic_jump
 from .terms.wall_repulsion import lennard_jones_coef
 
 # slots of the runtime parameter array
@@ -152,7 +153,7 @@ def summation_row(i, cfg, x, m, kind, start, nbr, box_len, prm, rho):
 
 
 @njit(cache=True, inline="always")
-def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
+def wall_row(i, cfg, x, v, rho, p, kind, aw, wn, acc, start, nbr, box_len, prm, vv):
     """Dummy-wall extrapolation for wall particle i (see :data:`WALLS`)."""
     DIM, KID, PRES = cfg[F_DIM], cfg[F_KID], cfg[F_WALLP]
     if kind[i] == 0:
@@ -160,6 +161,10 @@ def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
     h, nw = prm[P_H], prm[P_NW]
     inv_h = 1.0 / h  # one division per row, a multiplication per pair
     sw = sp = sg = sv0 = sv1 = sv2 = 0.0
+    b0, b1 = prm[P_G0] - aw[i, 0], prm[P_G1] - aw[i, 1]
+    b2 = prm[P_G2] - aw[i, 2] if DIM == 3 else 0.0
+    n0, n1 = wn[i, 0], wn[i, 1]
+    n2 = wn[i, 2] if DIM == 3 else 0.0
     for s in range(start[i], start[i + 1]):
         j = nbr[s]
         if kind[j] != 0:
@@ -168,10 +173,9 @@ def wall_row(i, cfg, x, v, rho, p, kind, aw, start, nbr, box_len, prm, vv):
         w = nw * kernel_w(KID, math.sqrt(r2) * inv_h)
         sw += w
         sp += p[j] * w
-        gx = (prm[P_G0] - aw[i, 0]) * d0 + (prm[P_G1] - aw[i, 1]) * d1
-        if DIM == 3:
-            gx += (prm[P_G2] - aw[i, 2]) * d2
-        sg += rho[j] * gx * w
+        f0, f1 = prm[P_G0] - acc[j, 0], prm[P_G1] - acc[j, 1]
+        f2 = prm[P_G2] - acc[j, 2] if DIM == 3 else 0.0
+        sg += rho[j] * hydrostatic_jump(b0, b1, b2, f0, f1, f2, d0, d1, d2 if DIM == 3 else 0.0, n0, n1, n2) * w
         sv0 += v[j, 0] * w
         sv1 += v[j, 1] * w
         if DIM == 3:
@@ -403,12 +407,16 @@ SUMMATION = Pass("summation", summation_row, reads=("x", "m", "kind") + NEIGHBOU
                  over="fluid")
 """Density by summation over all neighbours (walls included), fluid particles only."""
 
-WALLS = Pass("walls", wall_row, reads=("x", "v", "rho", "p", "kind", "aw") + NEIGHBOURS,
+WALLS = Pass("walls", wall_row, reads=("x", "v", "rho", "p", "kind", "aw", "wn", "acc") + NEIGHBOURS,
              writes=("rho", "p", "vv"), over="wall", flags=(F_DIM, F_KID, F_WALLP))
 """Dummy-wall extrapolation (Adami, Hu & Adams 2012, eqs. 22-23):
 
-    p_w   = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf
+    p_w   = [sum_f p_f W_wf + sum_f rho_f [(g - a) . x_wf] W_wf] / sum_f W_wf
     rho_w = Tait^-1(p_w)
+
+where [.] is the hydrostatic jump of sph.terms.wall_pressure: (g - a_w) along the wall's normal wn,
+(g - a_f) along the wall (a_f: the fluid neighbour's acceleration of the last evaluation); Adami's
+(g - a_w) . x_wf for a wall particle without a normal
     v~_w  = 2 v_wall - sum_f v_f W_wf / sum_f W_wf      (no-slip ghost velocity, viscous terms)
 
 over fluid neighbours f; a wall particle that sees no fluid gets p = 0, rho = rho0.

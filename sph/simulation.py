@@ -343,7 +343,7 @@ class Simulation:
         """Every array a pass may name, as host arrays (what a backend starts from)."""
         pa, g = self._pa, self.grid
         a = dict(x=pa.x, v=pa.v, vv=pa.vv, rho=pa.rho, p=pa.p, m=pa.m, kind=pa.kind, T=pa.T, H=pa.H, k=pa.k,
-                 cp=pa.cp, aw=pa.aw, acc=self._acc, drho=self._drho, dH=self._dH, L=self._L, prm=self.prm,
+                 cp=pa.cp, aw=pa.aw, wn=pa.wn, acc=self._acc, drho=self._drho, dH=self._dH, L=self._L, prm=self.prm,
                  x_n=self._x0, v_n=self._v0, rho_n=self._rho0, lo=g.lo, box_len=g.box_len,
                  Tc=pa.T if self._Tc is None else self._Tc,
                  start=np.zeros(2, dtype=np.int64), nbr=np.zeros(1, dtype=np.int32))

@@ -40,7 +40,7 @@ def main(argv) -> int:
         a, b = final["sim"], ref_final["sim"]
         same = {k: bool(np.array_equal(a["pa"][k], b["pa"][k])) for k in ("x", "v", "rho", "p")}
         m1, m2 = res.metrics_json(), ref.metrics_json()
-        differ = sorted(k for k in set(m1) | set(m2) if "wall_time" not in k and m1.get(k) != m2.get(k))
+        differ = sorted(k for k in set(m1) | set(m2) if k not in ("wall_time_s", "compile_s") and m1.get(k) != m2.get(k))
         print(json.dumps({"case": name, "backend": res.metrics_json().get("backend"),
                           "status": [ref.status, part.status, res.status],
                           "n_steps": [ref.n_steps, part.n_steps, res.n_steps], "stop": stop,

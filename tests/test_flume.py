@@ -990,3 +990,74 @@ def test_free_slip_bed_has_no_wall_friction():
     assert acc[False][first, 0].max() < -0.1 * g     # braked by the bed (measured -1.11 m/s^2)
     assert acc[False][second, 0].max() < 0.0         # the next row too (-0.042), through the support
     np.testing.assert_allclose(acc[True][:, 0], 0.0, atol=1e-9)
+
+
+# ---------------------------------------------------------------------------- the walls' hydrostatic term
+def test_hydrostatic_jump_takes_each_direction_s_acceleration():
+    """sph.terms.wall_pressure: b_w = g - a_w along the normal n (of any length or sign), b_f = g - a_f along
+    the wall; Adami's b_w . x_wf where n = 0 and wherever the fluid moves with the wall (b_f = b_w); zero
+    for a drop in free fall beside a vertical wall (b_f = 0: the film keeps its own pressure)."""
+    from sph.terms.wall_pressure import hydrostatic_jump
+
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        bw, bf, d, n = rng.normal(size=(4, 3))
+        whole = float(bw @ d)
+        assert hydrostatic_jump(*bw, *bf, *d, 0.0, 0.0, 0.0) == pytest.approx(whole, rel=1e-14)
+        assert hydrostatic_jump(*bw, *bw, *d, *n) == pytest.approx(whole, rel=1e-12)
+        u = n / np.linalg.norm(n)
+        split = float((bw @ u) * (d @ u) + bf @ (d - (d @ u) * u))
+        assert hydrostatic_jump(*bw, *bf, *d, *(-2.5 * n)) == pytest.approx(split, rel=1e-12)
+    g = (0.0, -9.81, 0.0)
+    assert hydrostatic_jump(*g, 0.0, 0.0, 0.0, 0.1, 0.3, 0.0, 1.0, 0.0, 0.0) == 0.0   # free fall, vertical wall
+    assert hydrostatic_jump(*g, *g, 0.1, 0.3, 0.0, 1.0, 0.0, 0.0) == pytest.approx(-9.81 * 0.3)   # still water
+
+
+def test_wall_normals_of_the_builders():
+    """The builders' normals (sph.boundary.box_normals, polyline_normals): unit, perpendicular to the face
+    beside a face, diagonal beyond a convex corner; for every wall particle of the BP5 flume, the normal
+    of the outline's nearest segment (the end wall's horizontal, the bed's tilted, the paddle's horizontal)."""
+    from sph.boundary import box_normals, box_walls, polyline_normals
+
+    walls = box_walls((0.0, 0.0), (1.0, 0.5), 0.1, 3)
+    n = box_normals(walls, (0.0, 0.0), (1.0, 0.5))
+    np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0)
+    side = (walls[:, 0] < 0.0) & (walls[:, 1] > 0.0)
+    np.testing.assert_allclose(n[side], np.tile([-1.0, 0.0], (side.sum(), 1)))
+    corner = (walls[:, 0] < 0.0) & (walls[:, 1] < 0.0)
+    np.testing.assert_allclose(np.abs(n[corner] @ [1.0, 1.0]) / np.sqrt(2), 1.0, atol=0.3)
+    poly = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.5], [2.0, 1.0]])
+    pts = np.array([[0.5, -0.1], [1.5, 0.1], [2.1, 0.8], [2.1, 1.2]])
+    n = polyline_normals(pts, poly)
+    slope = np.array([-0.5, 1.0]) / np.sqrt(1.25)
+    np.testing.assert_allclose(np.abs(n[:3] @ np.array([[0.0, 1.0], slope, [1.0, 0.0]]).T).diagonal(), 1.0)
+    np.testing.assert_allclose(n[3], (pts[3] - poly[3]) / np.linalg.norm(pts[3] - poly[3]))   # past the end
+
+    cfg = cb.Config.quick()
+    sc = fl.build(cb.setup(cfg).spec, cfg)
+    pa = sc.pa
+    wall = pa.kind == 1
+    np.testing.assert_allclose(np.linalg.norm(pa.wn[wall], axis=1), 1.0)
+    np.testing.assert_array_equal(pa.wn[~wall], 0.0)
+    end = wall & (pa.x[:, 0] > sc.spec.bed[-1, 0]) & (pa.x[:, 1] > sc.spec.level)
+    assert end.sum() > 0
+    np.testing.assert_allclose(np.abs(pa.wn[end, 0]), 1.0)
+
+
+def test_thin_water_falls_freely_beside_a_vertical_wall():
+    """A lone particle and a 2 x 4 blob released at rest against a vertical free-slip wall, with
+    composite-beach's wall terms at BP5 B's wall (benchmarks/wall_film_fall.py): with the hydrostatic
+    term along the wall's normal they fall as freely as far from it; Adami's whole offset holds them up."""
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).parents[1] / "benchmarks" / "wall_film_fall.py"
+    spec = importlib.util.spec_from_file_location("wall_film_fall", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    lone, free = mod.fall(1, 1, t_end=0.1)
+    blob, _ = mod.fall(2, 4, t_end=0.1)
+    held, _ = mod.fall(1, 1, t_end=0.1, normal=False)
+    assert_bounds("walls/film-fall", {"lone_fall_over_free_fall": lone / free,
+                                      "blob_fall_over_free_fall": blob / free,
+                                      "adami_lone_fall_over_free_fall": held / free})
