@@ -130,6 +130,8 @@ def row_bp5(run_dir) -> dict:
         label = f"BP5 case B from {Path(record).name} at x = {p['record_x']} m"
     else:
         label = BENCHMARKS["bp5"]
+    if p.get("wall_pressure") == "adami":   # sph.terms.wall_pressure (rows before 2ca4b79 were all Adami's)
+        label += ", Adami walls"
     return dict(
         _common(m, label + _friction("bp5", p)),
         runup=runup,

@@ -26,7 +26,8 @@ BP5, BP4 = "BP5 case B from G4", "BP4 H/d = 0.3"
 BP5_NESTED = "BP5 case B nested in SGN at x = 20.86 m"   # composite-beach record=sgn record_x=20.86 (the lab's G8)
 COMPARED = {BP4: ((BP4 + ", no bed friction", "no bed friction"),),
             BP5: ((BP5 + ", Cf = 0.005", "bed shear Cf = 0.005"),
-                  (BP5_NESTED, "nested in the dispersive reference at G8 (G9, G10 only)"))}
+                  (BP5_NESTED, "nested in the dispersive reference at G8 (G9, G10 only)"),
+                  (BP5_NESTED + ", Adami walls", "the same, Adami's wall pressure (before 2ca4b79)"))}
 # (benchmark, stored column, the case and metric whose full-mode bound is the target, panel title)
 PANELS = (
     (BP5, "runup_rel_error", "composite-beach", "runup_rel_error", "BP5 B: wall run-up error"),
@@ -106,7 +107,7 @@ def chart(df, path: Path, bounds=None) -> Path:
             )
             for ps, e, dx in zip(g.particle_steps, g[col], g.dx):
                 ax.annotate(f"{1000 * dx:g}", (ps, e), textcoords="offset points", xytext=(3, 3), fontsize=6)
-        for (other, what), style in zip(COMPARED.get(bench, ()), (("--x", "0.5"), ("-.+", "C4"))):
+        for (other, what), style in zip(COMPARED.get(bench, ()), (("--x", "0.5"), ("-.+", "C4"), (":+", "C6"))):
             g = df[(df.benchmark == other) & df[col].notna()].sort_values("particle_steps")
             if len(g):
                 ax.semilogx(g.particle_steps, g[col], style[0], color=style[1], lw=0.9, label=what)
