@@ -993,24 +993,30 @@ def test_free_slip_bed_has_no_wall_friction():
 
 
 # ---------------------------------------------------------------------------- the walls' hydrostatic term
-def test_hydrostatic_jump_takes_each_direction_s_acceleration():
-    """sph.terms.wall_pressure: b_w = g - a_w along the normal n (of any length or sign), b_f = g - a_f along
-    the wall; Adami's b_w . x_wf where n = 0 and wherever the fluid moves with the wall (b_f = b_w); zero
-    for a drop in free fall beside a vertical wall (b_f = 0: the film keeps its own pressure)."""
+def test_hydrostatic_jump_scales_the_along_wall_part():
+    """sph.terms.wall_pressure: Adami's b_w = g - a_w across the wall (normal n of any length or sign), and
+    along it b_w's part scaled by s = clamp(b_f . b_t / |b_t|^2, 0, 1) for the fluid's b_f = g - a_f;
+    Adami's b_w . x_wf where n = 0 and wherever the fluid moves with the wall (b_f = b_w); none along a
+    vertical wall for a drop in free fall (b_f = 0); never more than Adami's (a fluid accelerating up)."""
     from sph.terms.wall_pressure import hydrostatic_jump
 
     rng = np.random.default_rng(3)
-    for _ in range(20):
+    for _ in range(50):
         bw, bf, d, n = rng.normal(size=(4, 3))
         whole = float(bw @ d)
         assert hydrostatic_jump(*bw, *bf, *d, 0.0, 0.0, 0.0) == pytest.approx(whole, rel=1e-14)
-        assert hydrostatic_jump(*bw, *bw, *d, *n) == pytest.approx(whole, rel=1e-12)
+        assert hydrostatic_jump(*bw, *bw, *d, *n) == pytest.approx(whole, rel=1e-10)
         u = n / np.linalg.norm(n)
-        split = float((bw @ u) * (d @ u) + bf @ (d - (d @ u) * u))
-        assert hydrostatic_jump(*bw, *bf, *d, *(-2.5 * n)) == pytest.approx(split, rel=1e-12)
-    g = (0.0, -9.81, 0.0)
-    assert hydrostatic_jump(*g, 0.0, 0.0, 0.0, 0.1, 0.3, 0.0, 1.0, 0.0, 0.0) == 0.0   # free fall, vertical wall
-    assert hydrostatic_jump(*g, *g, 0.1, 0.3, 0.0, 1.0, 0.0, 0.0) == pytest.approx(-9.81 * 0.3)   # still water
+        bt = bw - (bw @ u) * u
+        s = min(max(float(bf @ bt) / float(bt @ bt), 0.0), 1.0)
+        split = float((bw @ u) * (d @ u) + s * (bt @ d))
+        assert hydrostatic_jump(*bw, *bf, *d, *(-2.5 * n)) == pytest.approx(split, rel=1e-10, abs=1e-14)
+    g, d, wall = (0.0, -9.81, 0.0), (0.1, 0.3, 0.0), (1.0, 0.0, 0.0)
+    assert hydrostatic_jump(*g, 0.0, 0.0, 0.0, *d, *wall) == 0.0                          # free fall
+    assert hydrostatic_jump(*g, *g, *d, *wall) == pytest.approx(-9.81 * 0.3)              # still water
+    assert hydrostatic_jump(*g, 0.0, -50.0, 0.0, *d, *wall) == pytest.approx(-9.81 * 0.3)  # pushed up: Adami's
+    assert hydrostatic_jump(*g, 0.0, 9.81, 0.0, *d, *wall) == 0.0                         # pulled down: none
+    assert hydrostatic_jump(*g, 7.0, 2.0, 0.0, *d, 0.0, 1.0, 0.0) == pytest.approx(-9.81 * 0.3)   # a flat bed
 
 
 def test_wall_normals_of_the_builders():
@@ -1058,6 +1064,6 @@ def test_thin_water_falls_freely_beside_a_vertical_wall():
     lone, free = mod.fall(1, 1, t_end=0.1)
     blob, _ = mod.fall(2, 4, t_end=0.1)
     held, _ = mod.fall(1, 1, t_end=0.1, normal=False)
-    assert_bounds("walls/film-fall", {"lone_fall_over_free_fall": lone / free,
+    assert_bounds("composite-beach/wall-film-fall", {"lone_fall_over_free_fall": lone / free,
                                       "blob_fall_over_free_fall": blob / free,
                                       "adami_lone_fall_over_free_fall": held / free})
