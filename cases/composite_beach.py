@@ -225,6 +225,13 @@ lower bound (below):
     the sheet levels off at 0.36-0.41 m over 5 / 3.5 / 2.5 mm (11-22 % under the lab's 0.457 m, as the
     G9-driven study found), while the highest fluid, the jet's tip that SPH breaks into drops more than a
     kernel support apart, climbs past it with every refinement (0.49 / 0.60 / 0.87 m);
+  * those runs had Adami's wall pressure, whose hydrostatic jump also runs along the wall and held thin
+    water up (a lone particle beside a vertical wall fell at 0.69 g: benchmarks/wall_film_fall.py).  With
+    the along-wall jump scaled by the weight the fluid carries (sph.terms.wall_pressure, session 16: thin
+    water falls at 1.00 g), the same nested runs read: the sheet 0.1995 / 0.327 m at dx = 2 / 0.5 cm (was
+    0.209 / 0.355), the highest fluid 0.1995 / 0.425 m (was 0.209 / 0.489), G9 within 16 / 0.7 %.  So the
+    wall had been holding the jet up by some 8 % of the sheet at 5 mm; the run-up's shortfall is not the
+    wall's pressure;
   * the speed of sound does not set it at 1 cm and 7.5 mm: c_factor = 13 against 10 (session 10, 1 thread,
     the same code) reads 0.2565 / 0.2584 m at dx = 0.01 (53974 / 41854 steps, 1224 / 1127 s) and 0.301 /
     0.304 m at 0.0075 (72006 / 55911 steps, 3020 / 2299 s), the peaks 0.067 / 0.068 and 0.053 / 0.062;

@@ -1048,6 +1048,8 @@ def test_wall_normals_of_the_builders():
     end = wall & (pa.x[:, 0] > sc.spec.bed[-1, 0]) & (pa.x[:, 1] > sc.spec.level)
     assert end.sum() > 0
     np.testing.assert_allclose(np.abs(pa.wn[end, 0]), 1.0)
+    adami = fl.build(cb.setup(cfg).spec, dataclasses.replace(cfg, wall_pressure="adami")).pa
+    np.testing.assert_array_equal(adami.wn, 0.0)   # wall_pressure=adami: no normals, Adami's jump
 
 
 def test_thin_water_falls_freely_beside_a_vertical_wall():
