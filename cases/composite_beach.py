@@ -228,10 +228,13 @@ lower bound (below):
   * those runs had Adami's wall pressure, whose hydrostatic jump also runs along the wall and held thin
     water up (a lone particle beside a vertical wall fell at 0.69 g: benchmarks/wall_film_fall.py).  With
     the along-wall jump scaled by the weight the fluid carries (sph.terms.wall_pressure, session 16: thin
-    water falls at 1.00 g), the same nested runs read: the sheet 0.1995 / 0.327 m at dx = 2 / 0.5 cm (was
-    0.209 / 0.355), the highest fluid 0.1995 / 0.425 m (was 0.209 / 0.489), G9 within 16 / 0.7 %.  So the
-    wall had been holding the jet up by some 8 % of the sheet at 5 mm; the run-up's shortfall is not the
-    wall's pressure;
+    water falls at 1.00 g), the same nested runs read the sheet 0.1995 / 0.256 / 0.327 / 0.444 m at dx = 2 /
+    1 / 0.5 / 0.35 cm (was 0.209 / 0.266 / 0.355 / 0.405; 22 / 68 / 1137 / 3519 s, 1 / 2 / 1 / 1 threads),
+    the highest fluid 0.1995 / 0.256 / 0.425 / 0.565 m, G9 within 16 / 9.3 / 0.7 / 5.7 %, crest times
+    within 0.18 / 0.18 / 0.13 / 0.13 s.  At 3.5 mm the sheet is 2.9 % under the lab's 0.457 m (the 3.5 mm
+    run was interrupted at 277.82 s, after the run-up: the sheet peaked at 276.12 s).  The sheet no longer
+    levels off: it climbs with every refinement, so 3.5 mm meeting the 10 % target is one spacing's reading,
+    not a converged one (a 2.5 mm run, about 1.5 h on 2 cores, or a GPU run, would tell);
   * the speed of sound does not set it at 1 cm and 7.5 mm: c_factor = 13 against 10 (session 10, 1 thread,
     the same code) reads 0.2565 / 0.2584 m at dx = 0.01 (53974 / 41854 steps, 1224 / 1127 s) and 0.301 /
     0.304 m at 0.0075 (72006 / 55911 steps, 3020 / 2299 s), the peaks 0.067 / 0.068 and 0.053 / 0.062;
