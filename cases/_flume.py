@@ -127,9 +127,9 @@ class FlumeNumerics(StepConfig):
     wall_masses: str = param("rho0", choices=("still-water", "rho0"),
                              help="wall particle masses: rho0 dx^2, or the still water's rho(p) dx^2 at their depth")
     wall_pressure: str = param("split", choices=("split", "adami"),
-                               help="walls' hydrostatic jump: the wall's acceleration across the wall, the "
-                                    "fluid's along it (sph.terms.wall_pressure), or Adami's wall acceleration "
-                                    "in every direction")
+                               help="walls' hydrostatic jump: Adami's across the wall, along it scaled by "
+                                    "the weight the fluid carries (sph.terms.wall_pressure), or Adami's in "
+                                    "every direction")
     wall_slip: str = param("no-slip", choices=("no-slip", "free-slip"),
                            help="walls: no-slip (artificial viscosity on fluid-wall pairs) "
                                 "or free-slip (fluid pairs only)")

@@ -413,13 +413,12 @@ WALLS = Pass("walls", wall_row, reads=("x", "v", "rho", "p", "kind", "aw", "wn",
 
     p_w   = [sum_f p_f W_wf + sum_f rho_f [(g - a) . x_wf] W_wf] / sum_f W_wf
     rho_w = Tait^-1(p_w)
-
-where [.] is the hydrostatic jump of sph.terms.wall_pressure: (g - a_w) along the wall's normal wn,
-(g - a_f) along the wall (a_f: the fluid neighbour's acceleration of the last evaluation); Adami's
-(g - a_w) . x_wf for a wall particle without a normal
     v~_w  = 2 v_wall - sum_f v_f W_wf / sum_f W_wf      (no-slip ghost velocity, viscous terms)
 
-over fluid neighbours f; a wall particle that sees no fluid gets p = 0, rho = rho0.
+over fluid neighbours f.  [.] is the hydrostatic jump of sph.terms.wall_pressure: Adami's (g - a_w) . x_wf
+across the wall (normal wn), and along it scaled by the share of its weight the fluid carries (0 in free
+fall, 1 in still water; from the fluid neighbour's acceleration of the last evaluation); Adami's whole
+(g - a_w) . x_wf for a wall particle without a normal; a wall particle that sees no fluid gets p = 0, rho = rho0.
 Without cfg[F_WALLP] (scenes without pressure, e.g. Couette flow with c0 = 0, where the
 Tait inverse is undefined) only the ghost velocity is extrapolated; walls keep their p, rho."""
 
