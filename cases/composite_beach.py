@@ -230,6 +230,7 @@ lower bound (below):
     the along-wall jump scaled by the weight the fluid carries (sph.terms.wall_pressure, session 16: thin
     water falls at 1.00 g), the same nested runs read the sheet 0.1995 / 0.256 / 0.327 / 0.444 m at dx = 2 /
     1 / 0.5 / 0.35 cm (was 0.209 / 0.266 / 0.355 / 0.405; 22 / 68 / 1137 / 3519 s, 1 / 2 / 1 / 1 threads),
+    and 0.387 m at 4 mm (19490 particles, 64660 steps; the highest fluid 0.560 m, G9 within 2.3 %),
     the highest fluid 0.1995 / 0.256 / 0.425 / 0.565 m, G9 within 16 / 9.3 / 0.7 / 5.7 %, crest times
     within 0.18 / 0.18 / 0.13 / 0.13 s.  At 3.5 mm the sheet is 2.9 % under the lab's 0.457 m (the 3.5 mm
     run was interrupted at 277.82 s, after the run-up: the sheet peaked at 276.12 s).  The sheet no longer
