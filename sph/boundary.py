@@ -69,24 +69,21 @@ def polyline_normals(points: np.ndarray, poly) -> np.ndarray:
     """Unit normals (N, 2) of a polyline (vertices (M, 2)) at its point nearest each 2D point
     (sph.terms.wall_pressure): the segment's normal beside a segment, the direction from the vertex
     beyond a convex corner; 0 for a point on the line."""
-    return _unit(_nearest_offsets(np.asarray(points, dtype=float), np.asarray(poly, dtype=float)))
-
-
-def _nearest_offsets(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """points minus their nearest points on the polyline (the first segment's where two tie)."""
+    poly = np.asarray(poly, dtype=float)
+    points = np.asarray(points, dtype=float)
     best = np.full(points.shape[0], np.inf)
     off = np.zeros_like(points)
     for a, b in zip(poly[:-1], poly[1:]):
         ab = b - a
-        if ab @ ab <= 0.0:    # a repeated vertex: its neighbours' segments reach it
+        if ab @ ab <= 0.0:
             continue
         t = np.clip(((points - a) @ ab) / (ab @ ab), 0.0, 1.0)
         r = points - (a + t[:, None] * ab)
         d = np.linalg.norm(r, axis=1)
-        closer = d < best
+        closer = d < best - 1e-12
         best[closer] = d[closer]
         off[closer] = r[closer]
-    return off
+    return _unit(off)
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -99,7 +96,13 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 def polyline_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """Unsigned distance from each 2D point to a polyline (vertices (M, 2))."""
-    return np.linalg.norm(_nearest_offsets(np.asarray(points, dtype=float), np.asarray(poly, dtype=float)), axis=1)
+    d = np.full(points.shape[0], np.inf)
+    for a, b in zip(poly[:-1], poly[1:]):
+        ab = b - a
+        t = np.clip(((points - a) @ ab) / (ab @ ab), 0.0, 1.0)
+        proj = a + t[:, None] * ab
+        d = np.minimum(d, np.linalg.norm(points - proj, axis=1))
+    return d
 
 
 def ground_profile(poly: np.ndarray, x: np.ndarray) -> np.ndarray:
