@@ -68,9 +68,16 @@ def box_normals(points, lo, hi) -> np.ndarray:
 def polyline_normals(points: np.ndarray, poly) -> np.ndarray:
     """Unit normals (N, 2) of a polyline (vertices (M, 2)) at its point nearest each 2D point
     (sph.terms.wall_pressure): the segment's normal beside a segment, the direction from the vertex
-    beyond a convex corner; 0 for a point on the line."""
-    poly = np.asarray(poly, dtype=float)
-    points = np.asarray(points, dtype=float)
+    beyond a convex corner; 0 for a point on the line.  Where two segments are equally near (a
+    concave corner's bisector) the earlier one's normal is taken."""
+    return _unit(_nearest(np.asarray(points, dtype=float), np.asarray(poly, dtype=float))[1])
+
+
+def _nearest(points: np.ndarray, poly: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distance from each point to the polyline, and the offset from the nearest point on it
+    (the earliest segment's, of those within 1e-12 m of the nearest).  A repeated vertex (a segment of
+    length 0) is skipped: the segments on either side reach it."""
+    dist = np.full(points.shape[0], np.inf)
     best = np.full(points.shape[0], np.inf)
     off = np.zeros_like(points)
     for a, b in zip(poly[:-1], poly[1:]):
@@ -80,10 +87,11 @@ def polyline_normals(points: np.ndarray, poly) -> np.ndarray:
         t = np.clip(((points - a) @ ab) / (ab @ ab), 0.0, 1.0)
         r = points - (a + t[:, None] * ab)
         d = np.linalg.norm(r, axis=1)
+        dist = np.minimum(dist, d)
         closer = d < best - 1e-12
         best[closer] = d[closer]
         off[closer] = r[closer]
-    return _unit(off)
+    return dist, off
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -96,13 +104,7 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 def polyline_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """Unsigned distance from each 2D point to a polyline (vertices (M, 2))."""
-    d = np.full(points.shape[0], np.inf)
-    for a, b in zip(poly[:-1], poly[1:]):
-        ab = b - a
-        t = np.clip(((points - a) @ ab) / (ab @ ab), 0.0, 1.0)
-        proj = a + t[:, None] * ab
-        d = np.minimum(d, np.linalg.norm(points - proj, axis=1))
-    return d
+    return _nearest(np.asarray(points, dtype=float), np.asarray(poly, dtype=float))[0]
 
 
 def ground_profile(poly: np.ndarray, x: np.ndarray) -> np.ndarray:
