@@ -146,6 +146,13 @@ def row_bp5(run_dir) -> dict:
     )
 
 
+def _zero(benchmark: str, params: dict) -> str:
+    """The label's suffix for a BP4 run read above the nominal level (gauge_zero=nominal: every run before
+    2026-12-21 session 17, when solitary-beach began zeroing its profiles on the settled still water)."""
+    zero = params.get("gauge_zero", "nominal")
+    return "" if zero == case_config(benchmark)().gauge_zero else ", nominal zero"
+
+
 def row_bp4(run_dir) -> dict:
     """The row of a solitary-beach run at H/d = 0.3, from its metrics."""
     run_dir = Path(run_dir)
@@ -155,7 +162,7 @@ def row_bp4(run_dir) -> dict:
     p = m["params"]
     piston = p.get("generation") == "piston"   # a row apart: the report's lines are BP4's own wave
     return dict(
-        _common(m, BENCHMARKS["bp4"] + (", Goring piston" if piston else "") + _friction("bp4", p)),
+        _common(m, BENCHMARKS["bp4"] + (", Goring piston" if piston else "") + _friction("bp4", p) + _zero("bp4", p)),
         runup=float(m["runup_over_d"]),
         runup_unit="R/d",
         runup_reader="contact line",

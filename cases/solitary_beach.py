@@ -18,6 +18,21 @@ Measurements at every output (every T/2, T = sqrt(d/g)): the surface elevation o
 wet contact line (cases/_flume.contact_line).  profiles.csv interpolates the profiles linearly in time
 to the lab times (t/T = 15, 20, 25, 30 for H/d = 0.3; 30..70 for H/d = 0.0185) and every 5 T.
 
+Zero (``gauge_zero``, since 2026-12-21 session 17; default ``still``): each profile point is read from its
+own settled still water, measured in a companion run of the same flume without the wave (:func:`rest_readings`,
+REST_TIME = 6 T, about 1/9 of the default run's steps, counted in its cost), as composite-beach zeroes its
+gauges on the still water before its wave maker moves and a lab zeroes its own; ``nominal`` reads above the
+nominal level, as every figure below dated before session 17 does (``profile_error_lab_nominal_over_d`` is
+written either way; ``rest.csv`` holds the zero).  SPH's still water reads 0.21 dx under the nominal level
+over the flat and the offshore slope (x/d 3-20) and 0.44 dx where it is 1-3 spacings deep (x/d 1-3) at the
+default dx = 1 cm: the top row settles 0.28 dx in 1 T while the lattice packs (volume unchanged).  Measured
+(defaults, dx = 1 cm, 1 thread beside other runs): profiles 0.0250 d against the lab (nominal 0.0282 d; t/T =
+15 / 20 / 25 / 30: 0.033 / 0.038 / 0.013 / 0.014 d, nominal 0.037 / 0.042 / 0.019 / 0.012 d; the signed error
+offshore of x/d = 10 from -0.010 to -0.014 d at t/T = 20-30 to -0.001 to +0.006 d), 0.0101 d from the
+dispersive reference up to its breaking point (nominal 0.0180 d), R/d unchanged (0.557: the contact line is
+read from its own rest position).  At the quick dx = 2 cm: 0.0366 d (nominal 0.0395 d), 0.0512 d at t/T = 15
+alone (nominal 0.0502 d).
+
 Run-up, two readers (both in shoreline.csv): ``runup_over_d``, the colour-function wet contact line
 (cases/_flume.contact_line) from its rest position (the particles' water ends about a spacing below the
 still-water shoreline), and ``runup_tip_over_d``, the tip of the tongue (cases/_flume.tongue_tip: the
@@ -140,7 +155,7 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -169,6 +184,8 @@ LAB_RUNUP = {0.3: 0.55}          # R/d of the lab's breaking case (issue 14)
 LAB_TIMES = {0.0185: (30, 40, 50, 60, 70), 0.3: (15, 20, 25, 30)}
 DRY_BEACH = 1.2                  # dry beach height above still water / d
 TAIL = math.acosh(math.sqrt(500.0))   # offshore water behind the crest: eta = H/500 at the wall
+REST_TIME = 6.0                  # gauge_zero=still: the still-water companion run's length / T
+REST_FROM = 2.5                  # ... and where its readings' mean starts / T (the top row settles in 1 T)
 
 
 @dataclass(frozen=True)
@@ -199,6 +216,10 @@ class Config(fl.FlumeNumerics):
     t_end: float = param(0.0, nonnegative=True,
                          help="end time on the lab clock [s] (0 = past the maximum run-up: Config.run_time)")
     output_every: float = param(0.0, nonnegative=True, help="output interval [s] (0 = sqrt(d/g)/2)")
+    gauge_zero: str = param("still", choices=("still", "nominal"),
+                            help="still: the profiles zeroed on the flume's settled still water (a short run "
+                                 "without the wave), as a lab zeroes its gauges and composite-beach its own; "
+                                 "nominal: above the nominal still-water level")
 
     def check(self):
         if not 0.0 < self.H_over_d <= 0.8:
@@ -324,8 +345,10 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     h = res.history
     t_lab = (h.t.to_numpy() - t_lab0) / T
     zb = fl.ground_profile(res.scene.spec.bed, x_flume) - d
-    prof = h[list(spec.gauges)].to_numpy(dtype=float)
-    prof = np.where(np.isnan(prof), zb[None, :], prof) / d   # dry beach: the surface is the bed
+    raw = h[list(spec.gauges)].to_numpy(dtype=float)
+    rest, still = rest_readings(spec, cfg, progress) if cfg.gauge_zero == "still" else (np.zeros(x_flume.size), None)
+    prof = np.where(np.isnan(raw), zb[None, :], raw - rest[None, :]) / d   # dry beach: the surface is the bed
+    prof_nominal = np.where(np.isnan(raw), zb[None, :], raw) / d
     times = lab_times(cfg, t_end_lab)
     rows = []
     for tt in times:
@@ -353,18 +376,14 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     metrics["runup_lab_over_d"], metrics["runup_lab_scatter"] = lab_r, lab_scatter
     metrics["runup_rel_error_lab"] = abs(runup - lab_r) / lab_r
     lab = bp4_profiles(cfg.H_over_d)
-    metrics["profile_error_lab"] = metrics["profile_error_lab_over_d"] = math.nan
-    if lab is not None:
-        errs = []
-        for tt, g in lab.groupby("t_over_T"):
-            if t_lab[0] <= tt <= t_lab[-1]:
-                eta = profile_at(tt, t_lab, prof)
-                errs.append(np.abs(np.interp(g.x_over_d, x_grid, eta) - g.eta_over_d))
-        if errs:
-            e = float(np.mean(np.concatenate(errs)))
-            metrics["profile_error_lab_over_d"] = e
-            metrics["profile_error_lab"] = e / cfg.H_over_d
-    series = {"profiles.csv": profiles, "shoreline.csv": shore}
+    e = lab_profile_error(lab, t_lab, x_grid, prof)
+    metrics["profile_error_lab_over_d"], metrics["profile_error_lab"] = e, e / cfg.H_over_d
+    metrics["profile_error_lab_nominal_over_d"] = lab_profile_error(lab, t_lab, x_grid, prof_nominal)
+    wet = (x_grid >= 0.0) & (rest != 0.0)
+    metrics["profile_rest_mean_over_d"] = float(np.mean(rest[wet])) / d if wet.any() else 0.0
+    metrics["still_water_steps"] = still.n_steps if still else 0
+    series = {"profiles.csv": profiles, "shoreline.csv": shore,
+              "rest.csv": pd.DataFrame({"x_over_d": x_grid, "rest_over_d": rest / d})}
     if cfg.nswe_dx > 0 and t_lab[-1] > 0:
         ref, more = nswe_comparison(cfg, [t for t in times if t <= t_lab[-1]] + [float(t_lab[-1])],
                                     t_lab, x_grid, prof, lab, runup)
@@ -379,13 +398,52 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     result = CaseResult(NAME, res.outcome.status, config_params(cfg, h=cfg.h, c0=cfg.c_factor * spec.speed,
                                                                 t_end_run=t_end_lab, t_lab0=t_lab0, T=T, H=H),
                         res.sim.pa.n,
-                        res.outcome.n_steps, res.outcome.wall_time_s, metrics,
+                        res.outcome.n_steps + (still.n_steps if still else 0),
+                        res.outcome.wall_time_s + (still.wall_time_s if still else 0.0), metrics,
                         series, res.outcome.reason,
                         extra={"max_runup_state": res.best, "profile_history": (t_lab, x_grid, prof)},
-                        compile_s=res.outcome.compile_s)
+                        compile_s=res.outcome.compile_s + (still.compile_s if still else 0.0))
     if out_dir is not None:
         result.write(out_dir)
     return result
+
+
+def rest_readings(spec: fl.FlumeSpec, cfg: Config, progress: bool = False):
+    """Each profile gauge's reading on the flume's settled still water [m] (0 where it is dry), and that run's
+    outcome (its steps and time count in the case's cost): the same flume,
+    particles and gauges without the wave (no initial wave, the paddle at rest), run REST_TIME T, the mean of
+    each gauge from REST_FROM T on.  gauge_zero=still subtracts it, as composite-beach zeroes its gauges on the
+    still water before its wave maker moves (composite_beach.zero_gauges) and a lab its own.
+
+    Why: SPH's still water does not read 0.  Its top row settles about 0.28 dx lower within 1 T (dx = 1 cm,
+    d = 0.15 m, 2026-12-21 session 17: from 0.5 to 0.78 dx under the nominal level over the flat bed, the
+    bottom row at 0.56 dx over the bed, the volume sum m/rho unchanged to 1.5e-4) while the lattice packs,
+    and the colour level set sits half a spacing over the top row: -0.010 to -0.019 d over the flat and the
+    offshore slope, -0.03 d where the water is 1-3 spacings deep near the shoreline, sloshing by +-0.003 d.
+    BP4's wave is in the water from t = 0, so there is no still water before it in the run itself; a
+    companion run costs REST_TIME T of the same particles (about 1/9 of the default run)."""
+    still = replace(spec, solitary=None, wave=None)
+    res = fl.run_flume(still, cfg, REST_TIME * cfg.T, 0.25 * cfg.T, None, False, progress,
+                       desc=f"{NAME} still water")
+    h = res.history
+    r = (h.loc[h.t.to_numpy() >= REST_FROM * cfg.T - 1e-9, list(spec.gauges)].to_numpy(dtype=float) if len(h)
+         else np.zeros((0, len(spec.gauges))))
+    if res.outcome.status != "ok" or r.shape[0] == 0:
+        print(f"{NAME}: warning: the still-water run for gauge_zero=still ended {res.outcome.status} "
+              f"({res.outcome.reason}): the profiles are read above the nominal level", file=sys.stderr)
+        return np.zeros(len(spec.gauges)), res.outcome
+    wet = np.isfinite(r).all(axis=0)
+    return np.where(wet, np.mean(np.nan_to_num(r), axis=0), 0.0), res.outcome   # dry at any output: 0
+
+
+def lab_profile_error(lab, t_lab, x_grid, prof) -> float:
+    """Mean |eta_sph - eta_lab| / d over the lab points at the lab times inside the run (NaN: none, or no
+    lab record for this H/d)."""
+    if lab is None:
+        return math.nan
+    errs = [np.abs(np.interp(g.x_over_d, x_grid, profile_at(tt, t_lab, prof)) - g.eta_over_d)
+            for tt, g in lab.groupby("t_over_T") if t_lab[0] <= tt <= t_lab[-1]]
+    return float(np.mean(np.concatenate(errs))) if errs else math.nan
 
 
 def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) -> tuple[pd.DataFrame, dict]:

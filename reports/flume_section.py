@@ -24,7 +24,8 @@ BP5, BP4 = "BP5 case B from G4", "BP4 H/d = 0.3"
 # drawn beside each default on its panels: BP4's (its bed shear, Cf = 0.005) over a frictionless bed, BP5's
 # (no bed shear) with Cf = 0.005
 BP5_NESTED = "BP5 case B nested in SGN at x = 20.86 m"   # composite-beach record=sgn record_x=20.86 (the lab's G8)
-COMPARED = {BP4: ((BP4 + ", no bed friction", "no bed friction"),),
+COMPARED = {BP4: ((BP4 + ", no bed friction, nominal zero", "no bed friction (read above the nominal level)"),
+                  (BP4 + ", nominal zero", "read above the nominal level (before gauge_zero, session 17)")),
             BP5: ((BP5 + ", Cf = 0.005", "bed shear Cf = 0.005"),
                   (BP5_NESTED, "nested in the dispersive reference at G8 (G9, G10 only)"),
                   (BP5_NESTED + ", Adami walls", "the same, Adami's wall pressure (before 2ca4b79)"))}

@@ -743,6 +743,31 @@ def test_solitary_beach_quick_short(bp4_short):
     assert crests.x_sgn_over_d.notna().sum() == math.floor(r.metrics["sgn_t_break_over_T"])
 
 
+def test_solitary_beach_profiles_are_zeroed_on_the_settled_still_water(bp4_short):
+    """gauge_zero=still (the default): each profile point is zeroed on its reading in a companion run of the
+    same flume without the wave (sb.rest_readings), as composite-beach zeroes its gauges.  That zero, where
+    the still water is at least 0.5 d deep (3.75 spacings at the quick dx), is the settled surface: from
+    0.5 dx below the nominal level to 0.05 dx above it, and on average at least 0.1 dx below it (measured
+    2026-12-21 session 17: -0.21 dx mean over x/d in [0, 20] at dx = 0.02; the top row settles 0.28 dx at
+    dx = 0.01), so that a zero that is not measured fails here; still water ahead of the wave then reads
+    about 0, so that one not subtracted fails too.  Dry points keep 0."""
+    r = bp4_short
+    rest, dx, d = r.series["rest.csv"], r.params["dx"], r.params["depth"]
+    assert r.params["gauge_zero"] == "still"
+    deep = rest.x_over_d >= 10.0
+    v = rest.rest_over_d[deep].to_numpy() * d / dx
+    assert deep.sum() > 50 and np.all((v > -0.5) & (v < 0.05)), v
+    assert v.mean() < -0.1
+    assert (rest.rest_over_d[rest.x_over_d < -0.5] == 0.0).all()   # the dry beach
+    assert r.metrics["profile_rest_mean_over_d"] < 0.0
+    # subtracted: at t/T = 5 the water at x/d 3..9 is still (the wave's front 0.002 d high at x/d = 10)
+    # and reads about 0 (measured -0.0021 d against a zero of -0.0376 d there)
+    prof = r.series["profiles.csv"]
+    ahead = prof[(prof.t_over_T == 5.0) & prof.x_over_d.between(3.0, 9.0)].eta_over_d.mean()
+    zero = rest[rest.x_over_d.between(3.0, 9.0)].rest_over_d.mean()
+    assert abs(ahead) < 0.25 * abs(zero), (ahead, zero)
+
+
 def test_solitary_beach_is_froude_similar(bp4_short):
     """BP4's task (c), the code's scalability in d: the same flume at twice the depth and twice the spacing
     (d/dx, H/d, slope, Cf, c0/sqrt(g d) all kept) is the same flow in d and T = sqrt(d/g): profiles and
