@@ -929,8 +929,9 @@ def test_composite_beach_nested_in_the_dispersive_reference():
 # ---------------------------------------------------------------------------- default spacing (slow)
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue-14 profile target not met at the default dx = 0.01: "
-                   "profile_error_lab_over_d 0.0280 d against 0.02 d (0.0246 d at dx = 0.005; the run-up, "
-                   "0.550 against 0.55, is met); strict: it fails once the profiles meet it")
+                   "profile_error_lab_over_d 0.0250 d against 0.02 d (zeroed on the settled still water; 0.0235 d "
+                   "at dx = 0.0075; the run-up, 0.557 against 0.55, is met); strict: it fails once the profiles "
+                   "meet it")
 def test_solitary_beach_default():
     r = sb.run(sb.Config(), progress=False)
     assert r.status == "ok", r.reason
