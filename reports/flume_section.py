@@ -198,8 +198,10 @@ INTRO = (
     "</code>, the lab's clipped G10 read as a lower bound; run-up reader 'top' is the highest fluid at the "
     "wall, 'sheet' the sheet climbing it). BP5 is case B driven from the lab's incident gauge G4 "
     "(<code>wave_maker=record</code>, the NTHMP's way), to the wall run-up; BP4 the breaking case H/d = 0.3 "
-    "at the defaults (the bed shear with Cf = 0.005 since 2026-12-21; the grey line: the same case over a "
-    "frictionless bed, its default before; on the BP5 panels the grey line is BP5 with that bed shear). "
+    "at the defaults (the bed shear with Cf = 0.005 since 2026-12-21, the profiles zeroed on the settled "
+    "still water since session 17; the grey line: the same case over a frictionless bed, its default "
+    "before; the purple one: the runs read above the nominal level; on the BP5 panels the grey line is BP5 "
+    "with that bed shear, the others the nested runs). "
     "The cost axis is particles x steps; wall seconds are in the table, on the stated "
     "machine and load. The dx = 0.03 BP5 row is the run CI repeats (tests/test_flume.py compares the two)."
 )
