@@ -31,7 +31,8 @@ default dx = 1 cm: the top row settles 0.28 dx in 1 T while the lattice packs (v
 offshore of x/d = 10 from -0.010 to -0.014 d at t/T = 20-30 to -0.001 to +0.006 d), 0.0101 d from the
 dispersive reference up to its breaking point (nominal 0.0180 d), R/d unchanged (0.557: the contact line is
 read from its own rest position).  At the quick dx = 2 cm: 0.0366 d (nominal 0.0395 d), 0.0512 d at t/T = 15
-alone (nominal 0.0502 d).
+alone (nominal 0.0502 d); 0.0308 / 0.0235 / 0.0222 d at 1.5 cm / 7.5 / 5 mm (nominal 0.0339 / 0.0265 / 0.0244 d;
+benchmarks/results/flume_convergence.csv, R/d 0.474 / 0.573 / 0.570).
 
 Run-up, two readers (both in shoreline.csv): ``runup_over_d``, the colour-function wet contact line
 (cases/_flume.contact_line) from its rest position (the particles' water ends about a spacing below the
