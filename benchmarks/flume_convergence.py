@@ -99,7 +99,7 @@ def _friction(benchmark: str, params: dict) -> str:
 
 
 def row_bp5(run_dir) -> dict:
-    """The row of a composite-beach run (case B, wave_maker=record), its gauges re-read against the lab."""
+    """The row of a composite-beach run (the lab's case A or B, wave_maker=record), its gauges re-read against the lab."""
     import pandas as pd
 
     from cases import composite_beach as cb
@@ -107,9 +107,10 @@ def row_bp5(run_dir) -> dict:
     run_dir = Path(run_dir)
     m = _metrics(run_dir)
     p = m["params"]
-    if p.get("case", "B") != "B" or p.get("wave_maker") != "record" or p.get("bathymetry"):
+    case = p.get("case", "B")
+    if case not in ("A", "B") or p.get("wave_maker") != "record" or p.get("bathymetry"):
         raise SystemExit(
-            f"{run_dir}: not case B driven by a record (case={p.get('case')}, "
+            f"{run_dir}: not the lab's case A or B driven by a record (case={p.get('case')}, "
             f"wave_maker={p.get('wave_maker')})"
         )
     if p.get("gauge_zero") == "still":
@@ -117,19 +118,19 @@ def row_bp5(run_dir) -> dict:
         g["t_clock"] = g.t
     else:  # written above the nominal level: zero on the still water before the wave maker's first move
         h = pd.read_csv(run_dir / "history.csv")
-        st = cb.setup(cb.Config(wave_maker="record", dx=float(p["dx"]), stop="wall"))
+        st = cb.setup(cb.Config(case=case, wave_maker="record", dx=float(p["dx"]), stop="wall"))
         t_front = st.spec.t_clock + st.t_move  # the record's 5 % front, on its clock
         cb.zero_gauges(h, BP5_GAUGES + ["wall"], t_front - float(h.t_clock.iloc[0]))
         g = h.assign(t=h.t_clock)
-    more, _ = cb.lab_comparison("B", g)
+    more, _ = cb.lab_comparison(case, g)
     runup = float(g.wall.max())
     record = p.get("record", "")
     if record == "sgn":       # SPH nested in the dispersive reference, from record_x to the wall
-        label = f"BP5 case B nested in SGN at x = {p['record_x']} m"
+        label = f"BP5 case {case} nested in SGN at x = {p['record_x']} m"
     elif record:
-        label = f"BP5 case B from {Path(record).name} at x = {p['record_x']} m"
+        label = f"BP5 case {case} from {Path(record).name} at x = {p['record_x']} m"
     else:
-        label = BENCHMARKS["bp5"]
+        label = BENCHMARKS["bp5"].replace("case B", f"case {case}")
     if p.get("wall_pressure") == "adami":   # sph.terms.wall_pressure (rows before 2ca4b79 were all Adami's)
         label += ", Adami walls"
     return dict(
