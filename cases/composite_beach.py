@@ -233,9 +233,13 @@ lower bound (below):
     and 0.387 m at 4 mm (19490 particles, 64660 steps; the highest fluid 0.560 m, G9 within 2.3 %),
     the highest fluid 0.1995 / 0.256 / 0.425 / 0.565 m, G9 within 16 / 9.3 / 0.7 / 5.7 %, crest times
     within 0.18 / 0.18 / 0.13 / 0.13 s.  At 3.5 mm the sheet is 2.9 % under the lab's 0.457 m (the 3.5 mm
-    run was interrupted at 277.82 s, after the run-up: the sheet peaked at 276.12 s).  The sheet no longer
-    levels off: it climbs with every refinement, so 3.5 mm meeting the 10 % target is one spacing's reading,
-    not a converged one (a 2.5 mm run, about 1.5 h on 2 cores, or a GPU run, would tell);
+    run was interrupted at 277.82 s, after the run-up: the sheet peaked at 276.12 s).  That was one
+    spacing's reading: at 2.5 mm (2026-12-21 session 17, 46357 particles, 75020 steps) the sheet peaks at
+    276.17 s at 0.377 m, 17.4 % under the lab (Adami's walls there: 0.375 m), G9 and G10 crests within 3.0 %
+    on average, arrival within 0.13 s.  So over 5 / 4 / 3.5 / 2.5 mm the sheet reads 0.327 / 0.387 / 0.444 /
+    0.377 m: it is not converged, it scatters about 0.38-0.44 m, and the 10 % target is not met.  The 2.5 mm
+    run diverged at 276.71 s, 0.54 s after that peak: a particle's density fell 21.5 % under rho0 in the
+    jet, whose 4.18 m/s left c0 only 5.5 x it.  A finer run needs c_factor of about 24 (1.8 x the steps);
   * the speed of sound does not set it at 1 cm and 7.5 mm: c_factor = 13 against 10 (session 10, 1 thread,
     the same code) reads 0.2565 / 0.2584 m at dx = 0.01 (53974 / 41854 steps, 1224 / 1127 s) and 0.301 /
     0.304 m at 0.0075 (72006 / 55911 steps, 3020 / 2299 s), the peaks 0.067 / 0.068 and 0.053 / 0.062;
