@@ -798,7 +798,9 @@ def sgn_comparison(cfg: Config, t_stop: float) -> tuple[dict, pd.DataFrame | Non
     near G9 (the lab's crest there at 275.5 s, at G10 at 275.9 s): G10 and the jet at the wall are beyond it.  Case A (H/d = 0.039, no breaking): G5..G10 0.0093 / 0.0098 / 0.0106 / 0.0108 / 0.0109
     / 0.0147 m (lab 0.0088 / 0.0088 / 0.0091 / 0.0098 / 0.0110 / 0.0171), wall run-up 0.0232 m (lab 0.0274,
     the shallow-water model 0.021; mean crest error 0.080, the shallow-water model's 0.111): the reference for
-    SPH's case A, which needs a GPU's spacing.  About 20 s (case A) and 7 s (B) at sgn_dx = 0.01 m."""
+    SPH's case A: nested in it at G8 (record=sgn, record_x=20.86; 2026-12-21 session 17) SPH reads 0.0222 /
+    0.0224 m at dx = 5 / 4 mm (-18.8 / -18.2 %; 12417 / 18490 particles), converged on this feed's shortfall.
+    About 20 s (case A) and 7 s (B) at sgn_dx = 0.01 m."""
     from reference.sgn import composite_beach_from_record
 
     def model(bed, x_in, t, eta, t_out, gauges):
