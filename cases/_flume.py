@@ -1050,6 +1050,17 @@ RESOLVED_H_OVER_DX = 2.0
 SOUND_SPEED_RATIO = 10.0
 
 
+def still_means(h, names, t_from: float, t_to: float) -> np.ndarray:
+    """Each column ``names`` of a flume history's mean over t_from <= t <= t_to (the run's clock): a gauge's
+    reading on still water, its zero (composite_beach.zero_gauges, solitary_beach.rest_readings); NaN for a
+    column dry at any row there, or when no row falls there."""
+    rows = h.loc[(h.t >= t_from - 1e-9) & (h.t <= t_to + 1e-9), list(names)].to_numpy(dtype=float) if len(h) \
+        else np.zeros((0, len(names)))
+    if rows.shape[0] == 0:
+        return np.full(len(names), np.nan)
+    return np.where(np.isfinite(rows).all(axis=0), np.mean(np.nan_to_num(rows), axis=0), np.nan)
+
+
 def fast_flow(c0: float, t: np.ndarray, speed: np.ndarray, knob: str, value: float) -> str:
     """One warning line when the fastest particle of a run (``speed`` over ``t``) came within
     SOUND_SPEED_RATIO of the speed of sound ``c0``, else '': when, how fast, and the ``knob`` (the case's

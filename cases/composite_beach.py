@@ -649,11 +649,8 @@ def zero_gauges(h: pd.DataFrame, names: list, t_move: float, subtract: bool = Tr
     before the wave maker's first move ``t_move`` (the run's clock), as a lab zeroes its gauges on still
     water; return the still-water readings (NaN for a column dry there).  ``subtract=False``: read them
     only (gauge_zero=nominal)."""
-    still = (h.t >= t_move - ZERO_WINDOW - 1e-9) & (h.t <= t_move + 1e-9)
-    rest = {}
+    rest = dict(zip(names, (float(v) for v in fl.still_means(h, names, t_move - ZERO_WINDOW, t_move))))
     for name in names:
-        r = h.loc[still, name].to_numpy(dtype=float)
-        rest[name] = float(np.mean(r)) if r.size and np.isfinite(r).all() else math.nan
         if subtract and math.isfinite(rest[name]):
             h[name] = h[name] - rest[name]
     return rest

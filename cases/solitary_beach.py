@@ -426,15 +426,12 @@ def rest_readings(spec: fl.FlumeSpec, cfg: Config, progress: bool = False):
     still = replace(spec, solitary=None, wave=None)
     res = fl.run_flume(still, cfg, REST_TIME * cfg.T, 0.25 * cfg.T, None, False, progress,
                        desc=f"{NAME} still water")
-    h = res.history
-    r = (h.loc[h.t.to_numpy() >= REST_FROM * cfg.T - 1e-9, list(spec.gauges)].to_numpy(dtype=float) if len(h)
-         else np.zeros((0, len(spec.gauges))))
-    if res.outcome.status != "ok" or r.shape[0] == 0:
+    rest = fl.still_means(res.history, list(spec.gauges), REST_FROM * cfg.T, REST_TIME * cfg.T)
+    if res.outcome.status != "ok" or np.isnan(rest).all():
         print(f"{NAME}: warning: the still-water run for gauge_zero=still ended {res.outcome.status} "
               f"({res.outcome.reason}): the profiles are read above the nominal level", file=sys.stderr)
         return np.zeros(len(spec.gauges)), res.outcome
-    wet = np.isfinite(r).all(axis=0)
-    return np.where(wet, np.mean(np.nan_to_num(r), axis=0), 0.0), res.outcome   # dry at any output: 0
+    return np.nan_to_num(rest, nan=0.0), res.outcome   # dry at any output there: 0
 
 
 def lab_profile_error(lab, t_lab, x_grid, prof) -> float:
