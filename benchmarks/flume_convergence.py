@@ -20,7 +20,8 @@ gauges against the lab with cases/composite_beach.lab_comparison (the clipped G1
 the settled still water where the run was made before gauge_zero existed (it wrote them above the nominal
 level); BP4's metrics as the case wrote them.  The wall run-up of a BP5 run made before 2026-12-20 session 10
 is the highest fluid at the wall (``runup_reader`` = top), later the sheet climbing it (sheet; the two read
-the same but where a drop stays on the face, cases/_flume.wall_runup).  Each row keeps the command, the
+the same but where a drop stays on the face, cases/_flume.wall_runup), read at the outputs (0.05 s) until
+2026-12-21 session 18 and since then ten times between them too (sheet, watched: cases/_flume.Probe.watch).  Each row keeps the command, the
 commit, the machine, the threads and the date: ``wall_s`` depends on them and on the machine's load (the
 note says where another run shared it), ``particle_steps`` does not, so the report's cost axis is that.
 """
@@ -122,8 +123,10 @@ def row_bp5(run_dir) -> dict:
         t_front = st.spec.t_clock + st.t_move  # the record's 5 % front, on its clock
         cb.zero_gauges(h, BP5_GAUGES + ["wall"], t_front - float(h.t_clock.iloc[0]))
         g = h.assign(t=h.t_clock)
-    more, _ = cb.lab_comparison(case, g)
-    runup = float(g.wall.max())
+    # runs since 2026-12-21 session 18 read the wall between the outputs too (cases/_flume.Probe.watch)
+    watched = "wall_runup_max_at_outputs" in m and math.isfinite(m.get("wall_runup_max", math.nan))
+    runup = float(m["wall_runup_max"]) if watched else float(g.wall.max())
+    more, _ = cb.lab_comparison(case, g, runup)
     record = p.get("record", "")
     if record == "sgn":       # SPH nested in the dispersive reference, from record_x to the wall
         label = f"BP5 case {case} nested in SGN at x = {p['record_x']} m"
@@ -137,7 +140,7 @@ def row_bp5(run_dir) -> dict:
         _common(m, label + _friction("bp5", p)),
         runup=runup,
         runup_unit="m",
-        runup_reader="sheet" if "wall_top_max" in m else "top",
+        runup_reader=("sheet, watched" if watched else "sheet") if "wall_top_max" in m else "top",
         runup_rel_error=abs(runup - more["wall_runup_lab"]) / more["wall_runup_lab"],
         peak_error=more["gauge_peak_rel_error_mean"],
         peak_error_unclipped=more.get("gauge_peak_rel_error_mean_unclipped", math.nan),

@@ -60,7 +60,7 @@ def _restore_in_place(keep: dict, saved: dict) -> None:
 
 
 def run_simulation(sim, t_end: float, output_every: float, on_output=None, out_dir=None, vtk: bool = False,
-                   progress: bool = True, desc: str = "sph", vtk_extra=None, keep=None) -> RunOutcome:
+                   progress: bool = True, desc: str = "sph", vtk_extra=None, keep=None, on_step=None) -> RunOutcome:
     """Run ``sim`` to t_end; on divergence keep what was recorded and return status 'diverged'.
 
     ``on_output(sim)`` is called at every output time; a dict it returns is one row of
@@ -97,6 +97,12 @@ def run_simulation(sim, t_end: float, output_every: float, on_output=None, out_d
         if series is not None:
             series.frames = list(saved["vtk_frames"])
     after_step = checkpoint.StepWatch(ctl, write_checkpoint) if ctl is not None else None
+    if on_step is not None:
+        stop_watch = after_step
+
+        def after_step(s):
+            on_step(s)
+            return stop_watch(s) if stop_watch is not None else False
 
     t0, c0 = time.perf_counter(), compile_seconds()
     status, reason = "ok", None

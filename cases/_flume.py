@@ -878,6 +878,25 @@ class Probe:
         self.gauge_x = np.array(list(spec.gauges.values()), dtype=float)
         self.gauge_zb = ground_profile(spec.bed, self.gauge_x) if self.gauge_x.size else np.zeros(0)
 
+    def wall_window(self) -> tuple[float, float]:
+        dx = self.cfg.dx
+        return self.sc.spec.wall_window or (self.sc.spec.wall_x - 2.0 * dx, self.sc.spec.wall_x + dx)
+
+    def watch(self, s) -> None:
+        """Between the outputs: the highest sheet and fluid at the wall face so far, with their times, in
+        ``memo["wall_watch"]`` = [sheet, t_clock, top, t_clock] above the still-water level (a dict entry,
+        checkpointed).  Why: a jet's top rises 2-3 m/s, so the lab's 0.05 s gauge interval reads its peak
+        low (BP5 case B nested at G8, dx = 5 mm, 2026-12-21 session 18: 0.337 m on that grid against 0.343 m
+        read every 0.005 s)."""
+        s.to_host(["x"])
+        sheet, top = wall_runup(s.pa.x[self.fluid], *self.wall_window(), self.sc.dz, SUPPORT * self.cfg.h)
+        w = self.memo.setdefault("wall_watch", [-math.inf, math.nan, -math.inf, math.nan])
+        t = s.t + self.sc.spec.t_clock
+        if sheet - self.level > w[0]:
+            w[0], w[1] = sheet - self.level, t
+        if top - self.level > w[2]:
+            w[2], w[3] = top - self.level, t
+
     def row(self, s) -> dict:
         spec, cfg, dx, h = self.sc.spec, self.cfg, self.cfg.dx, self.cfg.h
         x = s.pa.x[self.fluid]
@@ -889,7 +908,7 @@ class Probe:
                                      self.wall)
             out.update(zip(spec.gauges, eta.tolist()))
         if spec.wall_x is not None:
-            lo, hi = spec.wall_window or (spec.wall_x - 2.0 * dx, spec.wall_x + dx)
+            lo, hi = self.wall_window()
             # the sheet climbing the face (what composite-beach reads), and the highest fluid there,
             # detached drops too (tsunami-bowl's run-up, whose bounds were measured on it)
             sheet, top = wall_runup(x, lo, hi, self.sc.dz, SUPPORT * h)
@@ -928,13 +947,16 @@ class FlumeRun:
     sim: Simulation
     scene: Scene
     best: tuple            # (t, Particles) at the highest run-up (or None)
+    wall_watch: list | None = None   # [sheet, t, top, t] between the outputs (Probe.watch), or None
 
 
 def run_flume(spec: FlumeSpec, cfg: FlumeNumerics, t_end: float, output_every: float, out_dir=None,
               vtk: bool = False, progress: bool = True, desc: str = "flume", runup_key: str = "runup",
-              extra_row=None) -> FlumeRun:
+              extra_row=None, watch_every: float = 0.0) -> FlumeRun:
     """Run the flume to t_end (the run's clock, 0 at the first paddle row), one measurement row per
-    output (:meth:`Probe.row`, plus ``extra_row(sim, scene)``'s entries when given)."""
+    output (:meth:`Probe.row`, plus ``extra_row(sim, scene)``'s entries when given); with a wall and
+    ``watch_every`` > 0 [s], the wall's run-up is also watched that often between the outputs
+    (:meth:`Probe.watch`, ``FlumeRun.wall_watch``)."""
     from ._common import run_simulation
 
     sim, sc = make_simulation(spec, cfg)
@@ -954,13 +976,22 @@ def run_flume(spec: FlumeSpec, cfg: FlumeNumerics, t_end: float, output_every: f
     keep = {"best": best, "probe": probe.memo}
     if probe.over is not None:
         keep["crossed"] = probe.over.crossed
-    out = run_simulation(sim, t_end, output_every, record, out_dir, vtk, progress, desc=desc, keep=keep)
+    on_step = None
+    if watch_every > 0 and spec.wall_x is not None:
+        due = {"t": 0.0}
+
+        def on_step(s):
+            if s.t >= due["t"]:
+                probe.watch(s)
+                due["t"] = s.t + watch_every
+    out = run_simulation(sim, t_end, output_every, record, out_dir, vtk, progress, desc=desc, keep=keep,
+                         on_step=on_step)
     history = pd.DataFrame(out.rows)
     if len(history):   # every flume case: c0 against the fastest particle the run had
         line = fast_flow(cfg.c_factor * spec.speed, history.t_clock, history.max_speed, "c_factor", cfg.c_factor)
         if line:
             print(f"{desc}: warning: {line}", file=sys.stderr)
-    return FlumeRun(out, history, sim, sc, best["state"])
+    return FlumeRun(out, history, sim, sc, best["state"], probe.memo.get("wall_watch"))
 
 
 def peak(t: np.ndarray, eta: np.ndarray) -> tuple[float, float]:

@@ -54,7 +54,10 @@ to the crest, reads a sloping face only: on a near-vertical one it stays at 0 wh
 2026-12-21 session 11) (tests/test_flume.py: a dike 0.02 m above 0.2 m of water takes 34 % of what a 0.2 m
 paddle push displaced, one 0.25 m above it none, at dx = 0.025).
 
-Metrics: ``wall_runup_max`` [m], ``gauge_peak_<name>`` [m], ``gauge_rest_<name>`` and ``wall_rest`` [m] (the
+Metrics: ``wall_runup_max`` [m] (the sheet's maximum, read ten times per output interval between the outputs
+too, :data:`WATCH_PER_OUTPUT`, at ``wall_runup_time`` on the clock; ``wall_runup_max_at_outputs`` the outputs'
+alone: a jet's top rises 2-3 m/s, and at the lab's 0.05 s the outputs read it up to 2 % low, BP5 B nested at
+dx = 5 mm, 2026-12-21 session 18), ``gauge_peak_<name>`` [m], ``gauge_rest_<name>`` and ``wall_rest`` [m] (the
 reading on the settled still water, subtracted with gauge_zero=still: the surface's sinking, and the
 reader's offset where the water is shallow for the spacing, see :func:`shallow_gauges`, which also warns
 before the run; after it, cases/_flume.fast_flow warns when c0 was under 10 x the fastest particle: at
@@ -290,6 +293,8 @@ WALL_RUNUP_TIME = 1.5
 # starts that much sooner, the maker at rest (a paddle at its first x, a record at still water)
 STILL_TIME = 1.0
 ZERO_WINDOW = 0.5
+# the wall's run-up is watched this many times per output interval (cases/_flume.Probe.watch)
+WATCH_PER_OUTPUT = 10
 CUT_LEFT = 0.1   # a record that still reads this fraction of its first crest where it is cut gets a warning
 
 
@@ -700,8 +705,9 @@ def scene_preview(cfg: Config) -> dict:
     return fl.scene_preview(setup(cfg).spec, cfg.dx, cfg.h)
 
 
-def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
-    """Metrics against the lab records of case A or B, and the lab records on the lab clock.
+def lab_comparison(case: str, g: pd.DataFrame, wall_max: float | None = None) -> tuple[dict, pd.DataFrame]:
+    """Metrics against the lab records of case A or B, and the lab records on the lab clock; the run-up
+    against ``wall_max`` when given (the run's maximum, read between the outputs too), else g.wall's.
 
     A gauge is compared only when the run covers the lab's incident crest there (its time in the whole
     record); otherwise its errors are NaN, and so is the run-up error when the run ends before the lab's
@@ -750,7 +756,8 @@ def lab_comparison(case: str, g: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
     r_lab = float(bp5_runup(case)["R"])
     out["wall_runup_lab"] = r_lab
     reached = t1 >= fl.first_peak(lab.t, lab[LAB_GAUGES[-1]])[1]
-    out["runup_rel_error"] = abs(float(np.nanmax(g.wall)) - r_lab) / r_lab if reached else math.nan
+    r = float(np.nanmax(g.wall)) if wall_max is None else wall_max
+    out["runup_rel_error"] = abs(r - r_lab) / r_lab if reached else math.nan
     return out, lab
 
 
@@ -843,8 +850,9 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     lines = [fl.unresolved_wave(st.H_over_d * st.depth, cfg.dx), *shallow_gauges(spec, cfg.dx), *st.warnings]
     for line in filter(None, lines):
         print(f"{NAME}: warning: {line}", file=sys.stderr)
-    res = fl.run_flume(spec, cfg, st.t_end, cfg.output_every or 0.05, out_dir, vtk, progress, desc=NAME,
-                       runup_key="wall")
+    every = cfg.output_every or 0.05
+    res = fl.run_flume(spec, cfg, st.t_end, every, out_dir, vtk, progress, desc=NAME, runup_key="wall",
+                       watch_every=every / WATCH_PER_OUTPUT)
     if res.outcome.status != "ok" and "left the domain" in (res.outcome.reason or ""):
         print(f"{NAME}: a particle left the flume: if it went over the end wall (its top {spec.wall_height:.3g} m "
               f"above the still water), --set wall_height=... raises it", file=sys.stderr)
@@ -852,11 +860,21 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     names = list(spec.gauges)
     rest = zero_gauges(h, names + ["wall", "wall_top"], st.t_move, subtract=cfg.gauge_zero == "still")
     gauges = pd.concat([h[["t_clock"]].rename(columns={"t_clock": "t"}), h[names], h[["wall"]]], axis=1)
-    wall = h.wall.to_numpy(dtype=float)
-    top = h.wall_top.to_numpy(dtype=float)
-    metrics = {"wall_runup_max": float(np.nanmax(wall)) if np.isfinite(wall).any() else math.nan,
+    # the maxima at the outputs, and between them (Probe.watch, zeroed as the history's column is)
+    wall, top = h.wall.to_numpy(dtype=float), h.wall_top.to_numpy(dtype=float)
+    watch = res.wall_watch or [math.nan] * 4
+    for k, name in ((0, "wall"), (2, "wall_top")):
+        if cfg.gauge_zero == "still" and math.isfinite(rest[name]):
+            watch[k] -= rest[name]
+    at_out = int(np.nanargmax(wall)) if np.isfinite(wall).any() else None
+    if at_out is not None and not wall[at_out] < watch[0]:   # an output read it (also: no watch)
+        watch[0], watch[1] = float(wall[at_out]), float(h.t_clock.iloc[at_out])
+    metrics = {"wall_runup_max": watch[0] if at_out is not None else math.nan,
+               "wall_runup_time": watch[1] if at_out is not None else math.nan,
                # the highest fluid at the face, drops that left the sheet too (session 9 and before read this)
-               "wall_top_max": float(np.nanmax(top)) if np.isfinite(top).any() else math.nan,
+               "wall_top_max": float(np.nanmax(np.append(top, watch[2]))) if np.isfinite(top).any() else math.nan,
+               # the maximum as the outputs alone read it (the lab's 0.05 s interval by default)
+               "wall_runup_max_at_outputs": float(np.nanmax(wall)) if np.isfinite(wall).any() else math.nan,
                "H_over_d": st.H_over_d,
                "max_speed": float(h.max_speed.max()),
                "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12)}
@@ -878,7 +896,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
                        crest_x=spec.crest[0], crest_z=float(np.interp(spec.crest[0], spec.bed[:, 0], spec.bed[:, 1])))
     lab = nswe = sgn = None
     if st.lab and cfg.lab_wave():
-        more, lab = lab_comparison(cfg.case, h)
+        more, lab = lab_comparison(cfg.case, h, metrics["wall_runup_max"])
         metrics.update(more)
         if cfg.nswe_dx > 0 and not cfg.bathymetry:
             more, nswe = nswe_comparison(cfg, spec.t_clock + st.t_end)

@@ -924,6 +924,15 @@ def test_composite_beach_nested_in_the_dispersive_reference():
     assert list(r.series["gauges.csv"].columns) == ["t", "G9", "G10", "wall"]
     assert math.isnan(r.metrics["gauge_peak_rel_error_G8"])
     assert_bounds(f"{cb.NAME}[record=sgn]", r.metrics)
+    # the wall's run-up read between the outputs too (cases/_flume.Probe.watch, zeroed as the column is): at
+    # or above the outputs' maximum by no more than the sheet's largest rise over one output interval, and
+    # within an interval of the outputs' peak
+    m, g = r.metrics, r.series["gauges.csv"]
+    w = g.wall.to_numpy(dtype=float)
+    assert m["wall_runup_max_at_outputs"] == pytest.approx(np.nanmax(w), abs=1e-12)
+    assert np.nanmax(w) <= m["wall_runup_max"] <= np.nanmax(w) + np.nanmax(np.diff(w))
+    assert abs(m["wall_runup_time"] - g.t.iloc[int(np.nanargmax(w))]) <= 0.05 + 1e-9
+    assert m["wall_runup_max"] <= m["wall_top_max"]
 
 
 # ---------------------------------------------------------------------------- default spacing (slow)
