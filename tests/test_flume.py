@@ -935,6 +935,28 @@ def test_composite_beach_nested_in_the_dispersive_reference():
     assert m["wall_runup_max"] <= m["wall_top_max"]
 
 
+def test_shifting_runs_in_the_flume_and_keeps_the_still_water():
+    """Particle shifting (``shifting`` = A, a host hook that moves x) in a whole flume run: BP4's still water
+    at the quick spacing for 6 T (sb.rest_readings) settles as it does without shifting, not lifted by the
+    shift (only tangential in the surface band), its zero where the water is at least 0.5 d deep within the
+    bounds of thresholds.toml.  (Until 2026-12-21 session 18 the hook read an index set that the backend seam
+    had removed, and ``--set shifting=...`` stopped every flume case with an AttributeError.)"""
+    from conftest import assert_bounds
+
+    zero = {}
+    for a in (0.0, 0.05):
+        cfg = dataclasses.replace(sb.Config.quick(), shifting=a)
+        spec, _ = sb.spec_of(cfg)
+        x_over_d = np.arange(10.0, 20.0 + 1e-9, 0.5)
+        spec.gauges = {f"p{k}": float(cfg.geometry()["x_shore"] - x * cfg.depth) for k, x in enumerate(x_over_d)}
+        rest, out = sb.rest_readings(spec, cfg)
+        assert out.status == "ok", out.reason
+        zero[a] = rest / cfg.dx
+    assert_bounds(f"{sb.NAME}[shifting still water]",
+                  {"rest_min_over_dx": float(zero[0.05].min()), "rest_max_over_dx": float(zero[0.05].max()),
+                   "rest_shift_over_dx": float(zero[0.05].mean() - zero[0.0].mean())})
+
+
 # ---------------------------------------------------------------------------- default spacing (slow)
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue-14 profile target not met at the default dx = 0.01: "

@@ -121,9 +121,14 @@ def shifting_hook(A: float, dx: float, div_surface: float = DIV_SURFACE):
         out = getattr(sim, "_shift_out", None)
         if out is None or out.shape != pa.x.shape:
             out = sim._shift_out = np.zeros_like(pa.x)
+        fluid = getattr(sim, "_shift_fluid", None)
+        if fluid is None or fluid.shape[0] != int(np.count_nonzero(pa.kind == 0)):
+            fluid = sim._shift_fluid = np.flatnonzero(pa.kind == 0).astype(np.int64)
         start, nbr = sim.neighbours
-        shifting_pass(sim._idx["fluid"], dim, pa.x, pa.m, pa.rho, pa.kind, start, nbr, sim.grid.box_len, h, nw,
+        shifting_pass(fluid, dim, pa.x, pa.m, pa.rho, pa.kind, start, nbr, sim.grid.box_len, h, nw,
                       ng, w_dx, A * h * h, div_surface, out)
-        pa.x += out
+        pa.x += out   # the next step's check counts the shift in the Verlet displacement (sim.check)
 
+    # a host hook (Simulation._run_hooks): these come to the host for it, and x goes back
+    hook.reads, hook.writes = ("x", "m", "rho", "kind"), ("x",)
     return hook
