@@ -134,6 +134,8 @@ def row_bp5(run_dir) -> dict:
         label = f"BP5 case {case} from {Path(record).name} at x = {p['record_x']} m"
     else:
         label = BENCHMARKS["bp5"].replace("case B", f"case {case}")
+    if float(p.get("shifting", 0.0)) > 0:   # particle shifting (sph/terms/shifting.py), off by default
+        label += f", shifting A = {float(p['shifting']):g}"
     if p.get("wall_pressure") == "adami":   # sph.terms.wall_pressure (rows before 2ca4b79 were all Adami's)
         label += ", Adami walls"
     return dict(

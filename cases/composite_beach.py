@@ -247,6 +247,14 @@ lower bound (below):
     the same code) reads 0.2565 / 0.2584 m at dx = 0.01 (53974 / 41854 steps, 1224 / 1127 s) and 0.301 /
     0.304 m at 0.0075 (72006 / 55911 steps, 3020 / 2299 s), the peaks 0.067 / 0.068 and 0.053 / 0.062;
     at 5 mm, where c0 was 7.1 x the jet, it is not measured (a GPU run, above);
+  * nor at 5 mm, nested at G8, nor particle shifting (2026-12-21 session 18, 1 thread beside another run,
+    the sheet read every 0.005 s: ``--set output_every=0.005``; 13217 particles): c_factor 13 reads
+    0.343 m (51999 steps, 1125 s), 24 0.356 m (c0 15.8 x the fastest particle instead of 6.9 x; 94236
+    steps, 1946 s), 13 with shifting A = 0.05 0.352 m (its hook had been broken since the backend seam;
+    the highest fluid 0.429 / 0.388 / 0.452 m).  Within 4 % of each other, about the 3 % by which the same
+    run moves when only its output times change (0.337 against 0.327 m on the 0.05 s grid): at 5 mm neither
+    the sound speed nor the particles' disorder sets the sheet, the spacing does.  Read every 0.05 s, the
+    sheet's peak came 0.006 m (1.8 %) under the 0.005 s reading, hence :meth:`cases._flume.Probe.watch`;
   * zeroing the gauges on the settled still water (SPH's surface 0.15-0.25 dx below the nominal level) lowers
     the peak error at the coarse spacings and raises it a little at the fine ones (session 9, G10 read as a
     crest: 0.250 -> 0.201 at 3 cm, 0.145 -> 0.122 at 2 cm, 0.125 -> 0.131 at 0.75 cm: G5 reads 11 % over the
