@@ -58,10 +58,17 @@ def box_walls(lo, hi, dx: float, n_layers: int, open_faces=("top",)) -> np.ndarr
 
 def box_normals(points, lo, hi) -> np.ndarray:
     """Unit normals (N, d) of the box [lo, hi]'s surface nearest each wall point outside it
-    (sph.terms.wall_pressure): the direction from the box's nearest point, diagonal beyond an edge
-    or a corner; 0 for a point inside."""
+    (sph.terms.wall_pressure): the face's normal beside a face; 0 for a point inside, and beyond an
+    edge or a corner, where no one face is nearest (Adami's whole jump there).
+
+    Why 0 beyond an edge: with the diagonal there (until 2026-12-21 session 18) dam-break-3d's surge
+    tongue sank a fluid centre 3.2e-5 m (0.0026 dx) into the floor at t = 0.259 s at a/12, against its
+    no-penetration bound; with 0 at the edges and corners it stays out (0, as with Adami's walls
+    everywhere), the front's errors the same to 5e-5 (0.0583 / 0.0820 against Koshizuka-Oka /
+    Martin-Moyce)."""
     points = np.asarray(points, dtype=float)
     off = points - np.clip(points, np.asarray(lo, dtype=float), np.asarray(hi, dtype=float))
+    off[np.count_nonzero(off, axis=1) > 1] = 0.0
     return _unit(off)
 
 

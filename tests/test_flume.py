@@ -1078,17 +1078,19 @@ def test_hydrostatic_jump_scales_the_along_wall_part():
 
 def test_wall_normals_of_the_builders():
     """The builders' normals (sph.boundary.box_normals, polyline_normals): unit, perpendicular to the face
-    beside a face, diagonal beyond a convex corner; for every wall particle of the BP5 flume, the normal
+    beside a face (box_normals: 0 beyond the box's corners), diagonal beyond a polyline's convex corner; for every wall particle of the BP5 flume, the normal
     of the outline's nearest segment (the end wall's horizontal, the bed's tilted, the paddle's horizontal)."""
     from sph.boundary import box_normals, box_walls, polyline_normals
 
     walls = box_walls((0.0, 0.0), (1.0, 0.5), 0.1, 3)
     n = box_normals(walls, (0.0, 0.0), (1.0, 0.5))
-    np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0)
     side = (walls[:, 0] < 0.0) & (walls[:, 1] > 0.0)
     np.testing.assert_allclose(n[side], np.tile([-1.0, 0.0], (side.sum(), 1)))
-    corner = (walls[:, 0] < 0.0) & (walls[:, 1] < 0.0)
-    np.testing.assert_allclose(np.abs(n[corner] @ [1.0, 1.0]) / np.sqrt(2), 1.0, atol=0.3)
+    out_x = (walls[:, 0] < 0.0) | (walls[:, 0] > 1.0)
+    out_y = (walls[:, 1] < 0.0) | (walls[:, 1] > 0.5)
+    assert (out_x & out_y).sum() > 0
+    np.testing.assert_array_equal(n[out_x & out_y], 0.0)   # beyond a corner no one face is nearest: Adami's jump
+    np.testing.assert_allclose(np.linalg.norm(n[out_x != out_y], axis=1), 1.0)
     poly = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.5], [2.0, 1.0]])
     pts = np.array([[0.5, -0.1], [1.5, 0.1], [2.1, 0.8], [2.1, 1.2]])
     n = polyline_normals(pts, poly)
