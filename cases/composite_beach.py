@@ -870,7 +870,7 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
     gauges = pd.concat([h[["t_clock"]].rename(columns={"t_clock": "t"}), h[names], h[["wall"]]], axis=1)
     # the maxima at the outputs, and between them (Probe.watch, zeroed as the history's column is)
     wall, top = h.wall.to_numpy(dtype=float), h.wall_top.to_numpy(dtype=float)
-    watch = res.wall_watch or [math.nan] * 4
+    watch = list(res.wall_watch or [math.nan] * 4)   # a copy: the probe's memo keeps its raw readings
     for k, name in ((0, "wall"), (2, "wall_top")):
         if cfg.gauge_zero == "still" and math.isfinite(rest[name]):
             watch[k] -= rest[name]
