@@ -878,9 +878,13 @@ class Probe:
         self.gauge_x = np.array(list(spec.gauges.values()), dtype=float)
         self.gauge_zb = ground_profile(spec.bed, self.gauge_x) if self.gauge_x.size else np.zeros(0)
 
-    def wall_window(self) -> tuple[float, float]:
-        dx = self.cfg.dx
-        return self.sc.spec.wall_window or (self.sc.spec.wall_x - 2.0 * dx, self.sc.spec.wall_x + dx)
+    def wall_reading(self, x: np.ndarray) -> tuple[float, float]:
+        """(sheet, highest fluid) at the wall face above the still-water level, from the fluid's positions
+        (:func:`wall_runup` over 2 dx seaward of the face to dx behind it, unless the spec gives a window)."""
+        spec, dx = self.sc.spec, self.cfg.dx
+        lo, hi = spec.wall_window or (spec.wall_x - 2.0 * dx, spec.wall_x + dx)
+        sheet, top = wall_runup(x, lo, hi, self.sc.dz, SUPPORT * self.cfg.h)
+        return sheet - self.level, top - self.level
 
     def watch(self, s) -> None:
         """Between the outputs: the highest sheet and fluid at the wall face so far, with their times, in
@@ -889,13 +893,13 @@ class Probe:
         low (BP5 case B nested at G8, dx = 5 mm, 2026-12-21 session 18: 0.337 m on that grid against 0.343 m
         read every 0.005 s)."""
         s.to_host(["x"])
-        sheet, top = wall_runup(s.pa.x[self.fluid], *self.wall_window(), self.sc.dz, SUPPORT * self.cfg.h)
+        sheet, top = self.wall_reading(s.pa.x[self.fluid])
         w = self.memo.setdefault("wall_watch", [-math.inf, math.nan, -math.inf, math.nan])
         t = s.t + self.sc.spec.t_clock
-        if sheet - self.level > w[0]:
-            w[0], w[1] = sheet - self.level, t
-        if top - self.level > w[2]:
-            w[2], w[3] = top - self.level, t
+        if sheet > w[0]:
+            w[0], w[1] = sheet, t
+        if top > w[2]:
+            w[2], w[3] = top, t
 
     def row(self, s) -> dict:
         spec, cfg, dx, h = self.sc.spec, self.cfg, self.cfg.dx, self.cfg.h
@@ -908,11 +912,9 @@ class Probe:
                                      self.wall)
             out.update(zip(spec.gauges, eta.tolist()))
         if spec.wall_x is not None:
-            lo, hi = self.wall_window()
             # the sheet climbing the face (what composite-beach reads), and the highest fluid there,
             # detached drops too (tsunami-bowl's run-up, whose bounds were measured on it)
-            sheet, top = wall_runup(x, lo, hi, self.sc.dz, SUPPORT * h)
-            out["wall"], out["wall_top"] = sheet - self.level, top - self.level
+            out["wall"], out["wall_top"] = self.wall_reading(x)
         if spec.beach is not None:
             xc, zc = contact_line(water, None, self.wall, None, spec.bed, *spec.beach, h, dx, cfg.kernel)
             if self.memo["z_shore"] is None:

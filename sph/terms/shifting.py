@@ -122,7 +122,7 @@ def shifting_hook(A: float, dx: float, div_surface: float = DIV_SURFACE):
         if out is None or out.shape != pa.x.shape:
             out = sim._shift_out = np.zeros_like(pa.x)
         fluid = getattr(sim, "_shift_fluid", None)
-        if fluid is None or fluid.shape[0] != int(np.count_nonzero(pa.kind == 0)):
+        if fluid is None:   # a particle's kind never changes in a run: found once, not every evaluation
             fluid = sim._shift_fluid = np.flatnonzero(pa.kind == 0).astype(np.int64)
         start, nbr = sim.neighbours
         shifting_pass(fluid, dim, pa.x, pa.m, pa.rho, pa.kind, start, nbr, sim.grid.box_len, h, nw,
