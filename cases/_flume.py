@@ -91,6 +91,7 @@ from sph.boundary import (
     wall_layers,
 )
 from sph.config import ConfigError, StepConfig, param
+from sph.io import INPUT_TABLES, read_table
 from sph.kernels import SUPPORT, get_kernel
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.passes import KERNEL_ID, kernel_w
@@ -139,45 +140,22 @@ class FlumeNumerics(StepConfig):
 
 
 # ---------------------------------------------------------------------------- input files
-def _data_rows(path: str, param_name: str, columns: tuple, optional: tuple = ()) -> tuple[np.ndarray, list]:
-    """(values (n, len(columns) + k), file line number of each row) of a CSV with a header row of
-    names (comment lines '#' skipped): the ``columns``, then the k of the ``optional`` columns the header
-    names, in that order; a bad file is refused naming the parameter and the line."""
+def _data_rows(path: str, param_name: str, table: str | None = None) -> tuple[np.ndarray, list]:
+    """(values (n, len(columns) + k), file line number of each row) of a user's CSV: the columns of
+    sph.io.INPUT_TABLES[table or param_name], then the k of its optional columns the file holds, in that
+    order (sph.io.read_table, which the GUI's uploads share); a bad file is refused naming the parameter
+    and the line."""
+    columns, optional = INPUT_TABLES[table or param_name]
     try:
-        with open(path) as fh:
-            lines = fh.readlines()
+        with open(path, encoding="utf-8-sig") as fh:
+            text = fh.read()
     except OSError as e:
         raise ConfigError(f"parameter '{param_name}': cannot read {path!r} ({e.strerror})") from None
     except UnicodeDecodeError as e:
         raise ConfigError(f"parameter '{param_name}': {path} is not a text CSV file (byte {e.start} is not "
                           f"UTF-8)") from None
-    header, vals, where = None, [], []
-    for k, line in enumerate(lines, start=1):
-        s = line.strip()
-        if not s or s.startswith("#"):
-            continue
-        cells = [c.strip() for c in s.split(",")]
-        if header is None:
-            header = [c.lower() for c in cells]
-            missing = [c for c in columns if c not in header]
-            if missing:
-                raise ConfigError(f"parameter '{param_name}': {path} line {k}: header {s!r} lacks column(s) "
-                                  f"{', '.join(missing)} (needs {','.join(columns)})")
-            idx = [header.index(c) for c in columns] + [header.index(c) for c in optional if c in header]
-            continue
-        try:
-            row = [float(cells[i]) for i in idx]
-        except (ValueError, IndexError):
-            names = [header[i] for i in idx]
-            raise ConfigError(f"parameter '{param_name}': {path} line {k}: {s!r} is not {len(names)} "
-                              f"numbers ({','.join(names)})") from None
-        if not all(math.isfinite(v) for v in row):
-            raise ConfigError(f"parameter '{param_name}': {path} line {k}: {s!r} has NaN or infinity")
-        vals.append(row)
-        where.append(k)
-    if len(vals) < 2:
-        raise ConfigError(f"parameter '{param_name}': {path} has {len(vals)} data row(s); needs at least 2")
-    return np.array(vals), where
+    vals, where, _ = read_table(text, param_name, columns, optional, origin=str(path))
+    return vals, where
 
 
 def _increasing(a: np.ndarray, where: list, param_name: str, path: str, column: str) -> None:
@@ -190,14 +168,14 @@ def _increasing(a: np.ndarray, where: list, param_name: str, path: str, column: 
 
 def read_bathymetry(path: str) -> np.ndarray:
     """Bed polyline (M, 2) from a CSV with columns x, z [m], x strictly increasing (last x = end wall)."""
-    xz, where = _data_rows(path, "bathymetry", ("x", "z"))
+    xz, where = _data_rows(path, "bathymetry")
     _increasing(xz[:, 0], where, "bathymetry", path, "x")
     return xz
 
 
 def read_paddle(path: str) -> tuple[np.ndarray, np.ndarray, list]:
     """(t [s], x [m], file lines) of a paddle trajectory CSV with columns t, x; t strictly increasing."""
-    tx, where = _data_rows(path, "paddle", ("t", "x"))
+    tx, where = _data_rows(path, "paddle")
     _increasing(tx[:, 0], where, "paddle", path, "t")
     return tx[:, 0], tx[:, 1], where
 
@@ -207,7 +185,7 @@ def read_record(path: str, depth: float, param_name: str = "record", g: float = 
     (elevation above still water) and, optionally, u (the depth-averaged velocity there, as an offshore
     model writes it), t strictly increasing, for a piston in water ``depth`` deep: every eta above -depth,
     the highest crest H with 0 < H/depth <= 0.8 (the range of solitary-beach's H/d)."""
-    te, where = _data_rows(path, param_name, ("t", "eta"), optional=("u",))
+    te, where = _data_rows(path, param_name, "record")
     _increasing(te[:, 0], where, param_name, path, "t")
     eta = te[:, 1]
     k = int(np.argmin(eta))

@@ -259,8 +259,33 @@ def test_read_record_takes_an_optional_velocity_column(tmp_path):
     with pytest.raises(ConfigError, match=r"rec.csv line 3: u = 1.5 m/s is not below the long-wave speed"):
         fl.read_record(str(f), 0.2)
     f.write_text("t,eta,u\n0,0,0\n1,0.02\n")
-    with pytest.raises(ConfigError, match=r"line 3: '1,0.02' is not 3 numbers \(t,eta,u\)"):
+    with pytest.raises(ConfigError, match=r"line 3: '1,0.02' has 2 value\(s\), the first row 3 \(t,eta,u\)"):
         fl.read_record(str(f), 0.2)
+
+
+def test_tables_are_read_as_spreadsheets_and_survey_tools_write_them(tmp_path):
+    """sph.io.read_table: commas, semicolons, tabs or spaces; a BOM; a header in any order and case with a
+    bracketed unit; or no header (the columns by position).  The same bed from each reads the same numbers;
+    a decimal comma, a ragged row and a one-column headerless file are refused naming the line."""
+    bed = np.array([[0.0, -0.1], [5.0, 0.0], [8.5, 0.3]])
+    texts = ["x,z\n0,-0.1\n5,0\n8.5,0.3\n",
+             "\ufeffZ [m];X [m]\r\n-0.1;0\r\n0;5\r\n0.3;8.5\r\n",   # Excel: BOM, CRLF, semicolons, units
+             "# surveyed 2026\n0\t-0.1\n5\t0\n8.5\t0.3\n",          # no header, tabs
+             "  x (m)   z (m)\n 0  -0.1\n 5  0\n 8.5  0.3\n"]         # spaces
+    for k, text in enumerate(texts):
+        f = tmp_path / f"b{k}.csv"
+        f.write_bytes(text.encode())
+        assert np.array_equal(fl.read_bathymetry(str(f)), bed), text
+    f = tmp_path / "rec.csv"
+    f.write_text("0 0 0\n1 0.02 0.14\n2 0 0\n")                  # no header: t, eta, then the optional u
+    assert list(fl.read_record(str(f), 0.2)[3]) == [0.0, 0.14, 0.0]
+    for text, match in [("x;z\n0;0\n5;0,1\n", r"line 3: column 'z': '0,1' is not a number \(a decimal comma"),
+                        ("x,z\n0,0\n5,0,1\n", r"line 3: '5,0,1' has 3 value\(s\), the first row 2"),
+                        ("0\n5\n", r"line 1: '0' has 1 value\(s\) and no header"),
+                        ("x,y\n0,0\n5,1\n", r"line 1: header 'x,y' lacks column\(s\) z")]:
+        f.write_text(text)
+        with pytest.raises(ConfigError, match=r"parameter 'bathymetry': .*rec.csv " + match):
+            fl.read_bathymetry(str(f))
 
 
 def test_record_run_starts_a_lead_before_the_wave_and_the_piston_moves_as_from_the_first_row():

@@ -20,6 +20,7 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from sph.gui.model import (
@@ -67,21 +68,46 @@ def test_upload_parses_numbers_and_names_bad_lines():
     df = parse_csv_upload(b"x,z\n0,-0.5\n# a comment\n\n10, 0.2\n", "bathymetry", ("x", "z"))
     assert list(df.columns) == ["x", "z"] and df.shape == (2, 2) and df.z.iloc[1] == pytest.approx(0.2)
     # line numbers count the header, comments and blank lines as the file has them
-    with pytest.raises(UploadError, match=r"line 5, column 'z': 'abc' is not a number"):
+    with pytest.raises(UploadError, match=r"line 5: column 'z': 'abc' is not a number"):
         parse_csv_upload("x,z\n0,1\n# note\n\n2,abc\n", "bathymetry", ("x", "z"))
-    with pytest.raises(UploadError, match=r"line 3: expected 2 values, saw 3"):
+    with pytest.raises(UploadError, match=r"line 3: '1,2,3' has 3 value\(s\), the first row 2"):
         parse_csv_upload("t,x\n0,0\n1,2,3\n", "paddle", ("t", "x"))
-    with pytest.raises(UploadError, match=r"line 3, column 'x': 'inf' is not a number"):
+    with pytest.raises(UploadError, match=r"line 3: column 'x': '1,inf' has NaN or infinity"):
         parse_csv_upload("t,x\n0,0\n1,inf\n", "paddle", ("t", "x"))
-    with pytest.raises(UploadError, match=r"header must name the columns t, x"):
+    with pytest.raises(UploadError, match=r"line 1: header 'time,pos' lacks column\(s\) t, x"):
         parse_csv_upload("time,pos\n0,0\n1,1\n", "paddle", ("t", "x"))
-    with pytest.raises(UploadError, match="at least two rows"):
+    with pytest.raises(UploadError, match="has 1 data row\\(s\\); needs at least 2"):
         parse_csv_upload("t,x\n0,0\n", "paddle", ("t", "x"))
     with pytest.raises(UploadError, match="byte limit"):
         parse_csv_upload(b"t,x\n" + b"0,0\n" * (MAX_UPLOAD_BYTES // 4 + 1), "paddle", ("t", "x"))
     # data only: a formula is a string that is not a number, never evaluated
-    with pytest.raises(UploadError, match=r"line 2, column 't': '__import__\(\"os\"\)' is not a number"):
+    with pytest.raises(UploadError, match=r"line 2: column 't': '__import__\(\"os\"\)' is not a number"):
         parse_csv_upload('t,x\n__import__("os"),0\n1,1\n', "paddle", ("t", "x"))
+    # the optional column a record may carry is kept, as the CLI's reader keeps it
+    df = parse_csv_upload("t,eta,u\n0,0,0\n1,0.02,0.14\n", "record", ("t", "eta"), ("u",))
+    assert list(df.columns) == ["t", "eta", "u"] and df.u.iloc[1] == pytest.approx(0.14)
+
+
+def test_an_upload_and_the_same_file_given_to_the_cli_read_alike(tmp_path):
+    """One reader for both: every table the flume's file reader accepts or refuses, the upload does too,
+    with the same values and the same line in the message."""
+    from cases import _flume as fl
+    from sph.config import ConfigError
+
+    for text in ("x,z\n0,0\n5,0.1\n", "\ufeffX [m];Z [m]\n0;0\n5;0.1\n", "# survey\n0\t0\n5\t0.1\n",
+                 "x,z\n0,0\n5,0,1\n", "x z\n0 0\n5 0,1\n", "x,z\n0,0\n"):
+        f = tmp_path / "bed.csv"
+        f.write_bytes(text.encode())
+        try:
+            cli = fl.read_bathymetry(str(f))
+        except ConfigError as e:
+            with pytest.raises(UploadError) as up:
+                parse_csv_upload(text.encode(), "bathymetry", ("x", "z"))
+            line = re.search(r"line \d+|data row", str(e)).group(0)
+            assert line in str(up.value), (text, str(e), str(up.value))
+            continue
+        df = parse_csv_upload(text.encode(), "bathymetry", ("x", "z"))
+        assert np.array_equal(df[["x", "z"]].to_numpy(), cli), text
 
 
 # ---------------------------------------------------------------------------- form and validation

@@ -268,7 +268,7 @@ class App:
         err = dict(self.state.gui_err or {})
         err.pop(f"upload:{name}", None)
         try:
-            df = parse_csv_upload(content, f"{origin}", csv_columns(mod).get(name))
+            df = parse_csv_upload(content, name, *csv_columns(mod)[name], origin=origin)
         except UploadError as e:
             err[f"upload:{name}"] = str(e)
             self.state.gui_err = err

@@ -10,24 +10,24 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import io
 import json
 import math
 import re
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from sph.config import ConfigError, _field_type, apply_overrides, validate
+from sph.io import INPUT_TABLES, read_table
 
-# Uploads are data: at most this many bytes, parsed by pandas (never evaluated).
+# Uploads are data: at most this many bytes, read as numbers (never evaluated) by the CLI's own reader.
 MAX_UPLOAD_BYTES = 1 << 20
 MAX_UPLOAD_ROWS = 100_000
-# str parameters that hold a CSV file (the flume scenes) and the columns each must have;
-# a case may override with a module attribute CSV_COLUMNS = {"name": ("col", ...)}.
-CSV_PARAMS = {"bathymetry": ("x", "z"), "paddle": ("t", "x"), "record": ("t", "eta")}
+# str parameters that hold a CSV file (the flume scenes): (columns each must have, optional columns), the
+# cases' own table (sph.io.INPUT_TABLES); a case may override with a module attribute
+# CSV_COLUMNS = {"name": (("col", ...), ("optional col", ...))}.
+CSV_PARAMS = INPUT_TABLES
 # Keys of metrics.json that describe the run rather than measure it.
 RUN_KEYS = ("case", "status", "params", "n_particles", "n_steps", "wall_time_s", "compile_s", "backend", "reason")
 _PARAM_IN_MESSAGE = re.compile(r"parameter '([^']+)'")
@@ -158,66 +158,35 @@ class UploadError(ValueError):
     """A malformed upload: one line naming the row (or the size, or the columns)."""
 
 
-def parse_csv_upload(content, name: str, columns=None) -> pd.DataFrame:
-    """A numeric table from an uploaded CSV (bytes or str), parsed by pandas only.
+def parse_csv_upload(content, name: str, columns: tuple, optional: tuple = (), origin: str | None = None) -> pd.DataFrame:
+    """The numeric table of an uploaded CSV (bytes or str) for parameter ``name``, read by the CLI's own
+    reader (sph.io.read_table: the same delimiters, header, comments and line numbers as a file given
+    with --set), so an upload is refused exactly where the file would be.
 
-    Refuses more than MAX_UPLOAD_BYTES, a file without the expected header ``columns``,
-    fewer than two rows, and any cell that is not a finite number, naming its line in the file
-    (line 1 is the header).
+    Refuses more than MAX_UPLOAD_BYTES or MAX_UPLOAD_ROWS, text that is not UTF-8, a header without the
+    ``columns``, fewer than two rows, a row of another length, and any cell that is not a finite number,
+    naming its line in the file.  The frame holds the ``columns`` then the ``optional`` ones uploaded.
     """
+    origin = origin or f"{name} upload"
     raw = content.encode() if isinstance(content, str) else bytes(content or b"")
     if len(raw) > MAX_UPLOAD_BYTES:
-        raise UploadError(f"{name}: file of {len(raw)} bytes is larger than the "
+        raise UploadError(f"{origin}: file of {len(raw)} bytes is larger than the "
                           f"{MAX_UPLOAD_BYTES} byte limit")
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
-        raise UploadError(f"{name}: not UTF-8 text (byte {e.start})") from None
+        raise UploadError(f"{origin}: not UTF-8 text (byte {e.start})") from None
     if not text.strip():
-        raise UploadError(f"{name}: the file is empty")
+        raise UploadError(f"{origin}: the file is empty")
+    if text.count("\n") > MAX_UPLOAD_ROWS + 100:
+        raise UploadError(f"{origin}: more than {MAX_UPLOAD_ROWS} rows")
     try:
-        df = pd.read_csv(io.StringIO(text), dtype=str, skipinitialspace=True, nrows=MAX_UPLOAD_ROWS + 1,
-                         comment="#", skip_blank_lines=True)
-    except pd.errors.ParserError as e:
-        m = re.search(r"Expected (\d+) fields in line (\d+), saw (\d+)", str(e))
-        if m:
-            raise UploadError(f"{name}: line {m.group(2)}: expected {m.group(1)} values, "
-                              f"saw {m.group(3)}") from None
-        raise UploadError(f"{name}: not a CSV table ({str(e).splitlines()[0]})") from None
-    df.columns = [str(c).strip() for c in df.columns]
-    if columns:
-        missing = [c for c in columns if c not in df.columns]
-        if missing:
-            raise UploadError(f"{name}: the header must name the columns {', '.join(columns)} "
-                              f"(got {', '.join(df.columns)})")
-        df = df[list(columns)]
-    if len(df) > MAX_UPLOAD_ROWS:
-        raise UploadError(f"{name}: more than {MAX_UPLOAD_ROWS} rows")
-    if len(df) < 2:
-        raise UploadError(f"{name}: needs at least two rows of values")
-    num = df.apply(lambda s: pd.to_numeric(s.str.strip(), errors="coerce")).astype(float)
-    bad = np.argwhere(~np.isfinite(num.to_numpy()))
-    if bad.size:
-        i, j = bad[0]
-        lines = _data_lines(text)
-        c = df.columns[j]
-        raise UploadError(f"{name}: line {lines[i] if i < len(lines) else i + 2}, column '{c}': "
-                          f"{df.iat[i, j]!r} is not a number")
-    return num
-
-
-def _data_lines(text: str) -> list[int]:
-    """File line numbers (1-based) of the data rows pandas read: blank and comment lines skipped."""
-    out, header = [], True
-    for k, line in enumerate(text.splitlines(), start=1):
-        s = line.strip()
-        if not s or s.startswith("#"):
-            continue
-        if header:
-            header = False
-            continue
-        out.append(k)
-    return out
+        vals, _, names = read_table(text, name, tuple(columns), tuple(optional), origin=origin)
+    except ConfigError as e:
+        raise UploadError(_PARAM_IN_MESSAGE.sub("", str(e), count=1).lstrip(": ")) from None
+    if len(vals) > MAX_UPLOAD_ROWS:
+        raise UploadError(f"{origin}: more than {MAX_UPLOAD_ROWS} rows")
+    return pd.DataFrame(vals, columns=names)
 
 
 def store_upload(df: pd.DataFrame, runs_dir: Path, case: str, name: str) -> Path:
