@@ -52,7 +52,10 @@ keyed by the sources' hash), which is in a case's wall_time_s.
 Measured (2026-12-15 session 3, benchmarks/flume_decay.py --dx 0.02 --h-factors 1.5,2.0 --options base: H/d =
 0.3 over 12 d of flat bed, d = 0.15 m, d/dx = 7.5, BP4's long-wave initial velocity): h = 1.5 dx loses
 0.0072 H per depth and its crest runs at 1.049 x sqrt(g (d + H)); h = 2 dx loses 0.0052 H per depth at
-0.997 x (2629 / 2913 particles, 3360 / 2520 steps).  With the solitary wave's own velocity (u = c eta /
+0.997 x (2629 / 2913 particles, 3360 / 2520 steps).  Again with today's code (2026-12-23 session 20, after the
+stale-cache fix of session 19 and with solitary-beach's bed friction Cf = 0.005 on, 1 thread, 21 / 12 s): 0.0077 H per
+depth at 1.048 x and 0.0057 H per depth at 0.9965 x: the friction adds about 0.0005 H per depth, the speeds
+stand.  With the solitary wave's own velocity (u = c eta /
 (d + eta), 16 d) the crest runs at 1.038 (d/dx = 7.5) and 1.039 (d/dx = 15) x theory at h = 1.5 dx,
 0.994 at h = 2 dx: the 4 % excess is the h = 1.5 dx kernel's, not the spacing's.  Session 2's figures
 that follow at d/dx = 7.5 had the still water a row short (:func:`fluid_lattice`: dz = 0.01875 < dx,

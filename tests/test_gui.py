@@ -27,6 +27,7 @@ from sph.gui.model import (
     MAX_UPLOAD_BYTES,
     PathRefused,
     UploadError,
+    csv_columns,
     form_spec,
     metric_rows,
     parse_csv_upload,
@@ -533,7 +534,7 @@ def test_gui_csv_upload_inline_error(browser, tmp_path):
 
     case_name = _csv_case()
     field = next(f for f in form_spec(get_case(case_name)) if f.kind == "csv")
-    cols = {"bathymetry": ("x", "z"), "paddle": ("t", "x")}.get(field.name, ("x", "z"))
+    cols = csv_columns(get_case(case_name))[field.name][0]
     bad, good = tmp_path / "bad.csv", tmp_path / "good.csv"
     bad.write_text(f"{cols[0]},{cols[1]}\n0,0\n1,abc\n")
     good.write_text(f"{cols[0]},{cols[1]}\n0,0\n1,0.1\n2,0.2\n")
@@ -547,11 +548,11 @@ def test_gui_csv_upload_inline_error(browser, tmp_path):
         _pick(page, "Case", case_name)
         upload = page.get_by_label(f"upload {field.name} CSV", exact=True)
         upload.set_input_files(str(bad))
-        expect(page.get_by_text("line 3, column ")).to_be_visible(timeout=20_000)
+        expect(page.get_by_text("line 3: column ")).to_be_visible(timeout=20_000)
         expect(page.get_by_role("button", name="Run", exact=True)).to_be_disabled()
         page.screenshot(path=SHOTS / "11-bad-upload.png", full_page=True)
         upload.set_input_files(str(good))
-        expect(page.get_by_text("line 3, column ")).to_have_count(0, timeout=20_000)
+        expect(page.get_by_text("line 3: column ")).to_have_count(0, timeout=20_000)
         expect(page.get_by_label(field.name, exact=True)).to_have_value(re.compile(r"\.gui/uploads/"),
                                                                         timeout=20_000)
         assert list((tmp_path / "runs" / ".gui" / "uploads").glob(f"{case_name}-{field.name}-*.csv"))
