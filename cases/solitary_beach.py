@@ -140,7 +140,8 @@ the shallow-water model's 0.727 with the same friction.  The default end follows
 (:meth:`Config.run_time`).
 
 Metrics: ``runup_over_d`` (highest contact line / d), ``runup_tip_over_d``, ``runup_rel_error_law`` (against Synolakis'
-R/d = 2.831 sqrt(cot beta) (H/d)^(5/4), for non-breaking H/d <= 0.045, else NaN), ``runup_rel_error_lab``
+R/d = 2.831 sqrt(cot beta) (H/d)^(5/4), for a wave that does not break: H/d <= 0.045 on the lab's 1:19.85, 0.045
+(19.85 / cot beta)^2 on another slope, reference/solitary.law_max_h_over_d; else NaN), ``runup_rel_error_lab``
 against ``runup_lab_over_d`` (on the lab's 1:19.85 beach: the issue's R/d = 0.55 at H/d = 0.3, at any other
 H/d from 0.005 to 0.633 the local fit through Synolakis' 77 measured runs, :func:`lab_runup`; NaN on another
 slope), ``runup_lab_scatter`` (those runs' rms spread about the fit), ``profile_error_lab`` (mean
@@ -167,6 +168,7 @@ from reference.solitary import (
     bp4_profiles,
     celerity,
     lab_runup_near,
+    law_max_h_over_d,
     synolakis_runup,
     wave_number,
 )
@@ -180,7 +182,7 @@ NAME = "solitary-beach"
 DESCRIPTION = "NTHMP BP4: solitary-wave run-up on a 1:19.85 plane beach against Synolakis (1987)"
 EQUATIONS = "(4), (5), (9)"
 
-LAW_MAX_H_OVER_D = 0.045         # Synolakis' law holds for non-breaking waves
+LAW_STEEP_COT = 10.0             # on beaches steeper than 1:10 the law reads 7 % or more under the shallow-water model
 LAB_RUNUP = {0.3: 0.55}          # R/d of the lab's breaking case (issue 14)
 LAB_TIMES = {0.0185: (30, 40, 50, 60, 70), 0.3: (15, 20, 25, 30)}
 DRY_BEACH = 1.2                  # dry beach height above still water / d
@@ -260,6 +262,11 @@ class Config(fl.FlumeNumerics):
 
     def law(self) -> float:
         return float(synolakis_runup(self.H_over_d, self.beach_cot))
+
+    def law_applies(self) -> bool:
+        """The wave climbs this beach without breaking (reference/solitary.law_max_h_over_d: H/d <= 0.045 on
+        the lab's 1:19.85, scaled by the slope elsewhere), so Synolakis' law is its reference run-up."""
+        return self.H_over_d <= law_max_h_over_d(self.beach_cot)
 
     def geometry(self) -> dict:
         d, cot = self.depth, self.beach_cot
@@ -367,9 +374,13 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
         print(f"{NAME}: warning: the run-up (R/d = {runup:.3f}) reached the top of the dry beach "
               f"({DRY_BEACH:g} d above still water): the maximum may be cut there", file=sys.stderr)
     runup_tip = float(np.nanmax(h.runup_tip[after])) / d if after.any() else math.nan
+    if cfg.law_applies() and cfg.beach_cot < LAW_STEEP_COT:
+        print(f"{NAME}: warning: Synolakis' law reads low on a beach steeper than 1:{LAW_STEEP_COT:g} (1:{cfg.beach_cot:g} "
+              "here): 7 % under the shallow-water model on 1:10, 13 % on 1:5, 20 % on 1:2.75 "
+              "(reference/solitary.law_max_h_over_d); read runup_rel_error_law beside runup_rel_error_nswe",
+              file=sys.stderr)
     metrics = {"runup_over_d": runup, "runup_tip_over_d": runup_tip, "runup_law_over_d": cfg.law(),
-               "runup_rel_error_law": (abs(runup - cfg.law()) / cfg.law() if cfg.H_over_d <= LAW_MAX_H_OVER_D
-                                       else math.nan),
+               "runup_rel_error_law": (abs(runup - cfg.law()) / cfg.law() if cfg.law_applies() else math.nan),
                "max_speed": float(h.max_speed.max()),
                "c0_over_max_speed": cfg.c_factor * spec.speed / max(float(h.max_speed.max()), 1e-12),
                "mass_drift": 0.0}
@@ -451,7 +462,7 @@ def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) 
     ``runup_rel_error_nswe`` (SPH against it), ``profile_error_nswe_over_d`` (mean |eta_sph - eta_nswe| / d
     over the still water, x/d in [0, 20], at ``times``) and, for a lab H/d, ``nswe_profile_error_lab_over_d``
     (what the shallow-water model itself reaches against the lab: the context for SPH's
-    profile_error_lab_over_d).  The run-up is NaN for a breaking wave (H/d > 0.045) over a frictionless bed:
+    profile_error_lab_over_d).  The run-up is NaN for a breaking wave (H/d > 0.045 on 1:19.85, :meth:`Config.law_applies`) over a frictionless bed:
     its bore runs on up the beach (R/d 0.43 / 0.63 / 0.88 at t/T = 30 / 35 / 45 for H/d = 0.3).
 
     Why: for a user's own H/d and slope there is no lab record, and Synolakis' law holds only for
@@ -484,7 +495,7 @@ def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) 
         sph = profile_at(t, t_lab, prof)
         keep = x_grid >= 0.0
         errs.append(np.abs(sph[keep] - e[keep]))
-    if cfg.H_over_d > LAW_MAX_H_OVER_D and cfg.bed_friction == 0:
+    if not cfg.law_applies() and cfg.bed_friction == 0:
         r_nswe = math.nan   # a breaking wave's frictionless bore runs on up the beach: no reference run-up
     if not r_nswe > 0.0:
         r_nswe = math.nan   # the run ended before the model's wave climbed the beach (a short t_end)
@@ -648,7 +659,7 @@ def plot(result: CaseResult):
         ax.legend(fontsize=7, loc="upper right")
     ax = axes[-1]
     hd = np.geomspace(0.005, 0.5, 50)
-    law = hd <= LAW_MAX_H_OVER_D
+    law = hd <= law_max_h_over_d(p["beach_cot"])
     ax.loglog(hd[law], synolakis_runup(hd[law], p["beach_cot"]), "k-", lw=1, label="Synolakis (1987) law")
     ax.loglog(hd[~law], synolakis_runup(hd[~law], p["beach_cot"]), "k:", lw=0.6)   # breaking: no longer holds
     if abs(p["beach_cot"] - BP4_LAB_COT) < 1e-6:

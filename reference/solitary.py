@@ -59,8 +59,26 @@ def solitary_velocity(eta, H: float, d: float, g: float = 9.81):
 
 
 def synolakis_runup(H_over_d, cot_beta: float):
-    """R/d = 2.831 sqrt(cot beta) (H/d)^(5/4) (Synolakis 1987, non-breaking)."""
+    """R/d = 2.831 sqrt(cot beta) (H/d)^(5/4) (Synolakis 1987, non-breaking: see :func:`law_max_h_over_d`)."""
     return 2.831 * math.sqrt(cot_beta) * np.asarray(H_over_d, dtype=float) ** 1.25
+
+
+LAW_MAX_AT_LAB_SLOPE = 0.045   # the issue's bound on the lab's 1:19.85 beach (Synolakis saw breaking above 0.044)
+
+
+def law_max_h_over_d(cot_beta: float) -> float:
+    """The largest H/d for which a solitary wave climbs a 1:cot_beta beach without breaking, so that
+    Synolakis' law applies: 0.045 on the lab's 1:19.85 beach (the issue's), on other slopes scaled as the
+    slope parameter S0 = 1.521 tan(beta) / sqrt(H/d) of Grilli, Svendsen & Subramanya (1997, J. Waterway
+    Port Coastal Ocean Eng. 123:102), whose no-breaking bound S0 > 0.37 is H/d < 16.9 / cot^2 (0.043 on
+    1:19.85): 0.045 (19.85 / cot)^2, at most 0.8 (the range of H/d).  On 1:10 that is 0.177, on 1:40 0.011
+    (a fixed 0.045 would compare a breaking wave there with the law).
+
+    The law is an asymptote of linear theory for gentle beaches: against the frictionless shallow-water
+    model (reference/nswe, cells d/200, which still move up to 3 % from d/100; 2026-12-23 session 20) it reads
+    low by about 0.7 tan(beta) whatever the wave: 2.1 % at H/d = 0.01 on 1:40; 4.3 / 3.9 / 2.8 % at 0.01 / 0.0185 / 0.03 on 1:19.85; 7.1 % at
+    0.05 on 1:10; 12.7 / 13.7 % at 0.05 / 0.1 on 1:5; 20 % at 0.1 on 1:2.75."""
+    return min(0.8, LAW_MAX_AT_LAB_SLOPE * (BP4_LAB_COT / float(cot_beta)) ** 2)
 
 
 def long_wave_piston_height(U: float, h: float, g: float = 9.81) -> float:

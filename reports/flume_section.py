@@ -261,7 +261,7 @@ def sweep_chart(df, path: Path) -> Path:
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from reference.solitary import bp4_lab_runup, synolakis_runup
+    from reference.solitary import bp4_lab_runup, law_max_h_over_d, synolakis_runup
 
     lab_slope = np.isclose(df.beach_cot, LAB_COT)
     others = sorted(set(df.beach_cot[~lab_slope]))
@@ -269,9 +269,9 @@ def sweep_chart(df, path: Path) -> Path:
     for ax, cot in zip(axes[0], [LAB_COT, *others]):
         rows = df[np.isclose(df.beach_cot, cot)]
         hd = np.geomspace(0.005, 0.7, 60)
-        ax.loglog(hd[hd <= 0.045], synolakis_runup(hd[hd <= 0.045], cot), "k-", lw=1,
-                  label="Synolakis (1987) law (non-breaking)")
-        ax.loglog(hd[hd > 0.045], synolakis_runup(hd[hd > 0.045], cot), "k:", lw=0.6)
+        law = hd <= law_max_h_over_d(cot)
+        ax.loglog(hd[law], synolakis_runup(hd[law], cot), "k-", lw=1, label="Synolakis (1987) law (non-breaking)")
+        ax.loglog(hd[~law], synolakis_runup(hd[~law], cot), "k:", lw=0.6)
         if cot == LAB_COT:
             lab = bp4_lab_runup()
             ax.loglog(lab.H_over_d, lab.R_over_d, ".", color="0.4", ms=4, label="lab runs (Synolakis 1987)")

@@ -303,6 +303,22 @@ def test_lab_runup_fit_reads_the_issue_value_and_refuses_outside_the_runs():
                                        *sb.lab_runup(sb.Config(H_over_d=0.7))))
 
 
+def test_the_law_applies_to_waves_that_do_not_break_on_that_slope():
+    """Synolakis' law is solitary-beach's reference run-up only for a wave that climbs the beach unbroken:
+    the issue's H/d <= 0.045 on the lab's 1:19.85, scaled elsewhere as Grilli et al.'s (1997) slope parameter
+    S0 = 1.521 tan(beta) / sqrt(H/d), whose own no-breaking bound (S0 > 0.37) it stays within 5 % of."""
+    from cases import solitary_beach as sb
+    from reference.solitary import law_max_h_over_d
+
+    assert law_max_h_over_d(19.85) == pytest.approx(0.045)
+    for cot in (2.75, 5.0, 10.0, 40.0, 100.0):
+        grilli = (1.521 / (0.37 * cot)) ** 2
+        assert law_max_h_over_d(cot) == pytest.approx(min(grilli, 0.8), rel=0.05)
+    assert sb.Config(H_over_d=0.045).law_applies() and not sb.Config(H_over_d=0.046).law_applies()
+    assert sb.Config(H_over_d=0.1, beach_cot=10.0).law_applies()          # unbroken on 1:10 (bound 0.177)
+    assert not sb.Config(H_over_d=0.03, beach_cot=40.0).law_applies()     # breaks on 1:40 (bound 0.011)
+
+
 @pytest.mark.parametrize("H_over_d, cot", [(0.1, 19.85), (0.6, 10.0)])
 def test_solitary_beach_default_end_is_past_the_maximum_runup(H_over_d, cot):
     """solitary-beach's default end (Config.run_time) comes after the maximum run-up of the shallow-water
