@@ -37,6 +37,11 @@ SIM_T_END = {
     "solitary-beach": 0.065,          # the case refuses t_end <= T/2 (0.0618 s at its quick H/d): ~136 steps
     "composite-beach": 2e-3,          # after the paddle file's first row (its t_end is on that clock)
 }
+# coarser than --quick under the simulator, where a case's cost would pass the test's 30 min: conduction-bimaterial's
+# quick run (40 columns, 722 steps to its first allowed output) took 46 min on the simulator beside two other runs
+# (2026-12-23; session 19's failure of this case was that timeout); at 20 columns a quarter of the particles and of
+# the steps (the diffusive dt goes with dx^2), the interface still on a particle boundary
+SIM_SETS = {"conduction-bimaterial": ["dx=0.005"]}
 # output at t_end only (these cases refuse earlier outputs, where their references are not accurate)
 ONE_OUTPUT = {"conduction-2d", "conduction-bimaterial", "couette-fixed", "couette-moving"}
 # more than a few minutes on the simulator even so (125 and 730 steps; one 3D step): in the slow suite only
@@ -80,6 +85,8 @@ def run(name: str, backend: str, out: Path, t_end) -> dict:
     from sph.simulation import set_default_backend
 
     args = ["run", name, "--quick", "--no-progress", "--backend", backend, "--out", str(out)]
+    for kv in SIM_SETS.get(name, ()):
+        args += ["--set", kv]
     if t_end is not None:
         args += ["--set", f"t_end={t_end!r}"]
         span = t_end - sim_t_start(name)
