@@ -39,7 +39,7 @@ SIM_T_END = {
 }
 # coarser than --quick under the simulator, where a case's cost would pass the test's 30 min: conduction-bimaterial's
 # quick run (40 columns, 722 steps to its first allowed output) took 46 min on the simulator beside two other runs
-# (2026-12-23; session 19's failure of this case was that timeout); at 20 columns a quarter of the particles and of
+# (2026-12-23; session 19's failure of this case was most likely that timeout: run alone, every metric agreed to 0); at 20 columns a quarter of the particles and of
 # the steps (the diffusive dt goes with dx^2), the interface still on a particle boundary
 SIM_SETS = {"conduction-bimaterial": ["dx=0.005"]}
 # output at t_end only (these cases refuse earlier outputs, where their references are not accurate)
