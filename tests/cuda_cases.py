@@ -37,10 +37,11 @@ SIM_T_END = {
     "solitary-beach": 0.065,          # the case refuses t_end <= T/2 (0.0618 s at its quick H/d): ~136 steps
     "composite-beach": 2e-3,          # after the paddle file's first row (its t_end is on that clock)
 }
-# coarser than --quick under the simulator, where a case's cost would pass the test's 30 min: conduction-bimaterial's
-# quick run (40 columns, 722 steps to its first allowed output) took 46 min on the simulator beside two other runs
-# (2026-12-23; session 19's failure of this case was most likely that timeout: run alone, every metric agreed to 0); at 20 columns a quarter of the particles and of
-# the steps (the diffusive dt goes with dx^2), the interface still on a particle boundary
+# coarser than --quick under the simulator, where a case's cost would pass the test's 30 min limit:
+# conduction-bimaterial's quick run (40 columns, 722 steps to its first allowed output) took 46 min on the
+# simulator beside two other runs (2026-12-23), most likely session 19's failure of this case (the metrics
+# agreed to 0 when it finished); at 20 columns a quarter of the particles and of the steps (the diffusive dt
+# goes with dx^2), the interface still on a particle boundary
 SIM_SETS = {"conduction-bimaterial": ["dx=0.005"]}
 # output at t_end only (these cases refuse earlier outputs, where their references are not accurate)
 ONE_OUTPUT = {"conduction-2d", "conduction-bimaterial", "couette-fixed", "couette-moving"}
