@@ -75,9 +75,10 @@ def law_max_h_over_d(cot_beta: float) -> float:
     (a fixed 0.045 would compare a breaking wave there with the law).
 
     The law is an asymptote of linear theory for gentle beaches: against the frictionless shallow-water
-    model (reference/nswe, cells d/200, which still move up to 3 % from d/100; 2026-12-23 session 20) it reads
-    low by about 0.7 tan(beta) whatever the wave: 2.1 % at H/d = 0.01 on 1:40; 4.3 / 3.9 / 2.8 % at 0.01 / 0.0185 / 0.03 on 1:19.85; 7.1 % at
-    0.05 on 1:10; 12.7 / 13.7 % at 0.05 / 0.1 on 1:5; 20 % at 0.1 on 1:2.75."""
+    model (reference/nswe, cells d/200, which still move up to 3 % from d/100; 2026-12-23 session 20) it
+    reads low by about 0.7 tan(beta) whatever the wave: 2.1 % at H/d = 0.01 on 1:40; 4.3 / 3.9 / 2.8 % at
+    0.01 / 0.0185 / 0.03 on 1:19.85; 7.1 % at 0.05 on 1:10; 12.7 / 13.7 % at 0.05 / 0.1 on 1:5; 20 % at 0.1
+    on 1:2.75."""
     return min(0.8, LAW_MAX_AT_LAB_SLOPE * (BP4_LAB_COT / float(cot_beta)) ** 2)
 
 

@@ -158,7 +158,8 @@ class UploadError(ValueError):
     """A malformed upload: one line naming the row (or the size, or the columns)."""
 
 
-def parse_csv_upload(content, name: str, columns: tuple, optional: tuple = (), origin: str | None = None) -> pd.DataFrame:
+def parse_csv_upload(content, name: str, columns: tuple, optional: tuple = (),
+                     origin: str | None = None) -> pd.DataFrame:
     """The numeric table of an uploaded CSV (bytes or str) for parameter ``name``, read by the CLI's own
     reader (sph.io.read_table: the same delimiters, header, comments and line numbers as a file given
     with --set), so an upload is refused exactly where the file would be.
