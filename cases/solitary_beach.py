@@ -182,7 +182,7 @@ NAME = "solitary-beach"
 DESCRIPTION = "NTHMP BP4: solitary-wave run-up on a 1:19.85 plane beach against Synolakis (1987)"
 EQUATIONS = "(4), (5), (9)"
 
-LAW_STEEP_COT = 10.0             # on beaches steeper than 1:10 the law reads 7 % or more under the shallow-water model
+LAW_STEEP_COT = 10.0             # steeper than 1:10 the law reads 7 % or more under the shallow-water model
 LAB_RUNUP = {0.3: 0.55}          # R/d of the lab's breaking case (issue 14)
 LAB_TIMES = {0.0185: (30, 40, 50, 60, 70), 0.3: (15, 20, 25, 30)}
 DRY_BEACH = 1.2                  # dry beach height above still water / d
@@ -375,8 +375,8 @@ def run(cfg: Config, out_dir=None, vtk: bool = False, progress: bool = True) -> 
               f"({DRY_BEACH:g} d above still water): the maximum may be cut there", file=sys.stderr)
     runup_tip = float(np.nanmax(h.runup_tip[after])) / d if after.any() else math.nan
     if cfg.law_applies() and cfg.beach_cot < LAW_STEEP_COT:
-        print(f"{NAME}: warning: Synolakis' law reads low on a beach steeper than 1:{LAW_STEEP_COT:g} (1:{cfg.beach_cot:g} "
-              "here): 7 % under the shallow-water model on 1:10, 13 % on 1:5, 20 % on 1:2.75 "
+        print(f"{NAME}: warning: Synolakis' law reads low on a beach steeper than 1:{LAW_STEEP_COT:g} "
+              f"(1:{cfg.beach_cot:g} here): 7 % under the shallow-water model on 1:10, 13 % on 1:5, 20 % on 1:2.75 "
               "(reference/solitary.law_max_h_over_d); read runup_rel_error_law beside runup_rel_error_nswe",
               file=sys.stderr)
     metrics = {"runup_over_d": runup, "runup_tip_over_d": runup_tip, "runup_law_over_d": cfg.law(),
@@ -462,8 +462,8 @@ def nswe_comparison(cfg: Config, times, t_lab, x_grid, prof, lab, runup: float) 
     ``runup_rel_error_nswe`` (SPH against it), ``profile_error_nswe_over_d`` (mean |eta_sph - eta_nswe| / d
     over the still water, x/d in [0, 20], at ``times``) and, for a lab H/d, ``nswe_profile_error_lab_over_d``
     (what the shallow-water model itself reaches against the lab: the context for SPH's
-    profile_error_lab_over_d).  The run-up is NaN for a breaking wave (H/d > 0.045 on 1:19.85, :meth:`Config.law_applies`) over a frictionless bed:
-    its bore runs on up the beach (R/d 0.43 / 0.63 / 0.88 at t/T = 30 / 35 / 45 for H/d = 0.3).
+    profile_error_lab_over_d).  The run-up is NaN for a breaking wave (H/d > 0.045 on 1:19.85,
+    :meth:`Config.law_applies`) over a frictionless bed: its bore runs on up the beach (R/d 0.43 / 0.63 / 0.88 at t/T = 30 / 35 / 45 for H/d = 0.3).
 
     Why: for a user's own H/d and slope there is no lab record, and Synolakis' law holds only for
     non-breaking waves; the NSWE solution with the same friction is the tsunami modeller's reference for
