@@ -271,7 +271,12 @@ lower bound (below):
     by water thinner than one spacing, which SPH represents only as a column with gaps: the sheet's reading
     stops at the first gap, the highest fluid follows the column's top, and the lab's value lies between them.
     The same diagnosis run first on a stale compiled cache (the bug sph/__init__ describes: an
-    earlier version's compiled terms) read 0.372 / 0.477 m;
+    earlier version's compiled terms) read 0.372 / 0.477 m.  At dx = 3.5 mm (2026-12-23 session 20, the same
+    nested run through the CLI: 25133 particles, 73927 steps, 3144 s on 1 thread) the sheet reads 0.4437 m
+    (error 0.030; session 16's stored 0.443686 m reproduced), the highest fluid 0.567 m, and the sheet's top
+    4 dx is 0.75 dx thick: from 0.25 m up the water on the face is 1-2 dx thick, with empty 2 dx bins at
+    0.36-0.45 m that the sheet's reach bridges (wall_film.csv), so the sheet is no better resolved than at
+    5 mm and 3.5 mm's 3 % is one spacing's reading;
   * zeroing the gauges on the settled still water (SPH's surface 0.15-0.25 dx below the nominal level) lowers
     the peak error at the coarse spacings and raises it a little at the fine ones (session 9, G10 read as a
     crest: 0.250 -> 0.201 at 3 cm, 0.145 -> 0.122 at 2 cm, 0.125 -> 0.131 at 0.75 cm: G5 reads 11 % over the
