@@ -41,8 +41,11 @@ SIM_T_END = {
 # conduction-bimaterial's quick run (40 columns, 722 steps to its first allowed output) took 46 min on the
 # simulator beside two other runs (2026-12-23), most likely session 19's failure of this case (the metrics
 # agreed to 0 when it finished); at 20 columns a quarter of the particles and of the steps (the diffusive dt
-# goes with dx^2), the interface still on a particle boundary
-SIM_SETS = {"conduction-bimaterial": ["dx=0.005"]}
+# goes with dx^2), the interface still on a particle boundary.  solitary-beach's quick run zeroes its profiles
+# on a still-water companion run of 6 T, eleven times the 0.065 s compared here (the same flume loop without
+# the wave): over 30 min on the simulator beside two other runs (2026-12-23); gauge_zero=nominal compares the
+# wave's run alone
+SIM_SETS = {"conduction-bimaterial": ["dx=0.005"], "solitary-beach": ["gauge_zero=nominal"]}
 # output at t_end only (these cases refuse earlier outputs, where their references are not accurate)
 ONE_OUTPUT = {"conduction-2d", "conduction-bimaterial", "couette-fixed", "couette-moving"}
 # more than a few minutes on the simulator even so (125 and 730 steps; one 3D step): in the slow suite only
