@@ -21,7 +21,7 @@ def _run(*args) -> dict:
     pytest.importorskip("numba_cuda")
     env = dict(os.environ, NUMBA_ENABLE_CUDASIM="1", NUMBA_NUM_THREADS="1", PYTHONPATH=str(ROOT))
     r = subprocess.run([sys.executable, str(ROOT / "tests" / "cuda_cases.py"), *args], capture_output=True,
-                       text=True, env=env, cwd=ROOT, timeout=1800)
+                       text=True, env=env, cwd=ROOT, timeout=3600)  # solitary-beach alone: 39 min (2026-12-23)
     assert r.returncode == 0, r.stderr[-3000:]
     return {d["case"]: d for d in map(json.loads, r.stdout.strip().splitlines())}
 
