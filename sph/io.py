@@ -12,6 +12,8 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from .config import ConfigError
+
 
 def _jsonable(v):
     if isinstance(v, dict):
@@ -150,8 +152,6 @@ def read_table(text: str, param_name: str, columns: tuple, optional: tuple = (),
     row has as many cells as the first; every cell is a finite number.  A bad table raises ConfigError
     naming ``param_name``, ``origin`` (the file) and the line, before any computing.
     """
-    from .config import ConfigError
-
     where_ = f"{origin} " if origin else ""
 
     def refuse(k, why):

@@ -24,10 +24,9 @@ from sph.io import INPUT_TABLES, read_table
 # Uploads are data: at most this many bytes, read as numbers (never evaluated) by the CLI's own reader.
 MAX_UPLOAD_BYTES = 1 << 20
 MAX_UPLOAD_ROWS = 100_000
-# str parameters that hold a CSV file (the flume scenes): (columns each must have, optional columns), the
-# cases' own table (sph.io.INPUT_TABLES); a case may override with a module attribute
+# str parameters that hold a CSV file (the flume scenes) are those of sph.io.INPUT_TABLES, (columns each must
+# have, optional columns); a case may override with a module attribute
 # CSV_COLUMNS = {"name": (("col", ...), ("optional col", ...))}.
-CSV_PARAMS = INPUT_TABLES
 # Keys of metrics.json that describe the run rather than measure it.
 RUN_KEYS = ("case", "status", "params", "n_particles", "n_steps", "wall_time_s", "compile_s", "backend", "reason")
 _PARAM_IN_MESSAGE = re.compile(r"parameter '([^']+)'")
@@ -79,7 +78,7 @@ def _bounds(md) -> str:
 
 
 def csv_columns(mod) -> dict:
-    return {**CSV_PARAMS, **getattr(mod, "CSV_COLUMNS", {})}
+    return {**INPUT_TABLES, **getattr(mod, "CSV_COLUMNS", {})}
 
 
 def form_spec(mod) -> list[FieldSpec]:
@@ -179,8 +178,6 @@ def parse_csv_upload(content, name: str, columns: tuple, optional: tuple = (),
         raise UploadError(f"{origin}: not UTF-8 text (byte {e.start})") from None
     if not text.strip():
         raise UploadError(f"{origin}: the file is empty")
-    if text.count("\n") > MAX_UPLOAD_ROWS + 100:
-        raise UploadError(f"{origin}: more than {MAX_UPLOAD_ROWS} rows")
     try:
         vals, _, names = read_table(text, name, tuple(columns), tuple(optional), origin=origin)
     except ConfigError as e:
