@@ -128,6 +128,10 @@ class FlumeNumerics(StepConfig):
                             help="particle shifting coefficient A (Lind et al. 2012; dr = -A h^2 grad C; 0 = off)")
     bed_particles: str = param("polyline", choices=("polyline", "lattice"),
                                help="bed wall particles: rows along the outline, or a lattice staircase")
+    water_layout: str = param("bed-fitted", choices=("bed-fitted", "lattice"),
+                              help="still water: columns of rows fitted from the bed to the level (the cells "
+                                   "tile the water over a slope), or the lattice, clear of the bed (holds "
+                                   "dz/2 x a slope's length less water)")
     # rho0 stays the default: still-water masses (as hydrostatic-bowl's) made BP5 quick worse, measured
     # 2026-12-18 (dx = 0.04, case B, 1 thread): gauge peaks 0.423 -> 0.456 low, arrival error 1.00 -> 1.35 s,
     # run-up error 0.819 -> 0.812; BP4 quick R/d 0.363 -> 0.354 (tip 0.445 -> 0.459), profiles 0.0406 ->
@@ -486,14 +490,28 @@ def sea_wall(outline: np.ndarray, level: float, tol: float = 1e-9) -> tuple | No
     return float(x[k]), float(x[j])
 
 
-def fluid_lattice(spec: FlumeSpec, dx: float) -> tuple[np.ndarray, float, float]:
+def fluid_lattice(spec: FlumeSpec, dx: float, layout: str = "lattice"
+                  ) -> tuple[np.ndarray, float, float, np.ndarray]:
     """Still water: columns dx apart from the paddle face, rows dz ~ dx apart down from the level
     (dz = depth / round(depth / dx), so the top row lies dz/2 below the still-water level and the
     water is exactly ``depth`` deep at the paddle), at least min(dxc, dz)/2 clear of the bed.  Where the
     water meets a near-vertical face (the end wall, or a sea wall's: steeper than 1:1 and leaning at most dx/2
     under the still water), the columns are dxc = L / round(L / dx) apart over the L from the paddle face to
     its foot, so that the last one stands dxc/2 from that face as the first does from the paddle's.  Returns
-    (positions, dz, dxc); dxc = dx where the water ends on a beach.
+    (positions, dz, dxc, heights): dxc = dx where the water ends on a beach, heights the rows' spacing in each
+    particle's column (its cell is dxc x height; dz everywhere with ``layout="lattice"``).
+
+    ``layout="bed-fitted"``: each column of D = level - z_bed(x) holds n = round(D / dz) rows D / n apart,
+    the lowest half a row above the bed, so that the cells tile the water from the bed to the level over a
+    slope as over a flat bed (where the two layouts are the same).  Why: on the lattice a column over a
+    slope keeps its rows at least half a row clear of the bed, so its lowest cell stands 0 to dz above the
+    bed, dz/2 on average, and the water laid out holds dz/2 x the slope's length less than the site
+    (2026-12-25, measured: 0.066 m^2, 7.1 mm of level over the 9.25 m of a 1:15 beach site at dx = 0.025;
+    BP5 3.5 mm at dx = 0.02, BP4 3.1 mm at 0.01, 7 % of BP4's H).  SPH's water falls into that gap within
+    its first second, over the slope, and the hollow runs off the beach as a long wave that the wave maker's
+    wave meets (the beach site's first crest read 10 % low).  At the shoreline a column 0.5 to 1.5 dz deep
+    keeps one cell, its particle half its depth above the bed; one under dz/2 deep is left dry (the wedge
+    dz^2 cot(beta) / 8 is all the water missing).
 
     The clearance is half the smaller spacing: with dx/2, a depth that rounds to rows closer than dx
     (dz < dx: BP5's 0.218 m at dx = 0.02 and 0.015) lost the bottom row, dz/2 above the flat bed, and
@@ -521,11 +539,23 @@ def fluid_lattice(spec: FlumeSpec, dx: float) -> tuple[np.ndarray, float, float]
     n = max(round(L / dx), 1) if face else int(math.floor(L / dx + 1e-9))
     dxc = L / n if face else dx
     xs = spec.x_paddle + (np.arange(n) + 0.5) * dxc
+    if layout == "bed-fitted":
+        depth_x = spec.level - ground_profile(spec.bed, xs)
+        rows = np.maximum(np.round(depth_x / dz), 0).astype(int)
+        col = np.repeat(np.arange(n), rows)
+        k = np.arange(col.size) - np.repeat(np.cumsum(rows) - rows, rows)
+        hz = depth_x[col] / rows[col]
+        pts = np.stack([xs[col], spec.level - (k + 0.5) * hz], axis=1)
+        # a row is half its own spacing above the bed (normal: a slope's cos); near a steep face it keeps
+        # min(dxc, hz)/2 clear of it as on the lattice (a 1:2 face's cos is 0.89)
+        clear = 0.5 * np.minimum(dxc, hz) * 0.85
+        keep = ~solid_mask(pts, spec.bed) & (polyline_distance(pts, spec.bed) >= clear)
+        return pts[keep], dz, dxc, hz[keep]
     zs = spec.level - (np.arange(int(math.ceil((spec.level - zmin) / dz))) + 0.5) * dz
     gx, gz = np.meshgrid(xs, zs, indexing="ij")
     pts = np.stack([gx.ravel(), gz.ravel()], axis=1)
     keep = ~solid_mask(pts, spec.bed) & (polyline_distance(pts, spec.bed) >= 0.5 * min(dxc, dz) * (1 - 1e-9))
-    return pts[keep], dz, dxc
+    return pts[keep], dz, dxc, np.full(int(keep.sum()), dz)
 
 
 def initial_solitary(pts: np.ndarray, spec: FlumeSpec, dz: float, g: float):
@@ -572,9 +602,12 @@ class Scene:
 def build(spec: FlumeSpec, cfg: FlumeNumerics) -> Scene:
     """Particles of the flume: hydrostatic still water (or the solitary wave), bed and end wall, paddle."""
     dx, h = cfg.dx, cfg.h
+    if cfg.water_layout == "bed-fitted" and cfg.bed_particles == "lattice":
+        raise ConfigError("parameter 'water_layout' (bed-fitted) needs bed_particles=polyline: a lattice "
+                          "staircase bed takes water_layout=lattice")
     spec = spec if spec.depth is not None else spec.resolve(dx, h)
     nl = wall_layers(h, dx)
-    fluid, dz, dxc = fluid_lattice(spec, dx)
+    fluid, dz, dxc, heights = fluid_lattice(spec, dx, cfg.water_layout)
     v = np.zeros_like(fluid)
     stretch = np.ones(fluid.shape[0])
     surface = np.full(fluid.shape[0], spec.level)
@@ -585,7 +618,7 @@ def build(spec: FlumeSpec, cfg: FlumeNumerics) -> Scene:
     p = cfg.rho0 * cfg.g * (surface - fluid[:, 1])
     c0 = cfg.c_factor * spec.speed
     rho = density_from_pressure(p, cfg.rho0, c0, 7.0)
-    fl = Particles(x=fluid, v=v, m=rho * dxc * dz * stretch, rho=rho, kind=FLUID, p=p)
+    fl = Particles(x=fluid, v=v, m=rho * dxc * heights * stretch, rho=rho, kind=FLUID, p=p)
     bed = spec.bed
     if cfg.bed_particles == "polyline":
         ground = polyline_layers(bed, dx, nl)

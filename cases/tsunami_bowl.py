@@ -122,6 +122,9 @@ class Config(fl.FlumeNumerics):
     bed_particles: str = param("lattice", choices=("polyline", "lattice"),
                                help="bed wall particles: a lattice staircase (issue 6's scene, whose measured "
                                     "bounds hold) or rows along the outline (the flume's default)")
+    water_layout: str = param("lattice", choices=("bed-fitted", "lattice"),
+                              help="still water: the lattice (issue 6's scene), or columns fitted from the bed "
+                                   "to the level (the flume's default; needs bed_particles=polyline)")
     dx: float = param(0.02, positive=True, help="particle spacing [m]")
     t_end: float = param(2.5, positive=True, help="end time [s]")
     output_every: float = param(0.02, nonnegative=True, help="output and gauge interval [s] (0 = 0.02)")

@@ -461,7 +461,8 @@ def test_bed_rows_follow_a_slope():
     """Wall particles lie (k + 1/2) dx inside the outline, dx apart along it; the water starts
     (dx + dz)/2 from them, a spacing when its rows dz come out at dx or over, dz/2 above the bed where
     they come out closer (here dz = 0.15 / 8 = 0.01875 < dx) (no staircase: distances are exact on the
-    slope too)."""
+    slope too).  Over the slope each column's rows are its own height h_c apart (water_layout=bed-fitted),
+    the lowest h_c / 2 above the bed: (dx + h_c cos(beta)) / 2 from the bed rows."""
     cfg = sb.Config(dx=0.02)
     spec, _ = sb.spec_of(cfg)
     sc = fl.build(spec, cfg)
@@ -474,8 +475,13 @@ def test_bed_rows_follow_a_slope():
 
     nn, _ = cKDTree(xb[on_slope]).query(xb[on_slope], k=2)
     assert np.median(nn[:, 1]) == pytest.approx(cfg.dx, rel=1e-6)
-    d, _ = cKDTree(sc.pa.x[~(sc.pa.kind == 0)]).query(sc.pa.x[sc.pa.kind == 0])
-    assert d.min() >= 0.5 * (cfg.dx + min(cfg.dx, sc.dz)) * (1 - 1e-9)
+    f = sc.pa.kind == 0
+    d, _ = cKDTree(sc.pa.x[~f]).query(sc.pa.x[f])
+    cos = cfg.beach_cot / math.hypot(1.0, cfg.beach_cot)
+    h_c = sc.pa.m[f] / sc.pa.rho[f] / cfg.dx   # each cell's height (the initial wave's stretch included)
+    assert np.all(d >= 0.5 * (cfg.dx + np.minimum(cfg.dx, h_c) * cos) * (1 - 1e-9))
+    deep = sc.pa.x[f, 0] < cfg.geometry()["x_toe"] - 2 * cfg.h   # on the flat bed, as before
+    assert d[deep].min() >= 0.5 * (cfg.dx + min(cfg.dx, sc.dz)) * (1 - 1e-9)
 
 
 def wave_lattice(dx, level, amp, wavelength, length):
@@ -535,10 +541,53 @@ def test_still_water_fills_the_column_to_the_bed(depth, dx):
     out under or over dx (dz = depth / round(depth / dx)): BP5's 0.218 m at dx = 0.02 has dz = 0.0198 < dx,
     and a clearance of dx/2 dropped its bottom row (the water then fell a row at the start)."""
     spec = fl.FlumeSpec(bed=np.array([[0.0, 0.0], [1.0, 0.0]]), level=depth).resolve(dx, 1.5 * dx)
-    pts, dz, _ = fl.fluid_lattice(spec, dx)
+    pts, dz, _, _ = fl.fluid_lattice(spec, dx)
     column = pts[np.isclose(pts[:, 0], pts[0, 0])]
     assert column[:, 1].min() == pytest.approx(0.5 * dz, rel=1e-9)
     assert column.shape[0] == round(depth / dz)
+
+
+@pytest.mark.parametrize("cot, dx", [(19.85, 0.01), (15.0, 0.025), (4.0, 0.02)])
+def test_still_water_tiles_a_slope(cot, dx):
+    """water_layout=bed-fitted: over a plane beach each column holds round(D / dz) rows D / n apart, the lowest
+    half a row above the bed, and the cells hold the site's water but for the shoreline's wedge under dz/2
+    (dz^2 cot / 8).  The lattice keeps its rows half a row clear of the slope, so it holds about dz/2 x the
+    slope's wet length less: that water, 3-7 mm of level on BP4 and a 1:15 beach site, fell at the start and
+    ran off the beach as a long hollow that met the wave."""
+    depth, flat = 0.3, 1.0
+    bed = np.array([[0.0, 0.0], [flat, 0.0], [flat + 2 * depth * cot, 2 * depth]])
+    spec = fl.FlumeSpec(bed=bed, level=depth).resolve(dx, 1.5 * dx)
+    wet = flat + depth * cot   # the shoreline
+    water = depth * flat + 0.5 * depth * depth * cot
+    fitted, dz, dxc, heights = fl.fluid_lattice(spec, dx, "bed-fitted")
+    assert dxc == dx
+    wedge = dz**2 * cot / 8
+    assert np.sum(dxc * heights) == pytest.approx(water - wedge, abs=0.1 * wedge + dx * dz)
+    x0 = fitted[:, 0].min()
+    col = np.isclose(fitted[:, 0], x0 + dx * round((flat + 0.5 * depth * cot - x0) / dx))   # mid-slope
+    zb = (fitted[col, 0][0] - flat) / cot
+    D = depth - zb
+    n = round(D / dz)
+    assert col.sum() == n
+    np.testing.assert_allclose(np.sort(fitted[col, 1]), zb + (np.arange(n) + 0.5) * D / n, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(heights[col], D / n, rtol=1e-12)
+    assert fitted[:, 0].max() < wet
+    lattice, _, _, h_l = fl.fluid_lattice(spec, dx, "lattice")
+    missing = water - np.sum(dxc * h_l)
+    assert missing == pytest.approx(0.5 * dz * depth * math.hypot(1.0, cot), rel=0.25)
+    # on the flat part the two layouts are the same
+    flat_f = fitted[fitted[:, 0] < flat - dx]
+    flat_l = lattice[lattice[:, 0] < flat - dx]
+    np.testing.assert_allclose(flat_f[np.lexsort(flat_f.T)], flat_l[np.lexsort(flat_l.T)], atol=1e-12)
+
+
+def test_bed_fitted_water_needs_a_polyline_bed():
+    """A lattice staircase bed and bed-fitted water would overlap: refused in one line before computing."""
+    cfg = dataclasses.replace(sb.Config(dx=0.02), bed_particles="lattice")
+    spec, _ = sb.spec_of(cfg)
+    with pytest.raises(ConfigError, match="water_layout.*bed_particles=polyline"):
+        fl.build(spec, cfg)
+    fl.build(spec, dataclasses.replace(cfg, water_layout="lattice"))
 
 
 @pytest.mark.parametrize("length, dx", [(4.0, 0.0133), (3.99, 0.0133), (4.0, 0.02), (9.17, 0.03)])
@@ -548,7 +597,7 @@ def test_still_water_reaches_the_end_wall(length, dx):
     water's (until 2026-12-24 the columns were dx apart from the paddle and the last stood up to 1.5 dx from
     the wall: at L = 4 m, dx = 0.0133 the water fell into the gap, and the run-up on the wall read 16 % low)."""
     spec = fl.FlumeSpec(bed=np.array([[0.0, 0.0], [length, 0.0]]), level=0.2).resolve(dx, 1.5 * dx)
-    pts, dz, dxc = fl.fluid_lattice(spec, dx)
+    pts, dz, dxc, _ = fl.fluid_lattice(spec, dx)
     assert dxc == pytest.approx(length / round(length / dx), rel=1e-12)
     assert pts[:, 0].min() == pytest.approx(0.5 * dxc) and pts[:, 0].max() == pytest.approx(length - 0.5 * dxc)
     assert pts.shape[0] * dxc * dz == pytest.approx(length * 0.2, rel=1e-9)
@@ -556,7 +605,7 @@ def test_still_water_reaches_the_end_wall(length, dx):
     # the face's foot, and the columns fit the length to it
     step = fl.FlumeSpec(bed=np.array([[0.0, 0.0], [length, 0.0], [length + 0.01, 0.5], [length + 1.0, 0.5]]),
                         level=0.2).resolve(dx, 1.5 * dx)
-    pts, dz, dxc = fl.fluid_lattice(step, dx)
+    pts, dz, dxc, _ = fl.fluid_lattice(step, dx)
     assert dxc == pytest.approx(length / round(length / dx), rel=1e-12)
     assert pts.shape[0] == round(length / dx) * round(0.2 / dz)
     # a beach keeps the columns dx apart (the water ends where the bed meets the level, thinning to it)
