@@ -149,6 +149,16 @@ class FlumeNumerics(StepConfig):
                                 help="Cf of the bed shear rho Cf |u| u on every wall (0 = off; Manning n: "
                                      "Cf = g n^2 / H^(1/3))")
 
+    def check(self):
+        self.check_layout()
+
+    def check_layout(self):
+        """The water's layout and the bed's must match: bed-fitted water over a lattice staircase would
+        stand in its steps."""
+        if self.water_layout == "bed-fitted" and self.bed_particles == "lattice":
+            raise ConfigError("parameter 'water_layout' (bed-fitted) needs bed_particles=polyline: a lattice "
+                              "staircase bed takes water_layout=lattice")
+
 
 # ---------------------------------------------------------------------------- input files
 def _data_rows(path: str, param_name: str, table: str | None = None) -> tuple[np.ndarray, list]:
@@ -162,6 +172,8 @@ def _data_rows(path: str, param_name: str, table: str | None = None) -> tuple[np
             text = fh.read()
     except OSError as e:
         raise ConfigError(f"parameter '{param_name}': cannot read {path!r} ({e.strerror})") from None
+    except ValueError as e:   # a path the OS cannot take (a NUL byte)
+        raise ConfigError(f"parameter '{param_name}': cannot read {path!r} ({e})") from None
     except UnicodeDecodeError as e:
         raise ConfigError(f"parameter '{param_name}': {path} is not a text CSV file (byte {e.start} is not "
                           f"UTF-8)") from None
@@ -506,7 +518,7 @@ def fluid_lattice(spec: FlumeSpec, dx: float, layout: str = "lattice"
     slope as over a flat bed (where the two layouts are the same).  Why: on the lattice a column over a
     slope keeps its rows at least half a row clear of the bed, so its lowest cell stands 0 to dz above the
     bed, dz/2 on average, and the water laid out holds dz/2 x the slope's length less than the site
-    (2026-12-25, measured: 0.066 m^2, 7.1 mm of level over the 9.25 m of a 1:15 beach site at dx = 0.025;
+    (2026-12-24 session 23, measured: 0.066 m^2, 7.1 mm of level over the 9.25 m of a 1:15 beach site at dx = 0.025;
     BP5 3.5 mm at dx = 0.02, BP4 3.1 mm at 0.01, 7 % of BP4's H).  SPH's water falls into that gap within
     its first second, over the slope, and the hollow runs off the beach as a long wave that the wave maker's
     wave meets (the beach site's first crest read 10 % low).  At the shoreline a column 0.5 to 1.5 dz deep
@@ -602,9 +614,7 @@ class Scene:
 def build(spec: FlumeSpec, cfg: FlumeNumerics) -> Scene:
     """Particles of the flume: hydrostatic still water (or the solitary wave), bed and end wall, paddle."""
     dx, h = cfg.dx, cfg.h
-    if cfg.water_layout == "bed-fitted" and cfg.bed_particles == "lattice":
-        raise ConfigError("parameter 'water_layout' (bed-fitted) needs bed_particles=polyline: a lattice "
-                          "staircase bed takes water_layout=lattice")
+    cfg.check_layout()
     spec = spec if spec.depth is not None else spec.resolve(dx, h)
     nl = wall_layers(h, dx)
     fluid, dz, dxc, heights = fluid_lattice(spec, dx, cfg.water_layout)

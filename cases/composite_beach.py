@@ -414,6 +414,7 @@ class Config(fl.FlumeNumerics):
                                     "at the wave maker and WALL_WAVES x the wave's height)")
 
     def check(self):
+        super().check()
         setup(self)
 
     @classmethod

@@ -234,6 +234,7 @@ class Config(fl.FlumeNumerics):
                                  "nominal: above the nominal still-water level")
 
     def check(self):
+        super().check()
         if not 0.0 < self.H_over_d <= 0.8:
             raise ConfigError(f"parameter 'H_over_d' must lie in (0, 0.8], got {self.H_over_d:g}")
         if self.depth < 6 * self.dx * (1 - 1e-9):   # dx = depth/6 itself passes (0.15 / 6 rounds below 0.025)

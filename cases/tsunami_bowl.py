@@ -130,6 +130,7 @@ class Config(fl.FlumeNumerics):
     output_every: float = param(0.02, nonnegative=True, help="output and gauge interval [s] (0 = 0.02)")
 
     def check(self):
+        super().check()
         nl_dx = wall_layers(self.h, self.dx) * self.dx
         if self.depth < 8 * self.dx * (1 - 1e-9):
             raise ConfigError(f"parameter 'dx' ({self.dx:g} m) must be at most depth/8 "

@@ -581,13 +581,18 @@ def test_still_water_tiles_a_slope(cot, dx):
     np.testing.assert_allclose(flat_f[np.lexsort(flat_f.T)], flat_l[np.lexsort(flat_l.T)], atol=1e-12)
 
 
-def test_bed_fitted_water_needs_a_polyline_bed():
-    """A lattice staircase bed and bed-fitted water would overlap: refused in one line before computing."""
-    cfg = dataclasses.replace(sb.Config(dx=0.02), bed_particles="lattice")
-    spec, _ = sb.spec_of(cfg)
-    with pytest.raises(ConfigError, match="water_layout.*bed_particles=polyline"):
-        fl.build(spec, cfg)
-    fl.build(spec, dataclasses.replace(cfg, water_layout="lattice"))
+@pytest.mark.parametrize("case", [sb, cb, tb])
+def test_bed_fitted_water_needs_a_polyline_bed(case):
+    """A lattice staircase bed and bed-fitted water would overlap: refused in one line before computing, by
+    each flume case's check (what --set goes through) and by the flume's build."""
+    cfg = dataclasses.replace(case.Config.quick(), bed_particles="lattice", water_layout="bed-fitted")
+    with pytest.raises(ConfigError, match="^parameter 'water_layout' .*bed_particles=polyline[^\n]*$"):
+        validate(cfg)
+    validate(dataclasses.replace(cfg, water_layout="lattice"))
+    if case is sb:
+        spec, _ = sb.spec_of(cfg)
+        with pytest.raises(ConfigError, match="water_layout"):
+            fl.build(spec, cfg)
 
 
 @pytest.mark.parametrize("length, dx", [(4.0, 0.0133), (3.99, 0.0133), (4.0, 0.02), (9.17, 0.03)])
