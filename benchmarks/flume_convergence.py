@@ -274,8 +274,10 @@ def _commit() -> str:
     head = subprocess.run(
         ["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True
     ).stdout.strip()
+    # the stored tables themselves are not code: a run beside another that has written its row is not dirty
     dirty = subprocess.run(
-        ["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT, capture_output=True, text=True
+        ["git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)benchmarks/results"],
+        cwd=ROOT, capture_output=True, text=True
     ).stdout.strip()
     return f"{head}{'-dirty' if dirty else ''}" or "unknown"
 

@@ -26,9 +26,14 @@ BP5, BP4 = "BP5 case B from G4", "BP4 H/d = 0.3"
 # drawn beside each default on its panels: BP4's (its bed shear, Cf = 0.005) over a frictionless bed, BP5's
 # (no bed shear) with Cf = 0.005
 BP5_NESTED = "BP5 case B nested in SGN at x = 20.86 m"   # composite-beach record=sgn record_x=20.86 (the lab's G8)
-COMPARED = {BP4: ((BP4 + ", no bed friction, nominal zero", "no bed friction (read above the nominal level)"),
+# the rows made before 2026-12-24 session 23 laid the still water on the lattice (cases/_flume.fluid_lattice,
+# water_layout=lattice), which held dz/2 x the slopes' length less water: ", lattice water"
+LATTICE = ", lattice water"
+COMPARED = {BP4: ((BP4 + LATTICE, "still water on the lattice (before session 23)"),
+                  (BP4 + ", no bed friction, nominal zero", "no bed friction (read above the nominal level)"),
                   (BP4 + ", nominal zero", "read above the nominal level (before gauge_zero, session 17)")),
-            BP5: ((BP5 + ", Cf = 0.005", "bed shear Cf = 0.005"),
+            BP5: ((BP5 + LATTICE, "still water on the lattice (before session 23)"),
+                  (BP5 + ", Cf = 0.005", "bed shear Cf = 0.005"),
                   (BP5_NESTED, "nested in the dispersive reference at G8 (G9, G10 only)"),
                   (BP5_NESTED + ", Adami walls", "the same, Adami's wall pressure (before 2ca4b79)"))}
 # (benchmark, stored column, the case and metric whose full-mode bound is the target, panel title)
@@ -110,7 +115,8 @@ def chart(df, path: Path, bounds=None) -> Path:
             )
             for ps, e, dx in zip(g.particle_steps, g[col], g.dx):
                 ax.annotate(f"{1000 * dx:g}", (ps, e), textcoords="offset points", xytext=(3, 3), fontsize=6)
-        for (other, what), style in zip(COMPARED.get(bench, ()), (("--x", "0.5"), ("-.+", "C4"), (":+", "C6"))):
+        styles = (("--x", "0.5"), ("-.+", "C4"), (":+", "C6"), ("--+", "C8"))
+        for (other, what), style in zip(COMPARED.get(bench, ()), styles):
             g = df[(df.benchmark == other) & df[col].notna()].sort_values("particle_steps")
             if len(g):
                 ax.semilogx(g.particle_steps, g[col], style[0], color=style[1], lw=0.9, label=what)
@@ -202,9 +208,12 @@ INTRO = (
     "them). BP5 is case B driven from the lab's incident gauge G4 "
     "(<code>wave_maker=record</code>, the NTHMP's way), to the wall run-up; BP4 the breaking case H/d = 0.3 "
     "at the defaults (the bed shear with Cf = 0.005 since 2026-12-21, the profiles zeroed on the settled "
-    "still water since session 17; the grey line: the same case over a frictionless bed, its default "
-    "before; the purple one: the runs read above the nominal level; on the BP5 panels the grey line is BP5 "
-    "with that bed shear, the others the nested runs). "
+    "still water since session 17, the still water laid out in bed-fitted columns since session 23). The "
+    "first grey line on each panel is the same benchmark with the still water on the lattice, as every run "
+    "before session 23 had it: it held half a row less water over each slope, which fell at the start and "
+    "ran off the beach as a long hollow. On the BP4 panels the others are the case over a frictionless bed "
+    "(its default before session 12) and the runs read above the nominal level; on the BP5 panels BP5 with "
+    "the bed shear Cf = 0.005 and the nested runs (all with lattice water). "
     "The cost axis is particles x steps; wall seconds are in the table, on the stated "
     "machine and load. The dx = 0.03 BP5 row is the run CI repeats (tests/test_flume.py compares the two)."
 )

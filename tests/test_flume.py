@@ -926,27 +926,38 @@ def test_solitary_beach_quick_short(bp4_short):
 
 def test_solitary_beach_profiles_are_zeroed_on_the_settled_still_water(bp4_short):
     """gauge_zero=still (the default): each profile point is zeroed on its reading in a companion run of the
-    same flume without the wave (sb.rest_readings), as composite-beach zeroes its gauges.  That zero, where
-    the still water is at least 0.5 d deep (3.75 spacings at the quick dx), is the settled surface: from
-    0.5 dx below the nominal level to 0.05 dx above it, and on average at least 0.1 dx below it (measured
-    2026-12-21 session 17: -0.21 dx mean over x/d in [0, 20] at dx = 0.02; the top row settles 0.28 dx at
-    dx = 0.01), so that a zero that is not measured fails here; still water ahead of the wave then reads
-    about 0, so that one not subtracted fails too.  Dry points keep 0."""
+    same flume without the wave (sb.rest_readings), as composite-beach zeroes its gauges.  With the still water
+    in bed-fitted columns (the default since 2026-12-24 session 23) that zero, where the water is at least
+    0.5 d deep, stays at the nominal level (bounds: thresholds.toml, solitary-beach[still water zero]; measured
+    -0.009 to +0.011 dx at the quick dx), and the still water ahead of the wave reads 0 at t/T = 5.  Laid on the
+    lattice (water_layout=lattice) the same water sinks 0.10-0.21 dx there (solitary-beach[still water,
+    water_layout=lattice]: measured -0.159 dx mean): it falls into the gap the lattice leaves over the slope, so
+    that a companion run that does not measure its water fails there.  Dry points keep 0."""
+    from conftest import assert_bounds
+
     r = bp4_short
     rest, dx, d = r.series["rest.csv"], r.params["dx"], r.params["depth"]
-    assert r.params["gauge_zero"] == "still"
+    assert r.params["gauge_zero"] == "still" and r.params["water_layout"] == "bed-fitted"
     deep = rest.x_over_d >= 10.0
     v = rest.rest_over_d[deep].to_numpy() * d / dx
-    assert deep.sum() > 50 and np.all((v > -0.5) & (v < 0.05)), v
-    assert v.mean() < -0.1
+    assert deep.sum() > 50
     assert (rest.rest_over_d[rest.x_over_d < -0.5] == 0.0).all()   # the dry beach
-    assert r.metrics["profile_rest_mean_over_d"] < 0.0
-    # subtracted: at t/T = 5 the water at x/d 3..9 is still (the wave's front 0.002 d high at x/d = 10)
-    # and reads about 0 (measured -0.0021 d against a zero of -0.0376 d there)
+    wet = (rest.x_over_d >= 0.0) & (rest.rest_over_d != 0.0)
+    assert r.metrics["profile_rest_mean_over_d"] == pytest.approx(rest.rest_over_d[wet].mean(), rel=1e-9)
+    # at t/T = 5 the water at x/d 3..9 is still (the wave's front 0.002 d high at x/d = 10) and reads 0
+    # (measured: 0.010 dx at most)
     prof = r.series["profiles.csv"]
-    ahead = prof[(prof.t_over_T == 5.0) & prof.x_over_d.between(3.0, 9.0)].eta_over_d.mean()
-    zero = rest[rest.x_over_d.between(3.0, 9.0)].rest_over_d.mean()
-    assert abs(ahead) < 0.25 * abs(zero), (ahead, zero)
+    ahead = prof[(prof.t_over_T == 5.0) & prof.x_over_d.between(3.0, 9.0)].eta_over_d
+    assert_bounds(f"{sb.NAME}[still water zero]", {"rest_min_over_dx": float(v.min()), "rest_max_over_dx": float(v.max()),
+                                                   "ahead_max_over_dx": float(ahead.abs().max()) * d / dx})
+    # the lattice's still water, measured by the same companion run, sinks
+    cfg = dataclasses.replace(sb.Config.quick(), water_layout="lattice")
+    spec, _ = sb.spec_of(cfg)
+    x_over_d = rest.x_over_d[deep].to_numpy()
+    spec.gauges = {f"p{k}": float(cfg.geometry()["x_shore"] - x * cfg.depth) for k, x in enumerate(x_over_d)}
+    zero, out = sb.rest_readings(spec, cfg)
+    assert out.status == "ok", out.reason
+    assert_bounds(f"{sb.NAME}[still water zero, water_layout=lattice]", {"rest_mean_over_dx": float(zero.mean() / cfg.dx)})
 
 
 def test_solitary_beach_is_froude_similar(bp4_short):
@@ -1213,24 +1224,29 @@ def test_composite_beach_nested_in_the_dispersive_reference():
     assert m["wall_sheet_top_thickness_over_dx"] == pytest.approx(fl.film_top_thickness(film, sheet, dx) / dx)
 
 
-def test_shifting_runs_in_the_flume_and_keeps_the_still_water():
+@pytest.mark.parametrize("layout, key", [("lattice", "shifting still water"),
+                                         ("bed-fitted", "shifting still water, bed-fitted")])
+def test_shifting_runs_in_the_flume_and_keeps_the_still_water(layout, key):
     """Particle shifting (``shifting`` = A, a host hook that moves x) in a whole flume run: BP4's still water
-    at the quick spacing for 6 T (sb.rest_readings) settles as it does without shifting, not lifted by the
-    shift (only tangential in the surface band), its zero where the water is at least 0.5 d deep within the
-    bounds of thresholds.toml.  (Until 2026-12-21 session 18 the hook read an index set that the backend seam
-    had removed, and ``--set shifting=...`` stopped every flume case with an AttributeError.)"""
+    at the quick spacing for 6 T (sb.rest_readings), its zero where the water is at least 0.5 d deep within the
+    bounds of thresholds.toml.  On the lattice (the layout its first bounds were measured on) it settles as it
+    does without shifting, not lifted by the shift (only tangential in the surface band).  In bed-fitted
+    columns (the default since 2026-12-24 session 23) the shift lifts it 0.06 dx: the fitted rows over the
+    slope stand closer than dx, and the anti-clumping term, scaled by W(dx), spreads them.  (Until 2026-12-21
+    session 18 the hook read an index set that the backend seam had removed, and ``--set shifting=...``
+    stopped every flume case with an AttributeError.)"""
     from conftest import assert_bounds
 
     zero = {}
     for a in (0.0, 0.05):
-        cfg = dataclasses.replace(sb.Config.quick(), shifting=a)
+        cfg = dataclasses.replace(sb.Config.quick(), shifting=a, water_layout=layout)
         spec, _ = sb.spec_of(cfg)
         x_over_d = np.arange(10.0, 20.0 + 1e-9, 0.5)
         spec.gauges = {f"p{k}": float(cfg.geometry()["x_shore"] - x * cfg.depth) for k, x in enumerate(x_over_d)}
         rest, out = sb.rest_readings(spec, cfg)
         assert out.status == "ok", out.reason
         zero[a] = rest / cfg.dx
-    assert_bounds(f"{sb.NAME}[shifting still water]",
+    assert_bounds(f"{sb.NAME}[{key}]",
                   {"rest_min_over_dx": float(zero[0.05].min()), "rest_max_over_dx": float(zero[0.05].max()),
                    "rest_shift_over_dx": float(zero[0.05].mean() - zero[0.0].mean())})
 
