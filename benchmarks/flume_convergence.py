@@ -46,7 +46,7 @@ sys.path.insert(0, str(ROOT))
 RESULTS = ROOT / "benchmarks" / "results" / "flume_convergence.csv"
 BENCHMARKS = {"bp5": "BP5 case B from G4", "bp4": "BP4 H/d = 0.3"}
 # parameters added after runs were stored: the value a run made before then had (its params lack the key)
-PARAMS_BEFORE = {"bed_friction": 0.0}
+PARAMS_BEFORE = {"bed_friction": 0.0, "water_layout": "lattice"}
 CASES = {"bp5": "composite-beach", "bp4": "solitary-beach", "bp4-h": "solitary-beach"}
 COLUMNS = ("benchmark", "dx", "h_factor", "c_factor", "t_start", "particles", "steps", "particle_steps",
            "wall_s", "threads", "runup", "runup_unit", "runup_reader", "runup_rel_error", "peak_error",
@@ -139,7 +139,7 @@ def row_bp5(run_dir) -> dict:
     if p.get("wall_pressure") == "adami":   # sph.terms.wall_pressure (rows before 2ca4b79 were all Adami's)
         label += ", Adami walls"
     return dict(
-        _common(m, label + _friction("bp5", p)),
+        _common(m, label + _friction("bp5", p) + _layout(p)),
         runup=runup,
         runup_unit="m",
         runup_reader=("sheet, watched" if watched else "sheet") if "wall_top_max" in m else "top",
@@ -150,6 +150,12 @@ def row_bp5(run_dir) -> dict:
         arrival_shift_s=more["gauge_arrival_shift_mean"],
         profile_error_over_d=math.nan,
     )
+
+
+def _layout(params: dict) -> str:
+    """The label's suffix for a run whose still water stood on the lattice (water_layout=lattice: every run
+    before 2026-12-24 session 23, when the flume began laying it out in bed-fitted columns)."""
+    return ", lattice water" if params.get("water_layout", PARAMS_BEFORE["water_layout"]) == "lattice" else ""
 
 
 def _zero(benchmark: str, params: dict) -> str:
@@ -168,7 +174,8 @@ def row_bp4(run_dir) -> dict:
     p = m["params"]
     piston = p.get("generation") == "piston"   # a row apart: the report's lines are BP4's own wave
     return dict(
-        _common(m, BENCHMARKS["bp4"] + (", Goring piston" if piston else "") + _friction("bp4", p) + _zero("bp4", p)),
+        _common(m, BENCHMARKS["bp4"] + (", Goring piston" if piston else "") + _friction("bp4", p) + _zero("bp4", p)
+                + _layout(p)),
         runup=float(m["runup_over_d"]),
         runup_unit="R/d",
         runup_reader="contact line",

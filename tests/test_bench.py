@@ -252,7 +252,7 @@ def test_flume_convergence_rows_read_a_run_by_todays_readers(tmp_path):
     runup = float(cb.bp5_runup("B")["R"])
     wall = np.where(lab.t >= 276.0, runup, 0.0)
     params = {"case": "B", "wave_maker": "record", "stop": "wall", "dx": 0.03, "c_factor": 10.0, "h_factor": 2.0,
-              "t_start": t0, "bathymetry": ""}
+              "t_start": t0, "bathymetry": "", "water_layout": "bed-fitted"}
     rows = []
     for name, zero in (("still", "still"), ("nominal", None)):
         d = tmp_path / name
@@ -269,8 +269,15 @@ def test_flume_convergence_rows_read_a_run_by_todays_readers(tmp_path):
         row = fc.row_bp5(d)
         assert row["peak_error"] == pytest.approx(0.0, abs=0.01) and row["arrival_error_s"] == 0.0, name
         assert row["runup"] == pytest.approx(runup, abs=0.005) and row["particle_steps"] == 1e5
+        assert row["benchmark"] == fc.BENCHMARKS["bp5"]
         rows.append(dict(row, commit="c", date="", machine="", command="", note=name))
     assert fc.changed_params("bp5", params) == ["wave_maker=record", "stop=wall"]
+    # a run made before the parameter (session 23) had its still water on the lattice: its own label, and
+    # the command that makes it again says so
+    old = {k: v for k, v in params.items() if k != "water_layout"}
+    assert fc.changed_params("bp5", old) == ["water_layout=lattice", "wave_maker=record", "stop=wall"]
+    (tmp_path / "still" / "metrics.json").write_text(json.dumps(dict(meta, params=dict(old, gauge_zero="still"))))
+    assert fc.row_bp5(tmp_path / "still")["benchmark"] == fc.BENCHMARKS["bp5"] + ", lattice water"
     out = tmp_path / "table.csv"
     fc.store(rows[:1], out)
     fc.store(rows[1:], out)       # the same benchmark, dx, c_factor, t_start and commit: replaces the first
