@@ -7,7 +7,9 @@ tsunami-bowl (the paper's sea wall):
   x): the bathymetry, an optional sea wall with its crest and dry land, and the vertical end wall
   at the last x.  The bed runs on flat behind the first bathymetry point to wherever the paddle
   stands.  Still water fills the flume from the paddle face to where the bed first rises above
-  ``level`` (the shoreline, or a sea wall's face);
+  ``level`` (the shoreline, or a sea wall's face), in columns whose rows are fitted from the bed to the level
+  (``water_layout=bed-fitted``, :func:`fluid_lattice`: the cells tile the water over a slope as over a flat
+  bed; the lattice, kept as ``water_layout=lattice``, left half a row of water out over every slope);
 * bed particles lie in rows parallel to the outline (:func:`sph.boundary.polyline_layers`), not on
   a lattice staircase; ``bed_particles=lattice`` keeps the staircase for comparison;
 * wave makers (a position X(t) of the paddle face relative to its rest face, with its velocity and

@@ -158,6 +158,26 @@ model has no dispersion; SPH's wave shoals some).  A run of the code before the 
 dx = 0.015, h = 1.5 dx (24478 particles, 70303 steps) read the peaks 59 % low with the water fallen 8 mm
 before the wave, as session 2's dx = 0.02.
 
+Driven from G4 with the still water in bed-fitted columns (``water_layout=bed-fitted``, the default since
+2026-12-24 session 23; case B to the run-up, stop=wall, gauges zeroed on the settled still water, the run from
+1 s before G4's wave, 1 thread beside one or two other runs; benchmarks/flume_convergence.py run bp5 --dx DX):
+
+  dx [m]  particles  steps   wall s  wall run-up  peak error  G5..G9 only  arrival max  mean shift  G5 / G7 / G9 / G10 crest [m]
+  0.03     3006      13965     81    0.148 m      0.119       0.142        0.15 s       -0.09 s     0.0584 / 0.0599 / 0.0618 / 0.0712
+  0.02     5795      20974     99    0.158 m      0.087       0.104        0.20 s       -0.09 s     0.0583 / 0.0639 / 0.0692 / 0.0749
+  0.015    9456      27953    285    0.204 m      0.062       0.074        0.20 s       -0.09 s     0.0581 / 0.0651 / 0.0708 / 0.0908
+  0.01    18758      42008    886    0.273 m      0.061       0.074        0.15 s       -0.09 s     0.0578 / 0.0634 / 0.0763 / 0.0915
+  lab                                0.457 m                                                       0.0530 / 0.0704 / 0.0799 / >= 0.0533
+
+  The lattice's still water (the table below) fell into the dz/2 gap it left over the slopes, 3.5 mm of
+  level over the flume at dx = 0.02, and the hollow ran off the beach while the wave came in.  Laid out in
+  fitted columns, the gauges read +0.2 to +1.2 mm on the still water, and the peaks come nearer the lab at
+  every spacing (0.183 -> 0.119, 0.111 -> 0.087, 0.083 -> 0.062, 0.068 -> 0.061 at 3 / 2 / 1.5 / 1 cm): the
+  10 % peak target is met from 2 cm down, where it needed 1 cm.  The crests run 0.09 s early on average (the
+  lattice's 0.06 s) and the worst arrival reads 0.20 s at 2 and 1.5 cm, at the target's edge.  The run-up
+  moves by -13..+17 % (0.126 -> 0.148, 0.153 -> 0.158, 0.184 -> 0.204, 0.258 -> 0.273 m), still far under the
+  lab's 0.457 m at these spacings.
+
 Driven from G4 (``wave_maker=record``; 2026-12-20 session 9, case B to the run-up, stop=wall, each record's
 first crest, gauges zeroed on the settled still water, the run from 1 s before G4's wave; wall seconds on 1
 thread beside a 2-thread run unless marked; python -m sph run composite-beach --set wave_maker=record --set
@@ -333,9 +353,11 @@ WALL_WAVES = 12.0   # default end-wall height over the wave's height: BP5 B's je
 #                     G4's 0.056 m crest); 3 depths alone left the wall 0.35 m high in a run driven from the lab's
 #                     G9 (0.116 m deep), under the lab's jet: at dx = 3.5 and 2.5 mm it went over (2026-12-21)
 WALL_RUNUP_TIME = 1.5
-# SPH's still water settles in its first 0.5 s: the lattice packs down and the surface sinks 0.15-0.25 dx
-# (2026-12-20 session 9: -0.17 / -0.16 / -0.18 / -0.19 dx over G6..G10 at dx = 0.03 / 0.02 / 0.01 / 0.0075, case B
-# from G4; the first row 0.2 of a spacing nearer the bed, the density unchanged), 2-5 % of BP5's crests.
+# SPH's still water laid on the lattice settled in its first 0.5 s and its surface sank 0.15-0.25 dx (2026-12-20
+# session 9: -0.17 / -0.16 / -0.18 / -0.19 dx over G6..G10 at dx = 0.03 / 0.02 / 0.01 / 0.0075, case B from G4),
+# 2-5 % of BP5's crests: it fell into the dz/2 gap the lattice left over the slopes (cases/_flume.fluid_lattice).
+# In bed-fitted columns (the default since 2026-12-24 session 23) it reads +0.01 to +0.04 dx (G5..G10 at dx =
+# 0.03 / 0.02 / 0.015: +0.2 to +1.2 mm, +0.2 to +0.5 mm, +0.3 to +0.4 mm).
 # Each gauge, and the wall, is zeroed on its mean reading over the last ZERO_WINDOW before the wave maker's
 # first move, as a lab's gauges are zeroed on still water; a run whose wave maker moves before STILL_TIME
 # starts that much sooner, the maker at rest (a paddle at its first x, a record at still water)

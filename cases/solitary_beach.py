@@ -29,9 +29,14 @@ own settled still water, measured in a companion run of the same flume without t
 REST_TIME = 6 T, about 1/9 of the default run's steps, counted in its cost), as composite-beach zeroes its
 gauges on the still water before its wave maker moves and a lab zeroes its own; ``nominal`` reads above the
 nominal level, as every figure below dated before session 17 does (``profile_error_lab_nominal_over_d`` is
-written either way; ``rest.csv`` holds the zero).  SPH's still water reads 0.21 dx under the nominal level
-over the flat and the offshore slope (x/d 3-20) and 0.44 dx where it is 1-3 spacings deep (x/d 1-3) at the
-default dx = 1 cm: the top row settles 0.28 dx in 1 T while the lattice packs (volume unchanged).  Measured
+written either way; ``rest.csv`` holds the zero).  SPH's still water laid on the lattice (until 2026-12-24
+session 23) read 0.21 dx under the nominal level over the flat and the offshore slope (x/d 3-20) and 0.44 dx
+where it is 1-3 spacings deep (x/d 1-3) at the default dx = 1 cm: its top row settled 0.28 dx in 1 T.  That was
+read as the lattice packing (the volume m/rho unchanged); it was the water falling into the gap the lattice
+left over the slope (cases/_flume.fluid_lattice: dz/2 x the slope's length, 3.1 mm of level over the flume at
+1 cm), and the hollow it left ran offshore.  In bed-fitted columns (``water_layout=bed-fitted``, the default
+since session 23) the zero reads -0.009 to +0.011 dx over x/d 10-20 at the quick dx (test_flume), and the
+figures of the next paragraph are the lattice's.  Measured
 (defaults, dx = 1 cm, 1 thread beside other runs): profiles 0.0250 d against the lab (nominal 0.0282 d; t/T =
 15 / 20 / 25 / 30: 0.033 / 0.038 / 0.013 / 0.014 d, nominal 0.037 / 0.042 / 0.019 / 0.012 d; the signed error
 offshore of x/d = 10 from -0.010 to -0.014 d at t/T = 20-30 to -0.001 to +0.006 d), 0.0101 d from the
