@@ -442,10 +442,14 @@ class Config(fl.FlumeNumerics):
     @classmethod
     def quick(cls):
         # CI: to just after the run-up on the wall (t = 280.1 s; 279 s until 2026-12-20, see WALL_RUNUP_TIME), at
-        # h = 1.5 dx: at dx = 0.04, h = 2 dx the water over G9 (2.9 dx deep) throws up a 0.05 m bump at 268 s,
-        # 7 s before the wave (measured 2026-12-15 session 3: arrival error 7.65 s there), which h = 1.5 dx
-        # does not
-        return cls(dx=0.04, h_factor=1.5, stop="wall")
+        # the case's h = 2 dx.  Until 2026-12-24 session 23 it kept h = 1.5 dx: with the still water on the
+        # lattice the water over G9 (2.9 dx deep) threw up a 0.05 m bump at 268 s, 7 s before the wave
+        # (measured 2026-12-15 session 3: arrival error 7.65 s there), as it fell into the lattice's gap over
+        # the slope.  In bed-fitted columns it does not (measured 2026-12-24, 1 thread beside another run:
+        # h = 2 dx 5142 particles, 20986 steps, 57 s, peaks 0.276 low, arrival 0.45 s, run-up 0.093 m; h = 1.5 dx
+        # 4500, 27817, 45 s, 0.516, 0.60 s, 0.064 m: the lattice's 0.302 at h = 1.5 dx was read from a zero it
+        # had sunk to, 18 mm under the still water at G9 and G10)
+        return cls(dx=0.04, stop="wall")
 
     def lab_wave(self) -> bool:
         """The lab's own wave (its paddle file, its G4 record, or the dispersive reference carrying that
