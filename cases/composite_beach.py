@@ -176,7 +176,9 @@ Driven from G4 with the still water in bed-fitted columns (``water_layout=bed-fi
   10 % peak target is met from 2 cm down, where it needed 1 cm.  The crests run 0.09 s early on average (the
   lattice's 0.06 s) and the worst arrival reads 0.20 s at 2 and 1.5 cm, at the target's edge.  The run-up
   moves by -13..+17 % (0.126 -> 0.148, 0.153 -> 0.158, 0.184 -> 0.204, 0.258 -> 0.273 m), still far under the
-  lab's 0.457 m at these spacings.
+  lab's 0.457 m at these spacings.  The still water's history no longer moves it: at 1.5 cm from 4.35 s of still
+  water (t_start 265.05 s; 228 s on 1 thread) the run-up reads 0.2052 m against 0.2037 m, the peaks 0.065
+  against 0.062, arrival 0.20 s at both, where the lattice's two histories read 0.186 / 0.207 m (the * rows below).
 
 Driven from G4 (``wave_maker=record``; 2026-12-20 session 9, case B to the run-up, stop=wall, each record's
 first crest, gauges zeroed on the settled still water, the run from 1 s before G4's wave; wall seconds on 1
@@ -222,7 +224,10 @@ lower bound (below):
     converged one.  Damping the settling (a = -v / 0.05 s over the first 0.4 s, tried at dx = 0.03 in
     session 11) stops the water for a moment, but it rings again once let go (0.03 J at the end of the
     damping, 1.07 J when the piston moves, 1.28 J undamped; run-up 0.124 / 0.126 m, peaks 0.174 / 0.178):
-    the lattice is not the water's rest state, and damping does not find that state, so it was not kept;
+    the lattice is not the water's rest state, and damping does not find that state, so it was not kept
+    (2026-12-24 session 23: the lattice held half a row less water over the slopes, which had to run in from
+    offshore as a long wave before the water could rest; in bed-fitted columns the two histories agree within
+    0.7 % at 1.5 cm, above);
   * the wall repulsion does not act in these runs: without it (repulsion_range = 0, dx = 0.015, session 11)
     the run-up reads 0.207459 m against 0.207456 m and the peaks 0.0811 against 0.0811;
   * the peak target (10 %, G5..G10) is met from dx = 0.01 down in every stored run (at 1.5 cm by one of the
