@@ -117,8 +117,10 @@ def chart(df, path: Path, bounds=None) -> Path:
                 ax.annotate(f"{1000 * dx:g}", (ps, e), textcoords="offset points", xytext=(3, 3), fontsize=6)
         styles = (("--x", "0.5"), ("-.+", "C4"), (":+", "C6"), ("--+", "C8"))
         for (other, what), style in zip(COMPARED.get(bench, ()), styles):
-            g = df[(df.benchmark == other) & df[col].notna()].sort_values("particle_steps")
-            if len(g):
+            g = df[(df.benchmark == other) & df[col].notna()]
+            if len(g):   # one line: its most common c0 and start, the latest run at each spacing
+                g = g[(g.c_factor == g.c_factor.mode().iloc[0]) & (g.t_start == g.t_start.mode().iloc[0])]
+                g = g.sort_values("date").drop_duplicates("dx", keep="last").sort_values("particle_steps")
                 ax.semilogx(g.particle_steps, g[col], style[0], color=style[1], lw=0.9, label=what)
         if col == "peak_error" and rows.peak_error_unclipped.notna().any():
             g = rows[(rows.c_factor == 10) & (rows.t_start == starts.iloc[0])].sort_values("particle_steps")
