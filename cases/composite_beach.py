@@ -167,15 +167,17 @@ Driven from G4 with the still water in bed-fitted columns (``water_layout=bed-fi
   0.02     5795      20974     99    0.158 m      0.087       0.104        0.20 s       -0.09 s     0.0583 / 0.0639 / 0.0692 / 0.0749
   0.015    9456      27953    285    0.204 m      0.062       0.074        0.20 s       -0.09 s     0.0581 / 0.0651 / 0.0708 / 0.0908
   0.01    18758      42008    886    0.273 m      0.061       0.074        0.15 s       -0.09 s     0.0578 / 0.0634 / 0.0763 / 0.0915
+  0.0075+ 31129      56030    935    0.286 m      0.054       0.064        0.15 s       -0.07 s     0.0575 / 0.0651 / 0.0793 / 0.0940
   lab                                0.457 m                                                       0.0530 / 0.0704 / 0.0799 / >= 0.0533
 
-  The lattice's still water (the table below) fell into the dz/2 gap it left over the slopes, 3.5 mm of
+  (+ 2 threads, alone on the machine.)  The lattice's still water (the table below) fell into the dz/2 gap it left over the slopes, 3.5 mm of
   level over the flume at dx = 0.02, and the hollow ran off the beach while the wave came in.  Laid out in
   fitted columns, the gauges read +0.2 to +1.2 mm on the still water, and the peaks come nearer the lab at
   every spacing (0.183 -> 0.119, 0.111 -> 0.087, 0.083 -> 0.062, 0.068 -> 0.061 at 3 / 2 / 1.5 / 1 cm): the
   10 % peak target is met from 2 cm down, where it needed 1 cm.  The crests run 0.09 s early on average (the
   lattice's 0.06 s) and the worst arrival reads 0.20 s at 2 and 1.5 cm, at the target's edge.  The run-up
-  moves by -13..+17 % (0.126 -> 0.148, 0.153 -> 0.158, 0.184 -> 0.204, 0.258 -> 0.273 m), still far under the
+  moves by -13..+17 % (0.126 -> 0.148, 0.153 -> 0.158, 0.184 -> 0.204, 0.258 -> 0.273 m; at 7.5 mm 0.286 m between the
+  lattice's two histories, 0.304 / 0.370 m), still far under the
   lab's 0.457 m at these spacings.  The still water's history no longer moves it: at 1.5 cm from 4.35 s of still
   water (t_start 265.05 s; 228 s on 1 thread) the run-up reads 0.2052 m against 0.2037 m, the peaks 0.065
   against 0.062, arrival 0.20 s at both, where the lattice's two histories read 0.186 / 0.207 m (the * rows below).
