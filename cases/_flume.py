@@ -564,7 +564,19 @@ def fluid_lattice(spec: FlumeSpec, dx: float, layout: str = "lattice"
         # min(dxc, hz)/2 clear of it as on the lattice (a 1:2 face's cos is 0.89)
         clear = 0.5 * np.minimum(dxc, hz) * 0.85
         keep = ~solid_mask(pts, spec.bed) & (polyline_distance(pts, spec.bed) >= clear)
-        return pts[keep], dz, dxc, hz[keep]
+        # a column over a face steeper than 1:2 that would lose a row to it keeps the lattice's rows instead:
+        # a fitted column with its lowest cell dropped holds less water than the lattice's (measured on a 1:1
+        # face at dx = 0.02: 1.13 mm of level left out, the lattice 0.63 mm)
+        steep = np.abs(ground_profile(spec.bed, xs + 0.5 * dxc) - ground_profile(spec.bed, xs - 0.5 * dxc)) > 0.5 * dxc
+        cut = np.zeros(n, dtype=bool)
+        cut[col[~keep]] = True
+        cut &= steep
+        if not cut.any():
+            return pts[keep], dz, dxc, hz[keep]
+        lat, _, _, h_lat = fluid_lattice(spec, dx, "lattice")
+        on_cut = cut[np.clip(np.round((lat[:, 0] - xs[0]) / dxc).astype(int), 0, n - 1)]
+        fitted = keep & ~cut[col]
+        return (np.concatenate([pts[fitted], lat[on_cut]]), dz, dxc, np.concatenate([hz[fitted], h_lat[on_cut]]))
     zs = spec.level - (np.arange(int(math.ceil((spec.level - zmin) / dz))) + 0.5) * dz
     gx, gz = np.meshgrid(xs, zs, indexing="ij")
     pts = np.stack([gx.ravel(), gz.ravel()], axis=1)

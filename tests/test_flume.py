@@ -581,6 +581,19 @@ def test_still_water_tiles_a_slope(cot, dx):
     np.testing.assert_allclose(flat_f[np.lexsort(flat_f.T)], flat_l[np.lexsort(flat_l.T)], atol=1e-12)
 
 
+@pytest.mark.parametrize("dx", [0.02, 0.013])
+def test_bed_fitted_water_keeps_the_lattice_on_a_steep_face(dx):
+    """Over a face steeper than 1:2 a fitted column would lose its lowest rows to the half-row clearance; it
+    keeps the lattice's rows there, so it never holds less water than the lattice (a 1:1 face: 0.63 mm of
+    level left out at dx = 0.02 by both, the fitted columns alone 1.13 mm) and nothing comes nearer the bed."""
+    bed = np.array([[0.0, -0.2], [3.0, -0.2], [3.4, 0.2], [4.0, 0.2]])
+    spec = fl.FlumeSpec(bed=bed, level=0.0).resolve(dx, 2 * dx)
+    fitted, _, dxc, h_f = fl.fluid_lattice(spec, dx, "bed-fitted")
+    lattice, _, _, h_l = fl.fluid_lattice(spec, dx, "lattice")
+    assert np.sum(dxc * h_f) >= np.sum(dxc * h_l) * (1 - 1e-12)
+    assert np.min(fl.polyline_distance(fitted, spec.bed) / np.minimum(dxc, h_f)) >= 0.5 * (1 - 1e-9)
+
+
 @pytest.mark.parametrize("case", [sb, cb, tb])
 def test_bed_fitted_water_needs_a_polyline_bed(case):
     """A lattice staircase bed and bed-fitted water would overlap: refused in one line before computing, by
