@@ -937,6 +937,15 @@ def test_solitary_beach_quick_short(bp4_short):
     assert crests.x_sgn_over_d.notna().sum() == math.floor(r.metrics["sgn_t_break_over_T"])
 
 
+def bp4_still_zero(cfg, x_over_d) -> np.ndarray:
+    """BP4's settled still-water zero (sb.rest_readings) at profile points x/d from the shoreline, in spacings."""
+    spec, _ = sb.spec_of(cfg)
+    spec.gauges = {f"p{k}": float(cfg.geometry()["x_shore"] - x * cfg.depth) for k, x in enumerate(x_over_d)}
+    rest, out = sb.rest_readings(spec, cfg)
+    assert out.status == "ok", out.reason
+    return rest / cfg.dx
+
+
 def test_solitary_beach_profiles_are_zeroed_on_the_settled_still_water(bp4_short):
     """gauge_zero=still (the default): each profile point is zeroed on its reading in a companion run of the
     same flume without the wave (sb.rest_readings), as composite-beach zeroes its gauges.  With the still water
@@ -964,13 +973,9 @@ def test_solitary_beach_profiles_are_zeroed_on_the_settled_still_water(bp4_short
     assert_bounds(f"{sb.NAME}[still water zero]", {"rest_min_over_dx": float(v.min()), "rest_max_over_dx": float(v.max()),
                                                    "ahead_max_over_dx": float(ahead.abs().max()) * d / dx})
     # the lattice's still water, measured by the same companion run, sinks
-    cfg = dataclasses.replace(sb.Config.quick(), water_layout="lattice")
-    spec, _ = sb.spec_of(cfg)
-    x_over_d = rest.x_over_d[deep].to_numpy()
-    spec.gauges = {f"p{k}": float(cfg.geometry()["x_shore"] - x * cfg.depth) for k, x in enumerate(x_over_d)}
-    zero, out = sb.rest_readings(spec, cfg)
-    assert out.status == "ok", out.reason
-    assert_bounds(f"{sb.NAME}[still water zero, water_layout=lattice]", {"rest_mean_over_dx": float(zero.mean() / cfg.dx)})
+    zero = bp4_still_zero(dataclasses.replace(sb.Config.quick(), water_layout="lattice"),
+                          rest.x_over_d[deep].to_numpy())
+    assert_bounds(f"{sb.NAME}[still water zero, water_layout=lattice]", {"rest_mean_over_dx": float(zero.mean())})
 
 
 def test_solitary_beach_is_froude_similar(bp4_short):
@@ -1252,13 +1257,8 @@ def test_shifting_runs_in_the_flume_and_keeps_the_still_water(layout, key):
 
     zero = {}
     for a in (0.0, 0.05):
-        cfg = dataclasses.replace(sb.Config.quick(), shifting=a, water_layout=layout)
-        spec, _ = sb.spec_of(cfg)
-        x_over_d = np.arange(10.0, 20.0 + 1e-9, 0.5)
-        spec.gauges = {f"p{k}": float(cfg.geometry()["x_shore"] - x * cfg.depth) for k, x in enumerate(x_over_d)}
-        rest, out = sb.rest_readings(spec, cfg)
-        assert out.status == "ok", out.reason
-        zero[a] = rest / cfg.dx
+        zero[a] = bp4_still_zero(dataclasses.replace(sb.Config.quick(), shifting=a, water_layout=layout),
+                                 np.arange(10.0, 20.0 + 1e-9, 0.5))
     assert_bounds(f"{sb.NAME}[{key}]",
                   {"rest_min_over_dx": float(zero[0.05].min()), "rest_max_over_dx": float(zero[0.05].max()),
                    "rest_shift_over_dx": float(zero[0.05].mean() - zero[0.0].mean())})
