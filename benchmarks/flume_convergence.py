@@ -54,11 +54,12 @@ COLUMNS = ("benchmark", "dx", "h_factor", "c_factor", "t_start", "particles", "s
            "c0_over_max_speed", "commit", "date", "machine", "command", "note")
 BP5_GAUGES = ["G5", "G6", "G7", "G8", "G9", "G10"]
 SWEEP = ROOT / "benchmarks" / "results" / "bp4_runup_sweep.csv"
-SWEEP_COLUMNS = ("H_over_d", "depth", "beach_cot", "bed_friction", "dx", "h_factor", "c_factor", "particles",
+SWEEP_COLUMNS = ("H_over_d", "depth", "beach_cot", "bed_friction", "dx", "water_layout", "h_factor", "c_factor",
+                 "particles",
                  "steps", "particle_steps", "wall_s", "threads", "status", "runup_over_d", "runup_tip_over_d",
                  "lab_over_d", "lab_scatter", "runup_rel_error_lab", "nswe_runup_over_d", "runup_rel_error_nswe",
                  "law_over_d", "c0_over_max_speed", "commit", "date", "machine", "command", "note")
-SWEEP_KEY = ["H_over_d", "depth", "beach_cot", "bed_friction", "dx", "commit"]
+SWEEP_KEY = ["H_over_d", "depth", "beach_cot", "bed_friction", "dx", "water_layout", "commit"]
 
 
 def machine() -> str:
@@ -212,7 +213,8 @@ def row_bp4_h(run_dir) -> dict:
     runup = float(m["runup_over_d"])
     return dict(
         H_over_d=cfg.H_over_d, depth=cfg.depth, beach_cot=cfg.beach_cot, bed_friction=cfg.bed_friction,
-        dx=cfg.dx, h_factor=cfg.h_factor, c_factor=cfg.c_factor, particles=int(m["n_particles"]),
+        dx=cfg.dx, water_layout=p.get("water_layout", PARAMS_BEFORE["water_layout"]), h_factor=cfg.h_factor,
+        c_factor=cfg.c_factor, particles=int(m["n_particles"]),
         steps=int(m["n_steps"]), particle_steps=float(m["n_particles"]) * float(m["n_steps"]),
         wall_s=float(m["wall_time_s"]), status=m.get("status", ""), runup_over_d=runup,
         runup_tip_over_d=float(m.get("runup_tip_over_d", math.nan)), lab_over_d=lab, lab_scatter=scatter,

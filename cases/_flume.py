@@ -154,10 +154,15 @@ class FlumeNumerics(StepConfig):
     def check(self):
         self.check_layout()
 
+    def still_water_layout(self) -> str:
+        """The layout :func:`fluid_lattice` lays the still water in (a case may resolve a choice of its own,
+        as tsunami-bowl's ``auto``)."""
+        return self.water_layout
+
     def check_layout(self):
         """The water's layout and the bed's must match: bed-fitted water over a lattice staircase would
         stand in its steps."""
-        if self.water_layout == "bed-fitted" and self.bed_particles == "lattice":
+        if self.still_water_layout() == "bed-fitted" and self.bed_particles == "lattice":
             raise ConfigError("parameter 'water_layout' (bed-fitted) needs bed_particles=polyline: a lattice "
                               "staircase bed takes water_layout=lattice")
 
@@ -631,7 +636,7 @@ def build(spec: FlumeSpec, cfg: FlumeNumerics) -> Scene:
     cfg.check_layout()
     spec = spec if spec.depth is not None else spec.resolve(dx, h)
     nl = wall_layers(h, dx)
-    fluid, dz, dxc, heights = fluid_lattice(spec, dx, cfg.water_layout)
+    fluid, dz, dxc, heights = fluid_lattice(spec, dx, cfg.still_water_layout())
     v = np.zeros_like(fluid)
     stretch = np.ones(fluid.shape[0])
     surface = np.full(fluid.shape[0], spec.level)

@@ -28,9 +28,18 @@ it keeps the thin sheets over the crest out of the wall lattice); hydrostatic st
 Since issue 14 the scene is a configuration of the shared flume (cases/_flume.py): the ground
 outline below is its bathymetry, the piston its ramp wave maker (:class:`cases._flume.RampPiston`).
 The bed stays a lattice staircase by default (``bed_particles=lattice``: the scene issue 6 measured
-its bounds on); ``bed_particles=polyline`` puts it in rows along the outline, as the NTHMP cases do:
-at dx = 0.025 the slope then overtops 0.0019 m^2 instead of 0.0063 (the staircase's roughness
-steepens the shoaling wave), see reports/thresholds.toml, tsunami-bowl[bed_particles=polyline].
+its bounds on); ``bed_particles=polyline`` puts it in rows along the outline, as the NTHMP cases do, and
+``water_layout=auto`` (the default) then lays the still water in columns fitted from that bed to the level
+(cases/_flume.fluid_lattice), the lattice over the staircase.  Measured at the quick dx = 0.025, slope
+(2026-12-24 session 24, 1 thread, about 20 s each): the staircase overtops 0.0063 m^2 (run-up 0.607 m), the
+polyline with fitted water 0.0060 m^2 (0.573 m; flat seabed: run-up 0.450 m, no overtopping), the polyline
+with the lattice's water (``water_layout=lattice``) 0.0019 m^2 (0.611 m).  That last figure was read in
+session 14 as the staircase's roughness steepening the shoaling wave; it was the lattice's water, which
+holds dz/2 x the slope's length less (7.3 mm of level over the slope, tests/test_tsunami.py) and falls into
+that gap before the wave comes.  The staircase's water (the lattice over its own steps) holds no more, but
+its steps stand where the lattice's cells end (its seabed half a row higher than the outline, on average), so
+none falls, and it overtops as the fitted water does: reports/thresholds.toml,
+tsunami-bowl[bed_particles=polyline,water_layout=bed-fitted].
 
 Walls stay no-slip by default (``wall_slip``; the NTHMP cases use free-slip).  Measured at the defaults
 (2026-12-15 session 3, dx = 0.02, t_end = 2.5 s, 1 thread, CPU seconds; no-slip / free-slip):
@@ -122,9 +131,11 @@ class Config(fl.FlumeNumerics):
     bed_particles: str = param("lattice", choices=("polyline", "lattice"),
                                help="bed wall particles: a lattice staircase (issue 6's scene, whose measured "
                                     "bounds hold) or rows along the outline (the flume's default)")
-    water_layout: str = param("lattice", choices=("bed-fitted", "lattice"),
-                              help="still water: the lattice (issue 6's scene), or columns fitted from the bed "
-                                   "to the level (the flume's default; needs bed_particles=polyline)")
+    water_layout: str = param("auto", choices=("auto", "bed-fitted", "lattice"),
+                              help="still water: auto (columns fitted from the bed to the level over the "
+                                   "polyline bed, the lattice over the staircase), bed-fitted (needs "
+                                   "bed_particles=polyline), or the lattice (over a polyline slope it holds "
+                                   "dz/2 x the slope's length less water)")
     dx: float = param(0.02, positive=True, help="particle spacing [m]")
     t_end: float = param(2.5, positive=True, help="end time [s]")
     output_every: float = param(0.02, nonnegative=True, help="output and gauge interval [s] (0 = 0.02)")
@@ -152,6 +163,14 @@ class Config(fl.FlumeNumerics):
                               f"piston's stroke and the barrier ({self.basin_length:g} m)")
         lx = self.basin_length + self.barrier_width + self.land_length + 2 * nl_dx
         check_memory(lx * (self.depth + self.barrier_height) / self.dx**2 * 1.5, 2)
+
+    def still_water_layout(self) -> str:
+        """``auto``: the layout that holds the site's water over the chosen bed, bed-fitted over the polyline
+        (the lattice leaves 7.3 mm of level out over the quick slope), the lattice over its own staircase
+        (whose steps the lattice's cells fill)."""
+        if self.water_layout == "auto":
+            return "bed-fitted" if self.bed_particles == "polyline" else "lattice"
+        return self.water_layout
 
     @classmethod
     def quick(cls):

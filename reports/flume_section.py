@@ -289,10 +289,16 @@ def sweep_chart(df, path: Path) -> Path:
         if cot == LAB_COT:
             lab = bp4_lab_runup()
             ax.loglog(lab.H_over_d, lab.R_over_d, ".", color="0.4", ms=4, label="lab runs (Synolakis 1987)")
+        # today's still water (bed-fitted columns) filled; the runs with the lattice's water (before session 23)
+        # hollow and thin, beside them
         for k, ((depth, dx), g) in enumerate(rows.groupby(["depth", "dx"])):
-            g = g.sort_values("H_over_d")
-            ax.loglog(g.H_over_d, g.runup_over_d, "os^Dv"[k % 5], color=f"C{k}", mfc="none",
-                      label=f"SPH d = {100 * depth:g} cm, dx = {1000 * dx:g} mm (d/dx {depth / dx:.0f})")
+            for layout, lg in g.groupby("water_layout"):
+                lg = lg.sort_values("H_over_d")
+                fitted = layout != "lattice"
+                ax.loglog(lg.H_over_d, lg.runup_over_d, "os^Dv"[k % 5], color=f"C{k}", mfc=None if fitted else "none",
+                          ms=6 if fitted else 5, alpha=1.0 if fitted else 0.55,
+                          label=f"SPH d = {100 * depth:g} cm, dx = {1000 * dx:g} mm (d/dx {depth / dx:.0f})"
+                                + ("" if fitted else ", lattice water"))
         g = rows.drop_duplicates("H_over_d").sort_values("H_over_d")
         ax.loglog(g.H_over_d, g.nswe_runup_over_d, "x--", color="g", lw=0.8,
                   label="shallow water, same Cf (reference/nswe)")
@@ -318,13 +324,15 @@ def render_sweep(out_dir: Path, fig_dir: Path, path: Path = SWEEP, bounds=None) 
         parts.append('<p class="warn">no stored runs (benchmarks/flume_convergence.py run bp4-h --dx 0.01 '
                      "--set H_over_d=0.45)</p>")
         return "\n".join(parts)
+    if "water_layout" not in df:   # stored before the column (2026-12-24 session 24): the lattice's water
+        df = df.assign(water_layout="lattice")
     png = sweep_chart(df, fig_dir / "bp4_runup_sweep.png")
     parts.append(f'<img src="{png.relative_to(out_dir).as_posix()}" alt="BP4 run-up against H/d">')
     limit = target(SWEEP_CASE, "runup_rel_error_lab", bounds)
     df = df.assign(meets=[("-" if not math.isfinite(e) or limit is None else ("yes" if e <= limit else "no"))
                           for e in df.runup_rel_error_lab])
-    cols = ["H_over_d", "depth", "beach_cot", "bed_friction", "dx", "runup_over_d", "lab_over_d", "lab_scatter",
-            "runup_rel_error_lab", "meets", "nswe_runup_over_d", "runup_rel_error_nswe", "particles", "steps",
+    cols = ["H_over_d", "depth", "beach_cot", "bed_friction", "dx", "water_layout", "runup_over_d", "lab_over_d",
+            "lab_scatter", "runup_rel_error_lab", "meets", "nswe_runup_over_d", "runup_rel_error_nswe", "particles", "steps",
             "wall_s", "threads", "commit", "command"]
     parts.append(f"<p>Bound on the error against the lab: {fmt(limit)} (thresholds.toml, "
                  f"<code>{SWEEP_CASE}</code>).</p>" + html_table(df.to_dict("records"), cols))

@@ -167,7 +167,7 @@ def test_bp4_sweep_section_marks_each_run_against_the_bound(tmp_path):
     out = tmp_path / "report"
     html = fs.render_sweep(out, out / "figures", path=csv, bounds=bounds)
     assert (out / "figures" / "bp4_runup_sweep.png").exists()
-    cells = [r.split("</td><td>")[9] for r in html.split("<tr><td>")[1:]]   # the 'meets' column
+    cells = [r.split("</td><td>")[10] for r in html.split("<tr><td>")[1:]]   # the 'meets' column
     assert cells == ["yes", "no", "-"]
 
 

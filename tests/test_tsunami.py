@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from cases import tsunami_bowl as tb
-from reports.thresholds import check, failures
+from conftest import assert_bounds
 from sph.config import ConfigError, validate
 from sph.particles import FLUID, WALL, Particles, lattice
 from sph.simulation import MovingWall, Physics, Simulation
@@ -24,13 +24,6 @@ SLOPE = f"{tb.NAME}[topography=slope]"
 SWEEP_CASE = f"{tb.NAME}[piston_speed sweep]"
 # piston speeds of the overtopping sweep (the default, 0.7 m/s, among them)
 SWEEP_SPEEDS = (0.5, 0.6, 0.7, 0.8)
-
-
-def assert_bounds(name, metrics, mode="quick"):
-    verdicts = check(name, metrics, mode)
-    assert verdicts, f"no bounds for {name} in mode {mode}"
-    bad = failures(verdicts)
-    assert not bad, "; ".join(v.line() for v in bad)
 
 
 @pytest.fixture(scope="module")
@@ -166,16 +159,34 @@ def test_piston_plateau_against_theory():
 
 
 def test_polyline_bed_against_lattice_staircase():
-    """The sloping seabed as rows along the outline (default) and as a lattice staircase
-    (bed_particles=lattice) hold the same water: both start a spacing clear of the fluid."""
+    """The sloping seabed as rows along the outline and as a lattice staircase (bed_particles=lattice, the
+    default): with the lattice's water both start a spacing clear of the fluid.  water_layout=auto lays
+    bed-fitted columns over the polyline bed: they hold the site's water up to the barrier (the lattice over
+    the same outline leaves dz/2 x the slope's length out) and start (dx + min(dx, h_c) cos(beta)) / 2 clear of
+    the bed rows, as the NTHMP flumes' (test_flume.test_bed_rows_follow_a_slope)."""
     from scipy.spatial import cKDTree
 
-    for bed in ("polyline", "lattice"):
-        cfg = dataclasses.replace(tb.Config.quick(), topography="slope", bed_particles=bed)
+    base = dataclasses.replace(tb.Config.quick(), topography="slope")
+    ge = tb.Geometry.of(base)
+    # the site's still water: the basin to the barrier's face, less the slope's triangle under the level
+    site = ge.level * ge.x_face - 0.5 * ge.shelf * (ge.x_face - ge.x_slope)
+    vols = {}
+    for bed, layout in (("polyline", "lattice"), ("lattice", "auto"), ("polyline", "auto")):
+        cfg = dataclasses.replace(base, bed_particles=bed, water_layout=layout)
         pa, _ = tb.build(cfg)
         f = pa.kind == FLUID
         d, _ = cKDTree(pa.x[~f]).query(pa.x[f])
-        assert d.min() >= cfg.dx * (1 - 1e-9), bed
+        h_c = pa.m[f] / pa.rho[f] / cfg.dx
+        vols[bed, layout] = float(np.sum(pa.m[f] / pa.rho[f]))
+        if cfg.still_water_layout() == "lattice":
+            assert d.min() >= cfg.dx * (1 - 1e-9), (bed, layout)
+        else:
+            cos = 1.0 / math.hypot(1.0, ge.shelf / (ge.x_face - ge.x_slope))
+            assert np.all(d >= 0.5 * (cfg.dx + np.minimum(cfg.dx, h_c) * cos) * (1 - 1e-9))
+    lat, fitted = vols["polyline", "lattice"], vols["polyline", "auto"]
+    slope = math.hypot(ge.x_face - ge.x_slope, ge.shelf)
+    assert site - fitted < 0.1 * (site - lat)
+    assert site - lat == pytest.approx(0.5 * base.dx * slope, rel=0.3)
 
 
 def test_mass_walls_and_piston(quick_runs):
@@ -231,10 +242,36 @@ def test_overtopping_never_decreases_with_piston_speed(quick_runs):
 
 @pytest.mark.slow
 def test_slope_overtops_with_the_polyline_bed():
-    cfg = dataclasses.replace(tb.Config.quick(), topography="slope", bed_particles="polyline")
+    """The polyline bed with the lattice's water (issue 14's first pairing, whose bound this key holds)."""
+    cfg = dataclasses.replace(tb.Config.quick(), topography="slope", bed_particles="polyline",
+                              water_layout="lattice")
     r = tb.run(cfg, progress=False)
     assert r.status == "ok", r.reason
     assert_bounds(f"{tb.NAME}[bed_particles=polyline]", r.metrics)
+
+
+def test_polyline_bed_overtops_as_the_staircase(quick_runs):
+    """The sloping seabed in rows along the outline, its water in bed-fitted columns (water_layout=auto):
+    the same bed as the staircase holds, so the same overtopping within thresholds.toml's bound (measured
+    0.0060 against 0.0063 m^2 at the quick dx; the lattice's water over the polyline, 0.0019)."""
+    cfg = dataclasses.replace(tb.Config.quick(), topography="slope", bed_particles="polyline")
+    assert cfg.still_water_layout() == "bed-fitted"
+    r = tb.run(cfg, progress=False)
+    assert r.status == "ok", r.reason
+    stair = quick_runs["slope"].metrics["overtopped_volume"]
+    assert stair > 0.0
+    rel = abs(r.metrics["overtopped_volume"] - stair) / stair
+    assert_bounds(f"{tb.NAME}[bed_particles=polyline,water_layout=bed-fitted]", {"overtopped_rel_to_staircase": rel},
+                  metric="overtopped_rel_to_staircase")
+
+
+@pytest.mark.slow
+def test_flat_seabed_holds_with_the_polyline_bed():
+    cfg = dataclasses.replace(tb.Config.quick(), topography="flat", bed_particles="polyline")
+    r = tb.run(cfg, progress=False)
+    assert r.status == "ok", r.reason
+    assert r.metrics["overtopped_volume"] == 0.0
+    assert_bounds(f"{tb.NAME}[bed_particles=polyline,water_layout=bed-fitted]", r.metrics, metric="max_runup")
 
 
 # ---------------------------------------------------------------------------- default spacing (slow)
