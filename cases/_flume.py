@@ -706,7 +706,7 @@ def make_simulation(spec: FlumeSpec, cfg: FlumeNumerics, integrator: str = "kdk"
     if cfg.shifting > 0:
         from sph.terms.shifting import shifting_hook
 
-        hooks.append(shifting_hook(cfg.shifting, dx))
+        hooks.append(shifting_hook(cfg.shifting))
     sim = Simulation(sc.pa, ph, sc.lo, sc.hi, moving_walls=walls, force_hooks=hooks, cfl=cfg.cfl, dt=cfg.dt,
                      integrator=integrator)
     return sim, sc

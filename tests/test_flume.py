@@ -1249,8 +1249,9 @@ def test_shifting_runs_in_the_flume_and_keeps_the_still_water(layout, key):
     at the quick spacing for 6 T (sb.rest_readings), its zero where the water is at least 0.5 d deep within the
     bounds of thresholds.toml.  On the lattice (the layout its first bounds were measured on) it settles as it
     does without shifting, not lifted by the shift (only tangential in the surface band).  In bed-fitted
-    columns (the default since 2026-12-24 session 23) the shift lifts it 0.06 dx: the fitted rows over the
-    slope stand closer than dx, and the anti-clumping term, scaled by W(dx), spreads them.  (Until 2026-12-21
+    columns (the default since 2026-12-24 session 23) the shift lifts it 0.03 dx: the fitted rows over the
+    slope stand closer than dx, and the anti-clumping term spreads them (0.06 dx while it was scaled by W(dx),
+    0.03 against each pair's own spacing, sph/terms/shifting.py).  (Until 2026-12-21
     session 18 the hook read an index set that the backend seam had removed, and ``--set shifting=...``
     stopped every flume case with an AttributeError.)"""
     from conftest import assert_bounds
@@ -1316,7 +1317,7 @@ def test_shifting_row_restores_order_and_spares_the_surface():
     m, rho, kind = np.full(n, 1000.0 * dx * dx), np.full(n, 1000.0), np.zeros(n, dtype=np.int8)
     out = np.zeros_like(x)
     shifting_pass(np.arange(n), 2, x, m, rho, kind, start, nbr, grid.box_len, h, kern.norm_w(h, 2),
-                  kern.norm_grad(h, 2), kern.norm_w(h, 2) * kern.w(dx / h), 0.1 * h * h, DIV_SURFACE, out)
+                  kern.norm_grad(h, 2), np.full(n, dx), 0.1 * h * h, DIV_SURFACE, out)
     assert out[mid] @ kick < 0.0
     far = np.linalg.norm(x - x[mid], axis=1) > 2.5 * h
     interior = far & (x[:, 0] > 2.5 * h) & (x[:, 0] < 0.2 - 2.5 * h) & (x[:, 1] > 2.5 * h) & (x[:, 1] < 0.1 - 2.5 * h)

@@ -2,10 +2,14 @@
 
 Fick's-law shifting moves each fluid particle down the gradient of the particle concentration,
 
-    dr_i = -A h^2 grad C_i,   grad C_i = sum_j V_j (1 + R (W_ij / W(dx))^n) grad_i W_ij
+    dr_i = -A h^2 grad C_i,   grad C_i = sum_j V_j (1 + R (W_ij / W(s_ij))^n) grad_i W_ij
 
 (V_j = m_j / rho_j; the bracket is Monaghan's (2000) anti-clumping term with R = 0.2, n = 4 as
-Lind et al. use it), so the particles keep a near-uniform spacing without a net drift.  At a free
+Lind et al. use it), so the particles keep a near-uniform spacing without a net drift.  Its reference
+spacing is the pair's own, s_ij = (s_i + s_j) / 2 with s_i = V_i^(1/d) (Lind et al.'s W(dx) on a uniform
+lattice): the flume's bed-fitted still water stands in rows D / round(D / dz) apart, and against W(dx) the
+term pushed rows closer than dx apart, so the water over BP4's slope stood 0.06 dx high (2026-12-24
+session 23).  At a free
 surface grad C points out of the water for want of neighbours, not of disorder: there the shift
 keeps only its part tangent to the surface, dr - (dr . n) n with n = grad C / |grad C|, and a
 particle whose position divergence div r_i = -sum_j V_j x_ij . grad_i W_ij is below
@@ -36,15 +40,22 @@ CAP = 0.05             # the largest shift in a step, in units of h
 
 
 @njit(cache=True, inline="always")
-def shifting_pair(vol_j, dw_over_r, w_over_wdx):
-    """Coefficient of x_ij in V_j (1 + R (W_ij/W(dx))^4) grad_i W_ij (grad_i W = dw_over_r x_ij)."""
-    return vol_j * (1.0 + R_ANTICLUMP * w_over_wdx ** N_ANTICLUMP) * dw_over_r
+def shifting_pair(vol_j, dw_over_r, w_over_ws):
+    """Coefficient of x_ij in V_j (1 + R (W_ij/W(s_ij))^4) grad_i W_ij (grad_i W = dw_over_r x_ij)."""
+    return vol_j * (1.0 + R_ANTICLUMP * w_over_ws ** N_ANTICLUMP) * dw_over_r
 
 
 @njit(cache=True, inline="always")
-def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, div_s, out):
+def wendland_w(q, nw):
+    """Wendland C2 W(q) (q = r / h < 2, nw its normalisation)."""
+    a = 1.0 - 0.5 * q
+    return nw * a * a * a * a * (2.0 * q + 1.0)
+
+
+@njit(cache=True, inline="always")
+def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, sp, coef, div_s, out):
     """out[i] = -coef grad C_i, tangential only where div r < div_s (the free surface), capped at CAP h
-    (Wendland C2)."""
+    (Wendland C2); sp: each particle's own spacing V^(1/d), the anti-clumping's reference."""
     out[i, 0] = 0.0
     out[i, 1] = 0.0
     if dim == 3:
@@ -68,10 +79,10 @@ def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, 
         if q >= 2.0:
             continue
         a = 1.0 - 0.5 * q
-        w = nw * a * a * a * a * (2.0 * q + 1.0)
+        w = wendland_w(q, nw)
         dwr = ng * (-5.0 * a * a * a)   # Wendland C2 |grad W| / r
         vol = m[j] / rho[j]
-        c = shifting_pair(vol, dwr, w / w_dx)
+        c = shifting_pair(vol, dwr, w / wendland_w(0.5 * (sp[i] + sp[j]) * inv_h, nw))
         g0 += c * d0
         g1 += c * d1
         g2 += c * d2
@@ -100,12 +111,12 @@ def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, 
 
 
 @njit(cache=True, parallel=True)
-def shifting_pass(idx, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, div_s, out):
+def shifting_pass(idx, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, sp, coef, div_s, out):
     for k in prange(idx.shape[0]):
-        shifting_row(idx[k], dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, w_dx, coef, div_s, out)
+        shifting_row(idx[k], dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, sp, coef, div_s, out)
 
 
-def shifting_hook(A: float, dx: float, div_surface: float = DIV_SURFACE):
+def shifting_hook(A: float, div_surface: float = DIV_SURFACE):
     """A force hook that shifts the fluid by -A h^2 grad C after each force evaluation (Wendland C2);
     particles with div r < div_surface move only along the surface."""
     from ..kernels import get_kernel
@@ -117,7 +128,6 @@ def shifting_hook(A: float, dx: float, div_surface: float = DIV_SURFACE):
         kern = get_kernel("wendland")
         h, dim = sim.ph.h, pa.dim
         nw, ng = kern.norm_w(h, dim), kern.norm_grad(h, dim)
-        w_dx = nw * kern.w(dx / h)
         out = getattr(sim, "_shift_out", None)
         if out is None or out.shape != pa.x.shape:
             out = sim._shift_out = np.zeros_like(pa.x)
@@ -125,8 +135,9 @@ def shifting_hook(A: float, dx: float, div_surface: float = DIV_SURFACE):
         if fluid is None:   # a particle's kind never changes in a run: found once, not every evaluation
             fluid = sim._shift_fluid = np.flatnonzero(pa.kind == 0).astype(np.int64)
         start, nbr = sim.neighbours
+        sp = (pa.m / pa.rho) ** (1.0 / dim)   # each particle's own spacing, the anti-clumping's reference
         shifting_pass(fluid, dim, pa.x, pa.m, pa.rho, pa.kind, start, nbr, sim.grid.box_len, h, nw,
-                      ng, w_dx, A * h * h, div_surface, out)
+                      ng, sp, A * h * h, div_surface, out)
         pa.x += out   # the next step's check counts the shift in the Verlet displacement (sim.check)
 
     # a host hook (Simulation._run_hooks): these come to the host for it, and x goes back
