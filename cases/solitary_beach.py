@@ -19,6 +19,16 @@ Wave (``generation``):
     over the flat (composite-beach docstring).
 Offshore the water reaches acosh(sqrt 500)/gamma d behind the crest (eta = H/500 at the wall).
 
+Default spacing dx = 7.5 mm (d/20 at the default d = 15 cm; 1 cm until 2026-12-24 session 24): the largest of
+the stored spacings at which the run-up meets the issue's 10 % against the lab at every H/d the lab ran that
+the sweep holds (benchmarks/results/bp4_runup_sweep.csv, the still water in bed-fitted columns, 1 thread beside
+another run; R/d at dx = 1 cm / 7.5 mm, error against the lab's runs near that H/d): H/d = 0.1: 0.242 / 0.260
+(lab 0.284: -14.9 / -8.4 %); 0.2: 0.401 / 0.409 (0.432: -7.3 / -5.4 %); 0.3: 0.491 / 0.514 (0.55: -10.7 / -6.6 %);
+0.45: 0.640 / 0.659 (0.687: -6.9 / -4.0 %); 0.6: 0.773 / 0.769 (0.798: -3.2 / -3.6 %).  The run-up converges from
+below (0.532 at 5 mm for H/d = 0.3).  At 7.5 mm the lab's case costs 12663 particles, 43683 steps, 394 s on one
+thread (1 cm: 7813, 32788, 188 s).  At another depth keep d/dx = 20 (the flume is Froude-similar: the same d/dx
+reads the same R/d, tests/test_flume.py); ``--set dx=...`` sets it.
+
 Measurements at every output (every T/2, T = sqrt(d/g)): the surface elevation on a grid of x/d
 (the colour-function level set of cases/_flume.surface_elevation; on dry beach the bed itself) and the
 wet contact line (cases/_flume.contact_line).  profiles.csv interpolates the profiles linearly in time
@@ -130,7 +140,8 @@ refinement, towards the phase lead's floor, not towards 0.02 d.  The non-breakin
 frictionless theory that the lab matched: quadratic in the speed, the shear there is (0.0185 / 0.3)^2, about
 1/260, of the breaking case's, and its runs keep the same default.
 
-Other waves, depths and slopes (2026-12-21 session 13; the defaults, bed friction included, unchanged;
+Other waves, depths and slopes, with the lattice's still water (today's, bed-fitted, under "Default spacing"
+above; 2026-12-21 session 13; the defaults, bed friction included, unchanged;
 benchmarks/results/bp4_runup_sweep.csv, the report's BP4 run-up chart; 1 thread beside another run).  Against
 the lab's runs near each H/d (:func:`lab_runup`), d = 15 cm, dx = 10 / 7.5 mm: H/d = 0.2: R/d 0.439 / 0.418
 (lab 0.432; 0.459 at 5 mm); 0.45: 0.681 / 0.730 (0.687; 0.718 at 5 mm); 0.6: 0.832 / 0.842 / 0.877 at 10 / 7.5 / 5 mm
@@ -138,7 +149,8 @@ the lab's runs near each H/d (:func:`lab_runup`), d = 15 cm, dx = 10 / 7.5 mm: H
 0.563 / 0.566.  H/d = 0.1 runs up too far: 0.329 / 0.332 / 0.314
 / 0.312 at 10 / 7.5 / 5 / 3.75 mm (lab 0.284; +16 / +17 / +10.5 / +9.96 %), settling about 10 % high as the wave
 (1.5 / 2 / 3 / 4 spacings high) is resolved: the thin tongue's bed shear is spread over at least a kernel's
-depth (the likely cause, not measured).  Not the wave it brings: against the dispersive reference up to its
+depth (the likely cause, not measured; it was not: in bed-fitted columns, session 24, H/d = 0.1 reads 0.242 /
+0.260 at 10 / 7.5 mm, 15 / 8 % under the lab, converging from below as H/d = 0.3 does).  Not the wave it brings: against the dispersive reference up to its
 breaking point (:func:`sgn_comparison`, McCowan's limit at t/T = 25.6, x/d = 3.35; 2026-12-21 session 14, to
 t/T = 27) SPH's crest is 0.41 / 0.30 / 0.31 d ahead on the way in (mean over t/T = 9-17, set on the flat) and
 0.89 / 0.38 / 0.32 d at t/T = 25 at dx = 10 / 7.5 / 5 mm, its height 0.90 / 0.92 / 0.96 of the model's, the
@@ -158,7 +170,7 @@ H/d from 0.005 to 0.633 the local fit through Synolakis' 77 measured runs, :func
 slope), ``runup_lab_scatter`` (those runs' rms spread about the fit), ``profile_error_lab`` (mean
 |eta_sph - eta_lab| / H over the lab points, for a lab H/d) and ``profile_error_lab_over_d`` (the same / d).
 c0 = c_factor sqrt(g d) (1 + H/d) (the crest's particle speed is about sqrt(g d) H/d).  The tongue can run
-faster than sqrt(g d) (1 + H/d): at the default dx = 0.01 a particle reaches 1.78 m/s at t/T = 22.5, c0
+faster than sqrt(g d) (1 + H/d): at dx = 0.01 (the default until session 24) a particle reaches 1.78 m/s at t/T = 22.5, c0
 only 8.9 x it, and the case warns after the run (cases/_flume.fast_flow).  With c_factor = 13 (10.6 x;
 2026-12-20 session 10, 7664 particles, 32056 steps, 179 s on 1 thread: python -m sph run solitary-beach
 --set c_factor=13) R/d reads 0.508 (0.4996 at c_factor 10, the same day) and the profiles 0.0298 d
@@ -215,7 +227,8 @@ class Config(fl.FlumeNumerics):
     initial_velocity: str = param("long-wave", choices=("long-wave", "solitary"),
                                   help="generation=initial: u = eta sqrt(g/d) (BP4's long-wave prescription) "
                                        "or u = c eta/(d + eta) (the solitary wave's own mass flux)")
-    dx: float = param(0.01, positive=True, help="particle spacing [m]")
+    dx: float = param(0.0075, positive=True, help="particle spacing [m] (d/20 at the default depth: the "
+                                                   "largest meeting the run-up target at H/d 0.1-0.6)")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
     wall_slip: str = param("free-slip", choices=("no-slip", "free-slip"),
                            help="walls: free-slip (the lab's smooth beach; no viscous pairs with walls) or no-slip")

@@ -155,14 +155,15 @@ def test_bp4_sweep_section_marks_each_run_against_the_bound(tmp_path):
     from reports import flume_section as fs
     from reports.thresholds import Bound
 
-    def row(hd, cot, err):
-        return dict(H_over_d=hd, depth=0.15, beach_cot=cot, bed_friction=0.005, dx=0.01, runup_over_d=0.5,
-                    lab_over_d=0.5, lab_scatter=0.02, runup_rel_error_lab=err, nswe_runup_over_d=0.45,
+    def row(hd, cot, err, layout="bed-fitted"):
+        return dict(H_over_d=hd, depth=0.15, beach_cot=cot, bed_friction=0.005, dx=0.01, water_layout=layout,
+                    runup_over_d=0.5, lab_over_d=0.5, lab_scatter=0.02, runup_rel_error_lab=err, nswe_runup_over_d=0.45,
                     runup_rel_error_nswe=0.1, particles=7000, steps=25000, wall_s=150.0, threads=1,
                     commit="abc", command="python -m sph run solitary-beach")
 
     csv = tmp_path / "bp4_runup_sweep.csv"
-    pd.DataFrame([row(0.2, 19.85, 0.05), row(0.45, 19.85, 0.2), row(0.3, 10.0, math.nan)]).to_csv(csv, index=False)
+    rows = [row(0.2, 19.85, 0.05), row(0.45, 19.85, 0.2, "lattice"), row(0.3, 10.0, math.nan)]
+    pd.DataFrame(rows).to_csv(csv, index=False)
     bounds = [Bound(fs.SWEEP_CASE, "runup_rel_error_lab", "full", max=0.1, source="t")]
     out = tmp_path / "report"
     html = fs.render_sweep(out, out / "figures", path=csv, bounds=bounds)
@@ -197,27 +198,25 @@ def test_piston_section_marks_each_run_against_the_crest_bound(tmp_path):
     assert "no stored runs" in fs.render_pistons(out, out / "figures", path=tmp_path / "none.csv", bounds=bounds)
 
 
-SWEEP_MISS = ("H/d = 0.05 runs up too far: R/d 0.2145 at dx = 5 mm (H/dx 1.5, under the case's 2: unresolved) "
-              "against the lab's 0.195, error 0.101 (benchmarks/results/bp4_runup_sweep.csv)")
-
-
-@pytest.mark.parametrize("H_over_d", [pytest.param(0.05, marks=pytest.mark.xfail(strict=True, reason=SWEEP_MISS)),
-                                      0.1, 0.2, 0.3, 0.45, 0.6])
+@pytest.mark.parametrize("H_over_d", [0.05, 0.1, 0.2, 0.3, 0.45, 0.6])
 def test_stored_bp4_runs_at_other_waves_meet_the_lab_bound(H_over_d):
     """At each H/d on the lab's beach (d = 15 cm; benchmarks/results/bp4_runup_sweep.csv, the defaults and
-    their bed friction unchanged) the finest stored run is within thresholds.toml's bound of the lab's runs
-    near its H/d (cases/solitary_beach.lab_runup): the target counts as met, as for BP4 and BP5 in the report
+    their bed friction unchanged, the still water in today's layout: bed-fitted columns since 2026-12-24
+    session 23) the finest stored run is within thresholds.toml's bound of the lab's runs near its H/d
+    (cases/solitary_beach.lab_runup): the target counts as met, as for BP4 and BP5 in the report
     (reports/flume_section.largest_meeting), where the finest run meets it.  The largest spacing meeting it
-    with every finer run is in the note and the report's table (H/d = 0.1: only 3.75 mm, at 9.96 %).  A known
-    miss is a strict xfail: it fails once met."""
+    with every finer run is in the note and the report's table.  The runs with the lattice's water (before
+    session 23; H/d = 0.1 then ran up 10-17 % too far) stay in the table as history, not checked here."""
     import pandas as pd
 
+    from cases import solitary_beach as sb
     from conftest import assert_bounds
     from reports import flume_section as fs
 
     df = pd.read_csv(fs.SWEEP)
-    rows = df[(df.beach_cot == fs.LAB_COT) & np_isclose(df.H_over_d, H_over_d) & np_isclose(df.depth, 0.15)]
-    assert len(rows), f"no stored run at H/d = {H_over_d}"
+    rows = df[(df.beach_cot == fs.LAB_COT) & np_isclose(df.H_over_d, H_over_d) & np_isclose(df.depth, 0.15)
+              & (df.water_layout == sb.Config().water_layout)]
+    assert len(rows), f"no stored run at H/d = {H_over_d} with the default still water"
     finest = rows.loc[rows.dx.idxmin()]
     assert_bounds(fs.SWEEP_CASE, {"runup_rel_error_lab": float(finest.runup_rel_error_lab)}, mode="full")
 

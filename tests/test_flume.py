@@ -1267,10 +1267,10 @@ def test_shifting_runs_in_the_flume_and_keeps_the_still_water(layout, key):
 
 # ---------------------------------------------------------------------------- default spacing (slow)
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue-14 BP4 targets not met at the default dx = 0.01 (still water in "
-                   "bed-fitted columns, 2026-12-24 session 23): profile_error_lab_over_d 0.0214 d against 0.02 d "
-                   "(0.0201 / 0.0200 d at 7.5 / 5 mm), runup_rel_error_lab 0.107 against 0.10 (R/d 0.491; met "
-                   "from 7.5 mm: 0.514); strict: it fails once both meet them")
+@pytest.mark.xfail(strict=True, reason="issue-14 BP4 profile target not met at the default dx = 7.5 mm (still "
+                   "water in bed-fitted columns, 2026-12-24 session 23): profile_error_lab_over_d 0.0201 d against "
+                   "0.02 d (0.0200 d at 5 mm); the run-up meets its 10 % there (R/d 0.514, -6.6 %); strict: it "
+                   "fails once the profiles meet theirs")
 def test_solitary_beach_default():
     r = sb.run(sb.Config(), progress=False)
     assert r.status == "ok", r.reason
