@@ -254,9 +254,10 @@ def changed_params(benchmark: str, params: dict) -> list[str]:
 
 
 def command_of(benchmark: str, params: dict) -> str:
-    """The command that makes a run with these parameters again (:func:`changed_params`)."""
-    sets = changed_params(benchmark, params)
-    return f"python -m sph run {CASES[benchmark]}" + "".join(f" --set {s}" for s in sets)
+    """The command that makes a run with these parameters again (:func:`changed_params`), its spacing always
+    spelled out: a default spacing changes (solitary-beach's 1 cm became 7.5 mm in 2026-12-24 session 24)."""
+    sets = [s for s in changed_params(benchmark, params) if not s.startswith("dx=")]
+    return f"python -m sph run {CASES[benchmark]} --set dx={float(params['dx']):g}" + "".join(f" --set {s}" for s in sets)
 
 
 def store(rows: list[dict], path: Path = RESULTS, columns=COLUMNS,

@@ -34,7 +34,12 @@ N_ANTICLUMP = 4
 # div r below this (2D: 2 in the bulk) marks the free-surface band, shifted only along the surface.  Lind
 # et al.'s 1.5 marks only the outermost row: on a solitary wave (benchmarks/flume_decay.py, dx = d/7.5) the
 # rows beneath it were then pushed up and the crest grew by 2.2 % of H per depth travelled; 1.9 takes the
-# band about 2 rows deep and keeps the crest from growing (loss 0.022 H per depth, 0.020 without shifting)
+# band about 2 rows deep and keeps the crest from growing (loss 0.022 H per depth, 0.020 without shifting).
+# Measured again 2026-12-24 session 24 (the same run, 12 d, 2629 particles, 3360 steps; the flume's later
+# numerics): loss 0.0076 H per depth without shifting, crest 1.009 H at the end; with shifting against W(dx)
+# 0.0052, crest 1.020 H (the rows d / round(d / dx) = 0.94 dx apart spread, and the water stood higher); against
+# each pair's own W(s_ij) 0.0097, crest 0.977 H: a little more loss than without shifting, as a smoothing
+# step gives, where W(dx) gave less by lifting the water
 DIV_SURFACE = 1.9
 CAP = 0.05             # the largest shift in a step, in units of h
 
