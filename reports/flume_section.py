@@ -159,10 +159,10 @@ def chart(df, path: Path, bounds=None) -> Path:
     return _save(fig, "NTHMP benchmarks at fine spacings (stored runs; labels: dx in mm)", path)
 
 
-def _finish_panel(ax):
+def _finish_panel(ax, loc="best"):
     ax.title.set_fontsize(9)
     ax.grid(True, which="both", lw=0.3, alpha=0.5)
-    ax.legend(fontsize=6)
+    ax.legend(fontsize=6, loc=loc)
 
 
 def _save(fig, title: str, path) -> Path:
@@ -305,7 +305,7 @@ def sweep_chart(df, path: Path) -> Path:
         cf = ", ".join(f"{c:g}" for c in sorted(set(rows.bed_friction)))
         ax.set(title=f"beach 1:{cot:g}, bed friction Cf = {cf}", xlabel="H/d", ylabel="R/d",
                xlim=(0.004, 0.8), ylim=(0.01, 2.0))
-        _finish_panel(ax)
+        _finish_panel(ax, loc="upper left")   # the runs lie along the diagonal, H/d 0.05-0.6
     return _save(fig, "BP4 run-up against wave height (stored runs)", path)
 
 
