@@ -1236,7 +1236,7 @@ def unresolved_wave(H: float, dx: float) -> str:
         return ""
     return (f"the wave is {H / dx:.2g} spacings high (H = {H:.3g} m, dx = {dx:g} m): under "
             f"{RESOLVED_H_OVER_DX:g}, its heights, arrival and run-up are not resolved; "
-            f"dx <= {H / 4.5:.3g} m gives H/dx = 4.5 (solitary-beach's default)")
+            f"dx <= {H / 6.0:.3g} m gives H/dx = 6 (solitary-beach's default, 7.5 mm for BP4's 4.5 cm wave)")
 
 
 def scene_preview(spec: FlumeSpec, dx: float, h: float) -> dict:

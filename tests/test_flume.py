@@ -680,7 +680,7 @@ def test_a_wave_under_two_spacings_high_is_named_unresolved():
     spacing that resolves it; case B's 57.6 mm wave at dx = 0.02 (2.9 spacings) gets none."""
     st = cb.setup(cb.Config(case="A", dx=0.04))
     line = fl.unresolved_wave(st.H_over_d * st.depth, 0.04)
-    assert "0.21 spacings high" in line and "dx <= 0.00189 m" in line, line
+    assert "0.21 spacings high" in line and "dx <= 0.00142 m" in line, line
     st = cb.setup(cb.Config(case="B", dx=0.02))
     assert st.depth == pytest.approx(0.218) and fl.unresolved_wave(st.H_over_d * st.depth, 0.02) == ""
 
