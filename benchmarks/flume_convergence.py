@@ -55,8 +55,8 @@ COLUMNS = ("benchmark", "dx", "h_factor", "c_factor", "t_start", "particles", "s
 BP5_GAUGES = ["G5", "G6", "G7", "G8", "G9", "G10"]
 SWEEP = ROOT / "benchmarks" / "results" / "bp4_runup_sweep.csv"
 SWEEP_COLUMNS = ("H_over_d", "depth", "beach_cot", "bed_friction", "dx", "water_layout", "h_factor", "c_factor",
-                 "particles",
-                 "steps", "particle_steps", "wall_s", "threads", "status", "runup_over_d", "runup_tip_over_d",
+                 "particles", "steps", "particle_steps", "wall_s", "threads", "status", "runup_over_d",
+                 "runup_tip_over_d",
                  "lab_over_d", "lab_scatter", "runup_rel_error_lab", "nswe_runup_over_d", "runup_rel_error_nswe",
                  "law_over_d", "c0_over_max_speed", "commit", "date", "machine", "command", "note")
 SWEEP_KEY = ["H_over_d", "depth", "beach_cot", "bed_friction", "dx", "water_layout", "commit"]
@@ -257,7 +257,8 @@ def command_of(benchmark: str, params: dict) -> str:
     """The command that makes a run with these parameters again (:func:`changed_params`), its spacing always
     spelled out: a default spacing changes (solitary-beach's 1 cm became 7.5 mm in 2026-12-24 session 24)."""
     sets = [s for s in changed_params(benchmark, params) if not s.startswith("dx=")]
-    return f"python -m sph run {CASES[benchmark]} --set dx={float(params['dx']):g}" + "".join(f" --set {s}" for s in sets)
+    head = f"python -m sph run {CASES[benchmark]} --set dx={float(params['dx']):g}"
+    return head + "".join(f" --set {s}" for s in sets)
 
 
 def store(rows: list[dict], path: Path = RESULTS, columns=COLUMNS,

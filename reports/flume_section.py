@@ -295,8 +295,8 @@ def sweep_chart(df, path: Path) -> Path:
             for layout, lg in g.groupby("water_layout"):
                 lg = lg.sort_values("H_over_d")
                 fitted = layout != "lattice"
-                ax.loglog(lg.H_over_d, lg.runup_over_d, "os^Dv"[k % 5], color=f"C{k}", mfc=None if fitted else "none",
-                          ms=6 if fitted else 5, alpha=1.0 if fitted else 0.55,
+                ax.loglog(lg.H_over_d, lg.runup_over_d, "os^Dv"[k % 5], color=f"C{k}",
+                          mfc=None if fitted else "none", ms=6 if fitted else 5, alpha=1.0 if fitted else 0.55,
                           label=f"SPH d = {100 * depth:g} cm, dx = {1000 * dx:g} mm (d/dx {depth / dx:.0f})"
                                 + ("" if fitted else ", lattice water"))
         g = rows.drop_duplicates("H_over_d").sort_values("H_over_d")
@@ -332,8 +332,8 @@ def render_sweep(out_dir: Path, fig_dir: Path, path: Path = SWEEP, bounds=None) 
     df = df.assign(meets=[("-" if not math.isfinite(e) or limit is None else ("yes" if e <= limit else "no"))
                           for e in df.runup_rel_error_lab])
     cols = ["H_over_d", "depth", "beach_cot", "bed_friction", "dx", "water_layout", "runup_over_d", "lab_over_d",
-            "lab_scatter", "runup_rel_error_lab", "meets", "nswe_runup_over_d", "runup_rel_error_nswe", "particles", "steps",
-            "wall_s", "threads", "commit", "command"]
+            "lab_scatter", "runup_rel_error_lab", "meets", "nswe_runup_over_d", "runup_rel_error_nswe",
+            "particles", "steps", "wall_s", "threads", "commit", "command"]
     parts.append(f"<p>Bound on the error against the lab: {fmt(limit)} (thresholds.toml, "
                  f"<code>{SWEEP_CASE}</code>).</p>" + html_table(df.to_dict("records"), cols))
     return "\n".join(parts)

@@ -157,8 +157,8 @@ def test_bp4_sweep_section_marks_each_run_against_the_bound(tmp_path):
 
     def row(hd, cot, err, layout="bed-fitted"):
         return dict(H_over_d=hd, depth=0.15, beach_cot=cot, bed_friction=0.005, dx=0.01, water_layout=layout,
-                    runup_over_d=0.5, lab_over_d=0.5, lab_scatter=0.02, runup_rel_error_lab=err, nswe_runup_over_d=0.45,
-                    runup_rel_error_nswe=0.1, particles=7000, steps=25000, wall_s=150.0, threads=1,
+                    runup_over_d=0.5, lab_over_d=0.5, lab_scatter=0.02, runup_rel_error_lab=err,
+                    nswe_runup_over_d=0.45, runup_rel_error_nswe=0.1, particles=7000, steps=25000, wall_s=150.0, threads=1,
                     commit="abc", command="python -m sph run solitary-beach")
 
     csv = tmp_path / "bp4_runup_sweep.csv"

@@ -9,7 +9,7 @@ Lind et al. use it), so the particles keep a near-uniform spacing without a net 
 spacing is the pair's own, s_ij = (s_i + s_j) / 2 with s_i = V_i^(1/d) (Lind et al.'s W(dx) on a uniform
 lattice): the flume's bed-fitted still water stands in rows D / round(D / dz) apart, and against W(dx) the
 term pushed rows closer than dx apart, so the water over BP4's slope stood 0.06 dx high (2026-12-24
-session 23).  At a free
+session 23; 0.03 dx against W(s_ij), session 24).  At a free
 surface grad C points out of the water for want of neighbours, not of disorder: there the shift
 keeps only its part tangent to the surface, dr - (dr . n) n with n = grad C / |grad C|, and a
 particle whose position divergence div r_i = -sum_j V_j x_ij . grad_i W_ij is below
