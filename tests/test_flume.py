@@ -1316,8 +1316,8 @@ def test_shifting_row_restores_order_and_spares_the_surface():
     n = x.shape[0]
     m, rho, kind = np.full(n, 1000.0 * dx * dx), np.full(n, 1000.0), np.zeros(n, dtype=np.int8)
     out = np.zeros_like(x)
-    shifting_pass(np.arange(n), 2, x, m, rho, kind, start, nbr, grid.box_len, h, kern.norm_w(h, 2),
-                  kern.norm_grad(h, 2), np.full(n, dx), 0.1 * h * h, DIV_SURFACE, out)
+    shifting_pass(np.arange(n), 2, x, m, rho, kind, start, nbr, grid.box_len, h, kern.norm_grad(h, 2),
+                  np.full(n, dx), 0.1 * h * h, DIV_SURFACE, out)
     assert out[mid] @ kick < 0.0
     far = np.linalg.norm(x - x[mid], axis=1) > 2.5 * h
     interior = far & (x[:, 0] > 2.5 * h) & (x[:, 0] < 0.2 - 2.5 * h) & (x[:, 1] > 2.5 * h) & (x[:, 1] < 0.1 - 2.5 * h)

@@ -27,6 +27,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from ..kernels import wendland_dw_q, wendland_w
 from ..neighbors import minimum_image
 
 R_ANTICLUMP = 0.2      # Monaghan (2000) tensile-correction strength, as Lind et al. (2012)
@@ -51,14 +52,7 @@ def shifting_pair(vol_j, dw_over_r, w_over_ws):
 
 
 @njit(cache=True, inline="always")
-def wendland_w(q, nw):
-    """Wendland C2 W(q) (q = r / h < 2, nw its normalisation)."""
-    a = 1.0 - 0.5 * q
-    return nw * a * a * a * a * (2.0 * q + 1.0)
-
-
-@njit(cache=True, inline="always")
-def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, sp, coef, div_s, out):
+def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, ng, sp, coef, div_s, out):
     """out[i] = -coef grad C_i, tangential only where div r < div_s (the free surface), capped at CAP h
     (Wendland C2); sp: each particle's own spacing V^(1/d), the anti-clumping's reference."""
     out[i, 0] = 0.0
@@ -83,11 +77,10 @@ def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, sp, co
         q = math.sqrt(r2) * inv_h
         if q >= 2.0:
             continue
-        a = 1.0 - 0.5 * q
-        w = wendland_w(q, nw)
-        dwr = ng * (-5.0 * a * a * a)   # Wendland C2 |grad W| / r
+        dwr = ng * wendland_dw_q(q)   # Wendland C2 |grad W| / r
         vol = m[j] / rho[j]
-        c = shifting_pair(vol, dwr, w / wendland_w(0.5 * (sp[i] + sp[j]) * inv_h, nw))
+        ws = wendland_w(0.5 * (sp[i] + sp[j]) * inv_h)   # W at the pair's own spacing (normalisation cancels)
+        c = shifting_pair(vol, dwr, wendland_w(q) / ws if ws > 0.0 else 0.0)
         g0 += c * d0
         g1 += c * d1
         g2 += c * d2
@@ -116,9 +109,9 @@ def shifting_row(i, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, sp, co
 
 
 @njit(cache=True, parallel=True)
-def shifting_pass(idx, dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, sp, coef, div_s, out):
+def shifting_pass(idx, dim, x, m, rho, kind, start, nbr, box_len, h, ng, sp, coef, div_s, out):
     for k in prange(idx.shape[0]):
-        shifting_row(idx[k], dim, x, m, rho, kind, start, nbr, box_len, h, nw, ng, sp, coef, div_s, out)
+        shifting_row(idx[k], dim, x, m, rho, kind, start, nbr, box_len, h, ng, sp, coef, div_s, out)
 
 
 def shifting_hook(A: float, div_surface: float = DIV_SURFACE):
@@ -132,16 +125,19 @@ def shifting_hook(A: float, div_surface: float = DIV_SURFACE):
             raise ValueError("particle shifting is written for the Wendland C2 kernel")
         kern = get_kernel("wendland")
         h, dim = sim.ph.h, pa.dim
-        nw, ng = kern.norm_w(h, dim), kern.norm_grad(h, dim)
+        ng = kern.norm_grad(h, dim)
         out = getattr(sim, "_shift_out", None)
         if out is None or out.shape != pa.x.shape:
             out = sim._shift_out = np.zeros_like(pa.x)
+            sim._shift_sp = np.zeros(pa.x.shape[0])
         fluid = getattr(sim, "_shift_fluid", None)
         if fluid is None:   # a particle's kind never changes in a run: found once, not every evaluation
             fluid = sim._shift_fluid = np.flatnonzero(pa.kind == 0).astype(np.int64)
         start, nbr = sim.neighbours
-        sp = (pa.m / pa.rho) ** (1.0 / dim)   # each particle's own spacing, the anti-clumping's reference
-        shifting_pass(fluid, dim, pa.x, pa.m, pa.rho, pa.kind, start, nbr, sim.grid.box_len, h, nw,
+        sp = sim._shift_sp   # each particle's own spacing V^(1/d), the anti-clumping's reference (no allocation)
+        np.divide(pa.m, pa.rho, out=sp)
+        np.power(sp, 1.0 / dim, out=sp)
+        shifting_pass(fluid, dim, pa.x, pa.m, pa.rho, pa.kind, start, nbr, sim.grid.box_len, h,
                       ng, sp, A * h * h, div_surface, out)
         pa.x += out   # the next step's check counts the shift in the Verlet displacement (sim.check)
 
