@@ -129,6 +129,31 @@ def _task_key(task: dict) -> str | None:
                    main=task["kind"] == "main")
 
 
+def _same_as_main(tasks) -> dict[int, int]:
+    """The sweep and map points whose validated configuration is their case's main run's own (a sweep's
+    default spacing): task index -> the main task's index.  Such a point is that run, so it is not run a
+    second time: it takes the main run's result.  (2026-12-24 session 25, the full report: five such
+    points, composite-beach's paddle at 3 cm, tsunami-bowl's flat seabed at 2 cm, hydrostatic-bowl,
+    surface-tension-square and pressure-gradient at their defaults, 407 s of the runs' 3857 s of worker
+    time; each had read every metric and step count the same as its main run, to the last digit.)"""
+    mains, same = {}, {}
+    for i, t in enumerate(tasks):
+        if t["kind"] == "main":
+            try:
+                mains[(t["case"], t["quick"])] = (i, _task_config(t)[1])
+            except Exception:  # noqa: BLE001 - _run_task reports it
+                pass
+    for i, t in enumerate(tasks):
+        m = mains.get((t["case"], t["quick"]))
+        if t["kind"] != "main" and m is not None:
+            try:
+                if _task_config(t)[1] == m[1]:
+                    same[i] = m[0]
+            except Exception:  # noqa: BLE001
+                pass
+    return same
+
+
 _FAILED = {"ok": False, "reason": None, "metrics": {}, "params": {}, "wall_time_s": 0.0, "n_particles": 0,
            "n_steps": 0}
 
@@ -143,18 +168,28 @@ def _execute(tasks, jobs, progress=True, scheduler=None, cache=None):
     """
     from sph.sweep import DONE, dask_client, map_runs
 
-    keys = [_task_key(t) for t in tasks] if cache is not None else [None] * len(tasks)
+    same = _same_as_main(tasks)
+    keys = [_task_key(t) if cache is not None and i not in same else None for i, t in enumerate(tasks)]
     results = [None] * len(tasks)
     for i, k in enumerate(keys):
         r = cache.get(k) if k else None
         files = tasks[i].get("out_dir")
         if r and r.get("status") in DONE and (files is None or (Path(files) / "metrics.json").exists()):
             results[i] = {**r, "task": tasks[i]}
-    todo = [i for i, r in enumerate(results) if r is None]
-    reused = len(tasks) - len(todo)
+    todo = [i for i, r in enumerate(results) if r is None and i not in same]
+    reused = len(tasks) - len(todo) - len(same)
     if cache is not None:
         print(f"verify: {len(tasks)} runs, {reused} reused from {cache.folder} (same case, configuration and "
-              f"code version), {len(todo)} to compute")
+              f"code version), {len(same)} the main run's own configuration, {len(todo)} to compute")
+
+    def with_main_results(n_workers):
+        for i, m in same.items():   # the main run's numbers; its pictures and CaseResult stay with it
+            r = results[m]
+            compile_s = getattr(r.get("result"), "compile_s", math.nan)
+            wall = r["wall_time_s"] - (compile_s if math.isfinite(compile_s) else 0.0)  # as a later run's
+            results[i] = {**{k: v for k, v in r.items() if k not in ("result", "media")},
+                          "task": tasks[i], "same_as_main": True, "wall_time_s": wall}
+        return results, n_workers
     for i in todo:  # a main run starts in a clean folder
         if tasks[i].get("out_dir"):
             shutil.rmtree(tasks[i]["out_dir"], ignore_errors=True)
@@ -166,25 +201,25 @@ def _execute(tasks, jobs, progress=True, scheduler=None, cache=None):
             cache.put(keys[i], results[i])
 
     if not todo:
-        return results, 0
+        return with_main_results(0)
     if jobs <= 1 and not scheduler:  # in this process: its Numba threads are whatever it already runs with
         from tqdm import tqdm
 
         os.environ.setdefault("MPLBACKEND", "Agg")
-        bar = tqdm(total=len(tasks), initial=reused, desc="verify", disable=not progress)
+        bar = tqdm(total=len(tasks), initial=reused + len(same), desc="verify", disable=not progress)
         for j, i in enumerate(todo):
             bar.set_postfix_str(f"{tasks[i]['case']} {tasks[i]['kind']} {tasks[i].get('overrides', {})}"[:60])
             record(j, _run_task(tasks[i]))
             bar.update()
         bar.close()
-        return results, 1
+        return with_main_results(1)
     # main runs and the longest configurations first, so the workers end together
     priority = [(tasks[i]["kind"] == "main") * 10**6 + len(str(tasks[i])) for i in todo]
     labels = [f"{tasks[i]['case']} {tasks[i]['kind']}" for i in todo]
     with dask_client(scheduler, jobs) as (client, n_workers):
         map_runs(client, _run_task, [tasks[i] for i in todo], labels, progress=progress, desc="verify",
-                 on_result=record, priority=priority, reused=reused)
-    return results, n_workers
+                 on_result=record, priority=priority, reused=reused + len(same))
+    return with_main_results(n_workers)
 
 
 # ------------------------------------------------------------------------------ analysis
@@ -430,6 +465,12 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
                          f"tolerance is the leftmost point below it.</p>")
             parts.append(f'<img src="{Path(p).relative_to(out_dir).as_posix()}" alt="{name} sweep">')
             parts.append(_table(tab))
+            shared = [f'{r["task"]["variant"]} dx={r["task"]["overrides"]["dx"]:g}' for r in results
+                      if r["task"]["case"] == name and r["task"]["kind"] == "sweep" and r.get("same_as_main")]
+            if shared:
+                parts.append(f'<p class="small">{html.escape(", ".join(shared))}: the main run above (the same '
+                             f'configuration, not run twice; its time without compiling, its VTK output '
+                             f'included).</p>')
             for r in srows:
                 if r["status"] != "ok":
                     parts.append(f'<p class="small">{html.escape(r["variant"])} dx={r["dx"]:g}: '

@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib.util
 import json
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -248,13 +249,18 @@ def test_verify_resumes(tmp_path, cluster, capsys):
     first = capsys.readouterr().out
     saved = sorted((out / "runs").glob("*/*.pkl"))
     n = len(saved)
-    assert f"{n} runs, 0 reused" in first and n >= 4
+    # the sweep's point at the default spacing and variant is the main run itself: not run twice
+    m = re.search(r"(\d+) runs, 0 reused .*?, (\d+) the main run's own configuration, (\d+) to compute", first)
+    assert m, first
+    total, same = int(m.group(1)), int(m.group(2))
+    assert int(m.group(3)) == n and total == n + same and same >= 1 and n >= 4
+    assert "not run twice" in (out / "index.html").read_text()
     for p in saved[:3]:  # what an interrupted verify leaves: the results that had not arrived are missing
         p.unlink()
     before = pd.read_csv(out / "metrics.csv")
     assert verify(**kw) == 0
     second = capsys.readouterr().out
-    assert f"{n} runs, {n - 3} reused" in second and "3 to compute" in second, second
+    assert f"{total} runs, {n - 3} reused" in second and "3 to compute" in second, second
     after = pd.read_csv(out / "metrics.csv")
     pd.testing.assert_frame_equal(before.drop(columns="wall_time_s"), after.drop(columns="wall_time_s"))
     assert len(list((out / "runs").glob("*/*.pkl"))) == n
