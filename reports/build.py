@@ -58,10 +58,45 @@ def _task_config(task: dict):
     return mod, cfg
 
 
+#: the report's runs outside the cases' own (full report only), run beside them in the same pool and reused the
+#: same way: kind "extra", the function ``fn`` (module:name) of a section module called with ``args``.  Until
+#: 2026-12-24 session 25 the sections ran them one after another once every case had finished (about 8 min).
+EXTRA_MODULES = ("reports.long_runs", "reports.precision")
+
+
+def _extra_tasks(quick: bool) -> list[dict]:
+    import importlib
+
+    if quick:
+        return []
+    return [dict(case=label, kind="extra", quick=False, fn=f"{m}:{fn}", args=list(args))
+            for m in EXTRA_MODULES for label, (fn, args) in importlib.import_module(m).TASKS.items()]
+
+
+def _run_extra(task: dict) -> dict:
+    import importlib
+
+    t0 = time.perf_counter()
+    module, fn = task["fn"].split(":")
+    value = getattr(importlib.import_module(module), fn)(*task["args"])
+    return {"ok": True, "status": "ok", "reason": None, "metrics": {}, "params": {}, "value": value,
+            "wall_time_s": time.perf_counter() - t0, "n_particles": 0, "n_steps": 0}
+
+
+def extra_values(results, module: str) -> dict:
+    """{label: what the extra task returned, or its error line} of ``module``'s extra tasks."""
+    return {r["task"]["case"]: r["value"] if r.get("status") == "ok" else f"{r['status']}: {r['reason']}"
+            for r in results if r["task"]["kind"] == "extra" and r["task"]["fn"].startswith(module + ":")}
+
+
 def _run_task(task: dict) -> dict:
-    """Run one case configuration in a worker process; never raises."""
+    """Run one case configuration (or an extra task) in a worker process; never raises."""
     t0 = time.perf_counter()
     try:
+        if task["kind"] == "extra":
+            out = _run_extra(task)
+            out["task"], out["elapsed_s"] = task, time.perf_counter() - t0
+            return out
         mod, cfg = _task_config(task)
         out_dir = task.get("out_dir")
         res = mod.run(cfg, out_dir=out_dir, vtk=task.get("vtk", False), progress=False)
@@ -119,8 +154,17 @@ def _plan(names, quick, sweeps, maps, out_dir) -> list[dict]:
 def _task_key(task: dict) -> str | None:
     """A run's identity for reuse: case, validated config, code version, and what it writes
     (None when the task's config is invalid: it is run, and fails, again)."""
-    from sph.sweep import run_key
+    import hashlib
+    import importlib
+    import json
 
+    from sph.sweep import code_version, run_key
+
+    if task["kind"] == "extra":   # its section module is outside the code version's folders: hash it too
+        module = importlib.import_module(task["fn"].split(":")[0])
+        blob = json.dumps({"fn": task["fn"], "args": task["args"], "code": code_version(),
+                           "module": hashlib.sha1(Path(module.__file__).read_bytes()).hexdigest()})
+        return hashlib.sha1(blob.encode()).hexdigest()[:16]
     try:
         _, cfg = _task_config(task)
     except Exception:  # noqa: BLE001 - _run_task reports it
@@ -145,7 +189,7 @@ def _same_as_main(tasks) -> dict[int, int]:
                 pass
     for i, t in enumerate(tasks):
         m = mains.get((t["case"], t["quick"]))
-        if t["kind"] != "main" and m is not None:
+        if t["kind"] in ("sweep", "map") and m is not None:
             try:
                 if _task_config(t)[1] == m[1]:
                     same[i] = m[0]
@@ -214,7 +258,7 @@ def _execute(tasks, jobs, progress=True, scheduler=None, cache=None):
         bar.close()
         return with_main_results(1)
     # main runs and the longest configurations first, so the workers end together
-    priority = [(tasks[i]["kind"] == "main") * 10**6 + len(str(tasks[i])) for i in todo]
+    priority = [(tasks[i]["kind"] in ("main", "extra")) * 10**6 + len(str(tasks[i])) for i in todo]
     labels = [f"{tasks[i]['case']} {tasks[i]['kind']}" for i in todo]
     with dask_client(scheduler, jobs) as (client, n_workers):
         map_runs(client, _run_task, [tasks[i] for i in todo], labels, progress=progress, desc="verify",
@@ -364,7 +408,7 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
     out_dir.mkdir(parents=True, exist_ok=True)
     fig_dir = out_dir / "figures"
     mode = "quick" if quick else "full"
-    tasks = _plan(names, quick, sweeps, maps, out_dir)
+    tasks = _plan(names, quick, sweeps, maps, out_dir) + _extra_tasks(quick)
     jobs = jobs or min(os.cpu_count() or 1, len(tasks))
     cache = RunCache(out_dir / "runs" / code_version())
     for old in (out_dir / "runs").glob("*"):  # results of other code versions can never be reused
@@ -500,12 +544,12 @@ def verify(out_dir: Path = Path("reports/build"), quick: bool = False, cases=Non
     # sections apart from the cases: long runs that should stay still (issue 17), and SPH beside
     # OpenFOAM from the stored runs of reference/data/openfoam (issue 19; no OpenFOAM needed)
     from reports import long_runs, openfoam_section
-    sections.append(long_runs.section(out_dir, quick, failed_lines))
+    sections.append(long_runs.section(out_dir, quick, failed_lines, extra_values(results, "reports.long_runs")))
     sections.append(openfoam_section.render(out_dir, fig_dir))
     from reports import flume_section  # the NTHMP benchmarks at the spacings a report cannot rerun (issue 14)
     sections.append(flume_section.render(out_dir, fig_dir))
     from reports import precision  # issue 12 item 4: float32 storage against float64
-    sections.append(precision.section(out_dir, quick, failed_lines))
+    sections.append(precision.section(out_dir, quick, failed_lines, extra_values(results, "reports.precision")))
     from reports import peer_section  # SPH beside PySPH from benchmarks/results (issue 16; no PySPH needed)
     sections.append(peer_section.render(out_dir, fig_dir))
 

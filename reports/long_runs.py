@@ -103,6 +103,10 @@ def run_all(progress: bool = False) -> dict:
     return {CASES[0]: hydrostatic_hold(progress=progress), CASES[1]: basin_at_rest(progress=progress)}
 
 
+#: the report's tasks (reports/build.py runs them beside the cases' runs): pseudo-case -> (function, args)
+TASKS = {CASES[0]: ("hydrostatic_hold", ()), CASES[1]: ("basin_at_rest", ())}
+
+
 def _figure(results: dict):
     import matplotlib.pyplot as plt
 
@@ -124,16 +128,23 @@ def _figure(results: dict):
     return fig
 
 
-def section(out_dir, quick: bool, failed_lines: list) -> str:
-    """The report's "long-run stability" section (HTML).  Runs both long runs (minutes) in the
-    full report; the quick report only names them.  Broken bounds are appended to failed_lines."""
+def section(out_dir, quick: bool, failed_lines: list, results: dict | None = None) -> str:
+    """The report's "long-run stability" section (HTML) from ``results`` ({pseudo-case: what its
+    function in :data:`TASKS` returned, or an error line}; None: both long runs, minutes, run here) in
+    the full report; the quick report only names them.  Broken bounds and failed runs are appended to
+    failed_lines."""
     from reports.thresholds import check
 
     head = '<h2 id="long-runs">long-run stability</h2>'
     if quick:
         return head + "<p>Full report only (a 20 s and a 10 s run; minutes): <code>sph verify</code>.</p>"
-    results = run_all()
+    results = run_all() if results is None else {name: results.get(name, "not run") for name in CASES}
     parts = [head, f"<p>{html.escape(__doc__.split(chr(10) + chr(10))[1])}</p>"]
+    for name in [n for n, r in results.items() if isinstance(r, str)]:   # a run that raised
+        failed_lines.append(f"{name}: run error: {results.pop(name)}")
+        parts.append(f'<p class="fail">{html.escape(failed_lines[-1])}</p>')
+    if len(results) < len(CASES):
+        return "\n".join(parts)
     try:
         fig_dir = Path(out_dir) / "figures"
         fig_dir.mkdir(parents=True, exist_ok=True)

@@ -31,10 +31,17 @@ def _run(name: str, precision: str) -> dict:
     return dict(r.metrics, status=r.status)
 
 
-def compare() -> dict:
-    """{pseudo-case: {figure: value}} of the four quick runs (about 1.5 min on one core)."""
-    d64, d32 = _run("dam-break-2d", "float64"), _run("dam-break-2d", "float32")
-    h64, h32 = _run("hydrostatic-bowl", "float64"), _run("hydrostatic-bowl", "float32")
+#: the report's tasks (reports/build.py runs them beside the cases' runs): label -> (function, args)
+TASKS = {f"{name}/{prec}": ("_run", (name, prec)) for name in ("dam-break-2d", "hydrostatic-bowl")
+         for prec in ("float64", "float32")}
+
+
+def compare(runs: dict | None = None) -> dict:
+    """{pseudo-case: {figure: value}} of the four quick runs (about 1.5 min on one core), from ``runs``
+    ({label of :data:`TASKS`: what :func:`_run` returned}) or, when None, run here."""
+    runs = runs or {label: _run(*args) for label, (_, args) in TASKS.items()}
+    d64, d32 = runs["dam-break-2d/float64"], runs["dam-break-2d/float32"]
+    h64, h32 = runs["hydrostatic-bowl/float64"], runs["hydrostatic-bowl/float32"]
     ok = float(all(r["status"] == "ok" for r in (d64, d32, h64, h32)))
     return {
         "dam-break-2d/float32": {
@@ -50,16 +57,22 @@ def compare() -> dict:
     }
 
 
-def section(out_dir, quick: bool, failed_lines: list) -> str:
+def section(out_dir, quick: bool, failed_lines: list, runs: dict | None = None) -> str:
     """The report's "float32 storage" section (HTML, full report): the figures of :func:`compare`
-    against their bounds; broken bounds are appended to failed_lines."""
+    (from ``runs``, {label: :func:`_run`'s figures or an error line}; None: run here) against their bounds;
+    broken bounds and failed runs are appended to failed_lines."""
     from reports.thresholds import check
 
     head = '<h2 id="precision">float32 storage</h2>'
     doc = html.escape(__doc__.split(chr(10) + chr(10))[0])
     if quick:  # four more runs (minutes): the full report only
         return f"{head}<p>{doc}</p><p>Full report only: <code>sph verify</code>.</p>"
-    results = compare()
+    errors = {k: r for k, r in (runs or {}).items() if isinstance(r, str)}
+    if errors:
+        failed_lines += [f"{k}: run error: {r}" for k, r in errors.items()]
+        return f"{head}<p>{doc}</p>" + "".join(f'<p class="fail">{html.escape(k)}: {html.escape(r)}</p>'
+                                               for k, r in errors.items())
+    results = compare(runs)
     lines, figs = [], []
     for name, figures in results.items():
         for v in check(name, figures, "quick"):

@@ -73,3 +73,34 @@ def test_the_shipped_invariants_are_apart_from_accuracy():
                 ("pressure-gradient", "rel_error_interior"), ("dam-break-2d/cuda", "max_rel_difference")]:
         assert by_kind[key] == "invariant", key
     assert by_kind[("hydrostatic-bowl", "rel_error_slope")] == "accuracy"
+
+
+def test_the_full_reports_extra_runs_go_through_the_pool(tmp_path, monkeypatch, capsys):
+    """The long runs and the float32 runs are tasks of the same pool as the cases' runs (reused the same
+    way); one that raises breaks the report with its name and reason instead of stopping it."""
+    from reports import long_runs, precision
+
+    def boom(*args):
+        raise RuntimeError("boom")
+
+    fake = {k: 1.0 for k in (*precision.FRONTS, "front_rel_error_ko", "dpdz_slope", "rel_error_slope")}
+    calls = []
+    monkeypatch.setattr(long_runs, "hydrostatic_hold", boom)
+    monkeypatch.setattr(long_runs, "basin_at_rest", boom)
+    monkeypatch.setattr(precision, "_run", lambda name, prec: calls.append((name, prec)) or dict(fake, status="ok"))
+    out = tmp_path / "full"
+    assert verify(out_dir=out, quick=False, cases=["pressure-gradient"], jobs=1, sweeps=False, maps=False,
+                  progress=False) == 1
+    said = capsys.readouterr().out
+    n = 1 + len(long_runs.TASKS) + len(precision.TASKS)
+    assert f"verify: {n} runs, 0 reused" in said, said
+    assert sorted(calls) == sorted(args for _, args in precision.TASKS.values())
+    summary = (out / "summary.md").read_text()
+    for name in long_runs.CASES:
+        assert f"{name}: run error: error: RuntimeError: boom" in summary
+    assert "float32" not in summary   # the fake float32 runs read the same as float64: their bounds hold
+    # the extras that finished are reused on the next report, the failed ones are run again
+    calls.clear()
+    assert verify(out_dir=out, quick=False, cases=["pressure-gradient"], jobs=1, sweeps=False, maps=False,
+                  progress=False) == 1
+    assert f"{n} runs, {n - len(long_runs.TASKS)} reused" in capsys.readouterr().out and not calls
