@@ -711,8 +711,9 @@ def plot(result: CaseResult):
 
 
 MEDIA = True
-# run-up over spacings at H/d = 0.3 (lab R/d 0.55)
-SWEEP = dict(metric="runup_rel_error_lab", dx=(0.02, 0.015, 0.01), quick_dx=(0.025, 0.02), order=None)
+# run-up over spacings at H/d = 0.3 (lab R/d 0.55), down to the default 7.5 mm (that point is the main run:
+# the report does not run it twice)
+SWEEP = dict(metric="runup_rel_error_lab", dx=(0.02, 0.015, 0.01, 0.0075), quick_dx=(0.025, 0.02), order=None)
 
 
 if __name__ == "__main__":
