@@ -25,8 +25,8 @@ the sweep holds (benchmarks/results/bp4_runup_sweep.csv, the still water in bed-
 another run; R/d at dx = 1 cm / 7.5 mm, error against the lab's runs near that H/d): H/d = 0.1: 0.242 / 0.260
 (lab 0.284: -14.9 / -8.4 %); 0.2: 0.401 / 0.409 (0.432: -7.3 / -5.4 %); 0.3: 0.491 / 0.514 (0.55: -10.7 / -6.6 %);
 0.45: 0.640 / 0.659 (0.687: -6.9 / -4.0 %); 0.6: 0.773 / 0.769 (0.798: -3.2 / -3.6 %).  The run-up converges from
-below (at 5 mm 0.532 for H/d = 0.3, 0.274 for 0.1, -3.5 %, 0.418 for 0.2, -3.3 %, 0.674 for 0.45, -1.9 %;
-H/d = 0.05 there, its wave 1.5 spacings high, 0.168 against 0.195, -13.8 %: unresolved).  At 7.5 mm the lab's case costs 12663 particles, 43683 steps, 394 s on one
+below up to H/d = 0.45 (at 5 mm 0.532 for H/d = 0.3, 0.274 for 0.1, -3.5 %, 0.418 for 0.2, -3.3 %, 0.674 for 0.45,
+-1.9 %; 0.839 for 0.6, +5.2 %, past the lab's between 7.5 and 5 mm; H/d = 0.05 there, its wave 1.5 spacings high, 0.168 against 0.195, -13.8 %: unresolved).  At 7.5 mm the lab's case costs 12663 particles, 43683 steps, 394 s on one
 thread (1 cm: 7813, 32788, 188 s).  At another depth keep d/dx = 20 (the flume is Froude-similar: the same d/dx
 reads the same R/d, tests/test_flume.py); ``--set dx=...`` sets it.
 
