@@ -30,6 +30,7 @@ all frames, the 0-99.5 percentile range of the coloured field), so frames are co
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 import warnings
@@ -198,9 +199,22 @@ def make_view(frames: list[Frame], color_by: str, clim=None, window_size=None, s
 
 
 # ---------------------------------------------------------------------------- pyvista backend
+@lru_cache(maxsize=None)
+def _quiet_vtk_log() -> None:
+    """Without a display VTK's X window logs "bad X server connection" as a warning on each first render, then
+    renders off screen all the same (the probe of :func:`offscreen_available` has checked that it does): keep
+    VTK's log to errors there, so a headless `make verify` does not print a warning that is not one."""
+    if os.environ.get("DISPLAY"):
+        return
+    from vtkmodules.vtkCommonCore import vtkLogger
+
+    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_ERROR)
+
+
 def _pv_image(frame: Frame, view: View, color_by: str, cmap: str, title: str, show_walls: bool) -> np.ndarray:
     import pyvista as pv
 
+    _quiet_vtk_log()
     win_w, win_h = view.window_size
     pl = pv.Plotter(off_screen=True, window_size=list(view.window_size))
     pl.set_background("white")
