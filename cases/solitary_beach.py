@@ -27,8 +27,9 @@ another run; R/d at dx = 1 cm / 7.5 mm, error against the lab's runs near that H
 0.45: 0.640 / 0.659 (0.687: -6.9 / -4.0 %); 0.6: 0.773 / 0.769 (0.798: -3.2 / -3.6 %).  The run-up converges from
 below up to H/d = 0.45 (at 5 mm 0.532 for H/d = 0.3, 0.274 for 0.1, -3.5 %, 0.418 for 0.2, -3.3 %, 0.674 for 0.45,
 -1.9 %; 0.839 for 0.6, +5.2 %, past the lab's between 7.5 and 5 mm; H/d = 0.05 there, its wave 1.5 spacings high, 0.168 against 0.195, -13.8 %: unresolved).  At 7.5 mm the lab's case costs 12663 particles, 43683 steps, 394 s on one
-thread (1 cm: 7813, 32788, 188 s).  At another depth keep d/dx = 20 (the flume is Froude-similar: the same d/dx
-reads the same R/d, tests/test_flume.py); ``--set dx=...`` sets it.
+thread (1 cm: 7813, 32788, 188 s).  At another depth the default is d/20 as well (``dx`` = 0, the default, is
+depth / D_OVER_DX; 7.5 mm at every depth until 2026-12-24 session 26): the flume is Froude-similar, the same d/dx
+reads the same R/d (tests/test_flume.py); ``--set dx=...`` sets a spacing of one's own.
 
 Measurements at every output (every T/2, T = sqrt(d/g)): the surface elevation on a grid of x/d
 (the colour-function level set of cases/_flume.surface_elevation; on dry beach the bed itself) and the
@@ -209,6 +210,7 @@ LAW_STEEP_COT = 10.0             # steeper than 1:10 the law reads 7 % or more u
 LAB_RUNUP = {0.3: 0.55}          # R/d of the lab's breaking case (issue 14)
 LAB_TIMES = {0.0185: (30, 40, 50, 60, 70), 0.3: (15, 20, 25, 30)}
 DRY_BEACH = 1.2                  # dry beach height above still water / d
+D_OVER_DX = 20.0                 # the default spacing, depth / dx (7.5 mm at the default 15 cm; session 24)
 TAIL = math.acosh(math.sqrt(500.0))   # offshore water behind the crest: eta = H/500 at the wall
 REST_TIME = 6.0                  # gauge_zero=still: the still-water companion run's length / T
 REST_FROM = 2.5                  # ... and where its readings' mean starts / T (the top row settles in 1 T)
@@ -228,8 +230,9 @@ class Config(fl.FlumeNumerics):
     initial_velocity: str = param("long-wave", choices=("long-wave", "solitary"),
                                   help="generation=initial: u = eta sqrt(g/d) (BP4's long-wave prescription) "
                                        "or u = c eta/(d + eta) (the solitary wave's own mass flux)")
-    dx: float = param(0.0075, positive=True, help="particle spacing [m] (d/20 at the default depth: the "
-                                                   "largest meeting the run-up target at H/d 0.1-0.6)")
+    dx: float = param(0.0, nonnegative=True,
+                      help=f"particle spacing [m]; 0 = depth/{D_OVER_DX:g} at any depth (7.5 mm at the default: "
+                           "the largest meeting the run-up target at H/d 0.1-0.6; the flume is Froude-similar)")
     h_factor: float = param(1.5, min=1.2, max=2.0, help="smoothing length over spacing h/dx")
     wall_slip: str = param("free-slip", choices=("no-slip", "free-slip"),
                            help="walls: free-slip (the lab's smooth beach; no viscous pairs with walls) or no-slip")
@@ -251,6 +254,11 @@ class Config(fl.FlumeNumerics):
                             help="still: the profiles zeroed on the flume's settled still water (a short run "
                                  "without the wave), as a lab zeroes its gauges and composite-beach its own; "
                                  "nominal: above the nominal still-water level")
+
+    def __post_init__(self):
+        if self.dx == 0.0:   # the default: d/dx = D_OVER_DX, the same resolution (and R/d) at any depth
+            object.__setattr__(self, "dx", round(self.depth / D_OVER_DX, 12))
+            object.__setattr__(self, "_derived_fields", ("dx",))   # sph.config.apply_overrides derives it again
 
     def check(self):
         super().check()

@@ -110,7 +110,10 @@ def apply_overrides(cfg, pairs, case_name: str = ""):
         if raw.strip() == "":
             raise ConfigError(f"parameter '{key}' has no value (use {key}=VALUE)")
         changes[key] = convert(type(cfg), known[key], raw)
-    return dataclasses.replace(cfg, **changes)
+    # a parameter the config derived from others (solitary-beach's dx = depth/20 by default) is derived again
+    # from the new values, unless it is set itself
+    again = {k: known[k].default for k in getattr(cfg, "_derived_fields", ()) if k not in changes}
+    return dataclasses.replace(cfg, **again, **changes)
 
 
 def validate(cfg) -> None:

@@ -18,7 +18,7 @@ from cases import solitary_beach as sb
 from cases import tsunami_bowl as tb
 from reference.solitary import PISTON_WAVES, GoringPiston, bp5_water_level, celerity, solitary_eta, wave_number
 from reports.thresholds import check, failures
-from sph.config import ConfigError, validate
+from sph.config import ConfigError, apply_overrides, validate
 
 
 def assert_bounds(name, metrics, mode="quick"):
@@ -87,6 +87,26 @@ def test_a_spacing_at_the_limit_passes():
     validate(sb.Config(dx=0.025))
     with pytest.raises(ConfigError, match="'dx'"):
         validate(sb.Config(dx=0.0251))
+
+
+def test_the_default_spacing_follows_the_depth():
+    """solitary-beach's default dx is depth/20 at any depth (the resolution at which its run-up meets the
+    target; 7.5 mm at every depth until 2026-12-24 session 26), through the CLI's and the GUI's overrides
+    alike; a spacing that is set stays set, and the quick configuration keeps its own."""
+    from sph.cli import build_config
+    from sph.gui.model import validate_form
+
+    assert sb.Config().dx == 0.0075 and sb.Config(depth=0.3).dx == 0.015
+    for depth, dx in ((0.1, 0.005), (0.3, 0.015), (0.15, 0.0075)):
+        assert build_config(sb.NAME, [f"depth={depth}"], False)[1].dx == pytest.approx(dx, rel=1e-12)
+    cfg = build_config(sb.NAME, ["depth=0.3", "dx=0.01"], False)[1]
+    assert cfg.dx == 0.01
+    assert apply_overrides(cfg, ["depth=0.2"]).dx == 0.01          # set, so kept
+    assert build_config(sb.NAME, ["depth=0.3"], True)[1].dx == sb.Config.quick().dx
+    errors, cfg, sets = validate_form(sb, {"depth": "0.25"}, sb.NAME)
+    assert not errors and cfg.dx == pytest.approx(0.0125, rel=1e-12)
+    errors, cfg, _ = validate_form(sb, {"depth": "0.25", "dx": "0"}, sb.NAME)
+    assert not errors and cfg.dx == pytest.approx(0.0125, rel=1e-12)
 
 
 @pytest.mark.parametrize("value", [0.0, -0.1, 0.81, 2.0])
