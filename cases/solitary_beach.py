@@ -116,7 +116,12 @@ slope at the Serre-Green-Naghdi crest's speed, 0.3-0.4 d ahead of it from t/T = 
 the flat bed as each model settles BP4's initial wave), and that model, run on unbroken, leads the lab's
 t/T = 15 crest by 0.5-0.75 d itself; on the non-breaking H/d = 0.0185 it fits the lab's t/T = 30 profile best
 with its clock 0.25 T early.  So of SPH's 1.2 T about half is what a dispersive model also shows against this lab
-record, and the rest is the flat-bed settling of an initial wave that is not an exact solitary wave.  BP4's
+record, and the rest is the flat-bed settling of an initial wave that is not an exact solitary wave.
+With bed-fitted water at 7.5 mm (2026-12-24 session 26, 1 thread each, two runs side by side) h = 2 dx brings
+SPH nearer the dispersive model (its crest 0.19 d ahead of it against h = 1.5 dx's 0.27 d, the profiles 0.0034 d
+from it against 0.0064 d) and not nearer the lab (0.0203 d against 0.0201 d): what is left against the lab is
+the model class's own distance from this record.  It runs H/d = 0.3 up to R/d 0.530 (-3.6 %; 13889 particles,
+32887 steps, 511 s) but H/d = 0.1 to 0.253 (-10.9 %, out of the target; 18317, 28330, 533 s), so h = 1.5 dx stays.  BP4's
 long-wave velocity stays the default, as the benchmark prescribes.
 
 Bed friction (``bed_friction``, default Cf = 0.005 since 2026-12-21 session 12; sph/terms/bed_friction.py, the
