@@ -262,8 +262,10 @@ class Config(fl.FlumeNumerics):
 
     def __post_init__(self):
         if self.dx == 0.0:   # the default: d/dx = D_OVER_DX, the same resolution (and R/d) at any depth
-            object.__setattr__(self, "dx", round(self.depth / D_OVER_DX, 12))
             object.__setattr__(self, "_derived_fields", ("dx",))   # sph.config.apply_overrides derives it again
+            if isinstance(self.depth, (int, float)) and math.isfinite(self.depth) and self.depth > 0:
+                object.__setattr__(self, "dx", round(self.depth / D_OVER_DX, 12))
+            # else dx stays 0 and validation names the depth, not a spacing derived from it
 
     def check(self):
         super().check()

@@ -107,6 +107,9 @@ def test_the_default_spacing_follows_the_depth():
     assert not errors and cfg.dx == pytest.approx(0.0125, rel=1e-12)
     errors, cfg, _ = validate_form(sb, {"depth": "0.25", "dx": "0"}, sb.NAME)
     assert not errors and cfg.dx == pytest.approx(0.0125, rel=1e-12)
+    for bad in ("-1", "0", "nan"):      # a bad depth is named, not the spacing that would follow from it
+        with pytest.raises(ConfigError, match="'depth'"):
+            validate(build_config(sb.NAME, [f"depth={bad}"], False)[1])
 
 
 @pytest.mark.parametrize("value", [0.0, -0.1, 0.81, 2.0])
